@@ -1,0 +1,1 @@
+# C++ and Python examples; each also runs as a test.

@@ -1,0 +1,1 @@
+# VTK object-factory plugin and ParaView plugin: glue only (later issues).

@@ -1,0 +1,44 @@
+set(classes
+  vtkHybridVolumeRayCastMapper)
+
+set(nowrap_classes
+  vtkHybridHolePredictor
+  vtkHybridMacroCellGrid
+  vtkHybridRayCastPasses
+  vtkHybridRayGenerator
+  vtkHybridScalarVolume
+  vtkHybridTransferFunctionTable)
+
+set(sources
+  vtkHybridFrameStatistics.cxx
+  vtkHybridShaderComposer.cxx)
+
+set(private_headers
+  vtkHybridFrameStatistics.h
+  vtkHybridRayTile.h
+  vtkHybridShaderComposer.h)
+
+set(shader_files
+  shaders/hybridCompositeFS.glsl
+  shaders/hybridHoleFS.glsl
+  shaders/hybridHoleVS.glsl
+  shaders/hybridIntegrate.glsl
+  shaders/hybridSlabFS.glsl)
+
+set(shader_sources)
+set(shader_headers)
+foreach (shader_file IN LISTS shader_files)
+  vtk_encode_string(
+    INPUT         "${shader_file}"
+    HEADER_OUTPUT shader_header
+    SOURCE_OUTPUT shader_source)
+  list(APPEND shader_sources "${shader_source}")
+  list(APPEND shader_headers "${shader_header}")
+endforeach ()
+
+vtk_module_add_module(HybridVR::RenderingHybridVolume
+  CLASSES ${classes}
+  NOWRAP_CLASSES ${nowrap_classes}
+  SOURCES ${sources} ${shader_sources}
+  HEADERS ${private_headers}
+  PRIVATE_HEADERS ${shader_headers})

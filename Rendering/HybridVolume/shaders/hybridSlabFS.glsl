@@ -1,0 +1,21 @@
+//VTK::System::Dec
+// hybridvr slab pass: every ray advances up to N samples from its entry point (CPU-determined,
+// empty space already skipped) and stores its accumulated state.
+//HYBRID::Features
+uniform sampler2D entryTex;      // xyz: first sample (index space), w: samples to take
+uniform sampler2D directionTex;  // xyz: index-space step, w: world step length
+uniform vec2 viewSize;
+in vec2 texCoord;                // full-viewport quad: pixel centers
+//VTK::Output::Dec
+//HYBRID::Integrate
+
+void main()
+{
+  ivec2 pix = ivec2(texCoord * viewSize);
+  vec4 entry = texelFetch(entryTex, pix, 0);
+  vec4 dir = texelFetch(directionTex, pix, 0);
+  vec4 acc = vec4(0.0);
+  vec4 comp = vec4(0.0);
+  hybridIntegrate(entry.xyz, dir.xyz, dir.w, int(entry.w), acc, comp);
+  gl_FragData[0] = acc;
+}

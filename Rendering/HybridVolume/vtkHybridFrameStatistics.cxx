@@ -1,0 +1,57 @@
+#include "vtkHybridFrameStatistics.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace
+{
+std::string Number(double v)
+{
+  if (!std::isfinite(v))
+  {
+    return "null";
+  }
+  std::ostringstream s;
+  s.precision(10);
+  s << v;
+  return s.str();
+}
+
+std::string List(const std::vector<std::string>& items)
+{
+  std::string out = "[";
+  for (size_t i = 0; i < items.size(); ++i)
+  {
+    out += (i ? ", \"" : "\"") + items[i] + "\"";
+  }
+  return out + "]";
+}
+}
+
+std::string vtkHybridFrameStatistics::ToJSON() const
+{
+  std::ostringstream s;
+  s << "{\"mapper\": \"hybrid\", \"frame_ms\": " << Number(this->FrameMs)
+    << ", \"stages_ms\": {\"ray_determination\": " << Number(this->RayDeterminationMs)
+    << ", \"upload\": " << Number(this->UploadMs) << ", \"slab\": " << Number(this->SlabMs)
+    << ", \"hole_prediction\": " << Number(this->HolePredictionMs)
+    << ", \"hole_filling\": " << Number(this->HoleFillingMs)
+    << ", \"composite\": " << Number(this->CompositeMs) << "}"
+    << ", \"gpu_timer_ms\": {\"slab\": " << Number(this->GPUSlabMs)
+    << ", \"hole_filling\": " << Number(this->GPUHoleMs) << "}"
+    << ", \"rays\": " << this->Rays << ", \"hole_candidates\": " << this->HoleCandidates
+    << ", \"hole_rays\": " << this->HoleRays
+    << ", \"predicted_saturated\": " << this->PredictedSaturated
+    << ", \"false_holes\": " << this->FalseHoles << ", \"missed_holes\": " << this->MissedHoles
+    << ", \"gpu_samples\": " << Number(this->SlabSamples + this->HoleSamples)
+    << ", \"slab_samples\": " << Number(this->SlabSamples)
+    << ", \"hole_samples\": " << Number(this->HoleSamples)
+    << ", \"skipped_samples\": " << Number(this->SkippedSamples) << ", \"tiles\": " << this->Tiles
+    << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"slab_steps\": " << this->SlabSteps
+    << ", \"sample_distance\": " << Number(this->SampleDistance)
+    << ", \"width\": " << this->Width << ", \"height\": " << this->Height
+    << ", \"shader_features\": " << List(this->ShaderFeatures)
+    << ", \"passes\": " << List(this->Passes)
+    << ", \"cpu_features\": " << List(this->CPUFeatures) << "}";
+  return s.str();
+}

@@ -1,0 +1,67 @@
+/**
+ * @class   vtkHybridHolePredictor
+ * @brief   Step 3 of the hybrid frame: which rays are still unsaturated after the slab pass.
+ *
+ * Runs on the CPU while the GPU renders the slabs, and errs in one direction only. For each
+ * hole candidate it walks the same sample positions as the slab shader (entry + k * step, in
+ * float) and adds, per sample, the smallest extinction that any interpolation of the voxels
+ * around the sample can give (vtkHybridScalarVolume::ValueBounds, then
+ * vtkHybridTransferFunctionTable::MinSigma): a lower bound of the optical depth the GPU
+ * accumulates, whatever its filtering precision. A ray is predicted saturated only when that
+ * bound reaches the termination depth; every other candidate stays a hole, and the hole-filling
+ * shader reads the slab's real opacity first, so a wrong "hole" costs one texture read and a
+ * wrong "saturated" cannot happen (up to float rounding of sample positions, which the
+ * mapper's VerifyPrediction mode counts).
+ */
+#ifndef vtkHybridHolePredictor_h
+#define vtkHybridHolePredictor_h
+
+#include "hybridvrRenderingHybridVolumeModule.h" // for export macro
+#include "vtkHybridRayTile.h"                    // for vtkHybridRayTile
+#include "vtkObject.h"
+
+class vtkHybridScalarVolume;
+class vtkHybridTransferFunctionTable;
+
+class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridHolePredictor : public vtkObject
+{
+public:
+  static vtkHybridHolePredictor* New();
+  vtkTypeMacro(vtkHybridHolePredictor, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  void SetVolume(const vtkHybridScalarVolume* v) { this->Volume = v; }
+  void SetTable(const vtkHybridTransferFunctionTable* t) { this->Table = t; }
+
+  ///@{
+  /// Optical depth at which a ray counts as saturated (the shaders' termination depth).
+  vtkSetMacro(TerminationDepth, double);
+  vtkGetMacro(TerminationDepth, double);
+  ///@}
+  ///@{
+  /// Linear (true) or nearest (false) interpolation, as the GPU samples. Default true.
+  vtkSetMacro(LinearInterpolation, bool);
+  vtkGetMacro(LinearInterpolation, bool);
+  ///@}
+
+  /**
+   * Fill tile.PredictedSaturated (one flag per hole). Returns the number of holes that were
+   * predicted saturated. Parallel over holes (vtkSMPTools).
+   */
+  vtkIdType Predict(vtkHybridRayTile& tile) const;
+
+protected:
+  vtkHybridHolePredictor();
+  ~vtkHybridHolePredictor() override;
+
+  const vtkHybridScalarVolume* Volume = nullptr;
+  const vtkHybridTransferFunctionTable* Table = nullptr;
+  double TerminationDepth = 6.2146080984221914; // -ln(1 - 0.998)
+  bool LinearInterpolation = true;
+
+private:
+  vtkHybridHolePredictor(const vtkHybridHolePredictor&) = delete;
+  void operator=(const vtkHybridHolePredictor&) = delete;
+};
+
+#endif

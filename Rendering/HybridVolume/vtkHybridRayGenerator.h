@@ -1,0 +1,88 @@
+/**
+ * @class   vtkHybridRayGenerator
+ * @brief   Step 1 of the hybrid frame: per-pixel rays, clipped, with empty space skipped.
+ *
+ * For every pixel of a tile (in parallel, vtkSMPTools) the generator builds the ray from the
+ * near plane (so a camera inside the volume works), clips it by the volume box (the box spanned
+ * by the voxel centers, or the enabled cropping regions), the clipping planes, the far plane and
+ * the opaque geometry's depth, walks the macro-cell grid with a 3D DDA, and writes the entry and
+ * direction texels and the remaining segments (hole candidates).
+ *
+ * Sampling: each non-empty segment of length L gets n = ceil(L / SampleDistance) samples at the
+ * midpoints of n equal steps of length L / n <= SampleDistance, so a constant-density segment is
+ * integrated exactly and no sample falls outside the segment.
+ */
+#ifndef vtkHybridRayGenerator_h
+#define vtkHybridRayGenerator_h
+
+#include "hybridvrRenderingHybridVolumeModule.h" // for export macro
+#include "vtkHybridRayTile.h"                    // for vtkHybridRayTile
+#include "vtkObject.h"
+
+#include <vector> // for std::vector
+
+class vtkHybridMacroCellGrid;
+
+class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridRayGenerator : public vtkObject
+{
+public:
+  static vtkHybridRayGenerator* New();
+  vtkTypeMacro(vtkHybridRayGenerator, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Viewport size in pixels.
+  void SetViewport(int width, int height)
+  {
+    this->Width = width;
+    this->Height = height;
+  }
+  /// Inverse of the camera's composite projection (NDC -> world), row-major 4x4.
+  void SetNDCToWorld(const double m[16]);
+  /// World -> volume index space, row-major 4x4 (affine).
+  void SetWorldToIndex(const double m[16]);
+  /// Index-space boxes (xmin, xmax, ymin, ymax, zmin, zmax) whose union is rendered.
+  void SetBoxes(const std::vector<double>& boxes) { this->Boxes = boxes; }
+  /// World-space planes (nx, ny, nz, d): the side n.x + d >= 0 is kept.
+  void SetPlanes(const std::vector<double>& planes) { this->Planes = planes; }
+  /// Window depth (0..1) of the viewport, row 0 at the bottom; nullptr: no opaque geometry.
+  void SetDepth(const float* depth) { this->Depth = depth; }
+  /// Macro-cell grid to skip empty space with; nullptr: no skipping.
+  void SetGrid(const vtkHybridMacroCellGrid* grid) { this->Grid = grid; }
+
+  ///@{
+  /// World distance between samples. Default 1.
+  vtkSetMacro(SampleDistance, double);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+  ///@{
+  /// Samples the slab pass takes per ray (N). Default 32.
+  vtkSetClampMacro(SlabSteps, int, 1, VTK_INT_MAX);
+  vtkGetMacro(SlabSteps, int);
+  ///@}
+
+  /// Fill `tile` (its X0, Y0, Width, Height must be set).
+  void Generate(vtkHybridRayTile& tile) const;
+
+protected:
+  vtkHybridRayGenerator();
+  ~vtkHybridRayGenerator() override;
+
+  struct RowOutput;
+  void GenerateRow(vtkHybridRayTile& tile, int row, RowOutput& out) const;
+
+  int Width = 0, Height = 0;
+  double NDCToWorld[16];
+  double WorldToIndex[16];
+  std::vector<double> Boxes;
+  std::vector<double> Planes;
+  const float* Depth = nullptr;
+  const vtkHybridMacroCellGrid* Grid = nullptr;
+  double SampleDistance = 1.0;
+  int SlabSteps = 32;
+
+private:
+  vtkHybridRayGenerator(const vtkHybridRayGenerator&) = delete;
+  void operator=(const vtkHybridRayGenerator&) = delete;
+};
+
+#endif

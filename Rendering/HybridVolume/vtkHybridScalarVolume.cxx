@@ -1,0 +1,156 @@
+#include "vtkHybridScalarVolume.h"
+
+#include "vtkDataArray.h"
+#include "vtkImageData.h"
+#include "vtkObjectFactory.h"
+#include "vtkPointData.h"
+#include "vtkSMPTools.h"
+
+#include <cmath>
+#include <limits>
+
+vtkStandardNewMacro(vtkHybridScalarVolume);
+
+vtkHybridScalarVolume::vtkHybridScalarVolume() = default;
+vtkHybridScalarVolume::~vtkHybridScalarVolume() = default;
+
+//------------------------------------------------------------------------------
+bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
+{
+  this->Error.clear();
+  if (!image)
+  {
+    this->Error = "no input image data";
+    return false;
+  }
+  vtkDataArray* scalars = arrayName && *arrayName
+    ? image->GetPointData()->GetArray(arrayName)
+    : image->GetPointData()->GetScalars();
+  if (!scalars)
+  {
+    this->Error = arrayName && *arrayName
+      ? std::string("the input has no point array named \"") + arrayName + "\""
+      : std::string("the input has no point scalars (cell scalars are not supported yet)");
+    return false;
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  const vtkIdType count = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || count == 0)
+  {
+    this->Error = "the input image data is empty";
+    return false;
+  }
+  if (scalars->GetNumberOfTuples() != count)
+  {
+    this->Error = "the scalar array does not match the image dimensions";
+    return false;
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    this->Error = "multi-component scalars (" + std::to_string(scalars->GetNumberOfComponents()) +
+      " components) are not supported yet";
+    return false;
+  }
+  const vtkMTimeType t = std::max(image->GetMTime(), scalars->GetMTime());
+  if (t == this->InputTime && image == this->LastInput &&
+    this->LastArray == (arrayName ? arrayName : "") && !this->Data.empty())
+  {
+    return true;
+  }
+
+  // Finite range in double precision.
+  struct RangeFunctor
+  {
+    vtkDataArray* A;
+    vtkSMPThreadLocal<double> Lo, Hi;
+    vtkSMPThreadLocal<vtkIdType> Bad;
+    void Initialize()
+    {
+      this->Lo.Local() = std::numeric_limits<double>::infinity();
+      this->Hi.Local() = -std::numeric_limits<double>::infinity();
+      this->Bad.Local() = 0;
+    }
+    void operator()(vtkIdType b, vtkIdType e)
+    {
+      double& lo = this->Lo.Local();
+      double& hi = this->Hi.Local();
+      vtkIdType& bad = this->Bad.Local();
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        const double v = this->A->GetComponent(i, 0);
+        if (!std::isfinite(v))
+        {
+          ++bad;
+          continue;
+        }
+        lo = v < lo ? v : lo;
+        hi = v > hi ? v : hi;
+      }
+    }
+    void Reduce() {}
+  } rf;
+  rf.A = scalars;
+  vtkSMPTools::For(0, count, rf);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  this->NonFinite = 0;
+  for (double v : rf.Lo)
+  {
+    lo = std::min(lo, v);
+  }
+  for (double v : rf.Hi)
+  {
+    hi = std::max(hi, v);
+  }
+  for (vtkIdType v : rf.Bad)
+  {
+    this->NonFinite += v;
+  }
+  if (!(lo <= hi))
+  {
+    this->Error = "the volume has no finite scalar value";
+    return false;
+  }
+  if (!(hi > lo))
+  {
+    hi = lo + 1.0; // constant field: any value normalizes to 0
+  }
+  this->Range[0] = lo;
+  this->Range[1] = hi;
+  std::copy(dims, dims + 3, this->Dimensions);
+
+  this->Data.resize(count);
+  float* out = this->Data.data();
+  const double scale = 1.0 / (hi - lo);
+  vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      double v = scalars->GetComponent(i, 0);
+      if (std::isnan(v) || v < lo)
+      {
+        v = lo;
+      }
+      else if (v > hi)
+      {
+        v = hi;
+      }
+      out[i] = static_cast<float>((v - lo) * scale);
+    }
+  });
+  this->InputTime = t;
+  this->LastInput = image;
+  this->LastArray = arrayName ? arrayName : "";
+  this->Modified();
+  this->BuildTime = this->GetMTime();
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridScalarVolume::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
+     << this->Dimensions[2] << "\n";
+  os << indent << "Range: " << this->Range[0] << " " << this->Range[1] << "\n";
+  os << indent << "NonFinite: " << this->NonFinite << "\n";
+}

@@ -1,0 +1,107 @@
+/**
+ * @class   vtkHybridScalarVolume
+ * @brief   The volume's scalars as the GPU sees them: float, normalized, finite.
+ *
+ * Converts component 0 of the input's point scalars (any VTK scalar type) to float
+ * sn = (s - Range[0]) / (Range[1] - Range[0]). The same array is uploaded as the 3D texture and
+ * read by the CPU (macro cells, hole prediction), so both sides interpolate identical values.
+ *
+ * Non-finite voxels: NaN and -Inf become the lowest finite value, +Inf the highest (documented
+ * in the README's numerical notes); a volume with no finite value is rejected. A constant volume
+ * gets a unit-width range so that normalization never divides by zero; ranges near the float
+ * limits or 1e-30 wide are normalized in double precision.
+ */
+#ifndef vtkHybridScalarVolume_h
+#define vtkHybridScalarVolume_h
+
+#include "hybridvrRenderingHybridVolumeModule.h" // for export macro
+#include "vtkObject.h"
+
+#include <algorithm> // for std::min
+#include <cmath>     // for std::floor
+#include <string>    // for std::string
+#include <vector>    // for std::vector
+
+class vtkImageData;
+
+class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridScalarVolume : public vtkObject
+{
+public:
+  static vtkHybridScalarVolume* New();
+  vtkTypeMacro(vtkHybridScalarVolume, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /**
+   * Convert the scalars of `image` (component 0 of the active point scalars, or of the array
+   * selected by name when `arrayName` is set). Returns false with `GetError()` on bad input.
+   * Does nothing when the image and its scalars did not change since the last call.
+   */
+  bool Update(vtkImageData* image, const char* arrayName = nullptr);
+
+  const std::string& GetError() const { return this->Error; }
+  const int* GetDimensions() const { return this->Dimensions; }
+  const double* GetRange() const { return this->Range; }
+  const float* GetData() const { return this->Data.data(); }
+  /// Number of non-finite voxels that were replaced.
+  vtkIdType GetNumberOfNonFiniteVoxels() const { return this->NonFinite; }
+  /// Time of the last conversion (the 3D texture and macro cells rebuild after it).
+  vtkMTimeType GetBuildTime() const { return this->BuildTime; }
+
+  float At(int i, int j, int k) const
+  {
+    return this->Data[(static_cast<size_t>(k) * this->Dimensions[1] + j) * this->Dimensions[0] + i];
+  }
+
+  /**
+   * The interval of values any interpolation at index-space point q can return: min and max of
+   * the (up to) 8 voxels around q for linear interpolation, the nearest voxel for nearest. Any
+   * convex weighting (whatever the GPU's filter precision) stays inside it.
+   */
+  void ValueBounds(const float q[3], bool linear, float& lo, float& hi) const
+  {
+    int i0[3], i1[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const int last = this->Dimensions[a] - 1;
+      float x = q[a] < 0.0f ? 0.0f : (q[a] > last ? static_cast<float>(last) : q[a]);
+      if (linear)
+      {
+        i0[a] = static_cast<int>(std::floor(x));
+        i1[a] = std::min(i0[a] + 1, last);
+      }
+      else
+      {
+        i0[a] = i1[a] = static_cast<int>(std::floor(x + 0.5f)) > last
+          ? last
+          : static_cast<int>(std::floor(x + 0.5f));
+      }
+    }
+    lo = hi = this->At(i0[0], i0[1], i0[2]);
+    for (int c = 1; c < 8; ++c)
+    {
+      const float v = this->At(c & 1 ? i1[0] : i0[0], c & 2 ? i1[1] : i0[1], c & 4 ? i1[2] : i0[2]);
+      lo = v < lo ? v : lo;
+      hi = v > hi ? v : hi;
+    }
+  }
+
+protected:
+  vtkHybridScalarVolume();
+  ~vtkHybridScalarVolume() override;
+
+  std::vector<float> Data;
+  int Dimensions[3] = { 0, 0, 0 };
+  double Range[2] = { 0.0, 1.0 };
+  vtkIdType NonFinite = 0;
+  std::string Error;
+  vtkMTimeType InputTime = 0;
+  vtkImageData* LastInput = nullptr;
+  std::string LastArray;
+  vtkMTimeType BuildTime = 0;
+
+private:
+  vtkHybridScalarVolume(const vtkHybridScalarVolume&) = delete;
+  void operator=(const vtkHybridScalarVolume&) = delete;
+};
+
+#endif

@@ -1,0 +1,47 @@
+/**
+ * @class   vtkHybridShaderComposer
+ * @brief   Composes the hybrid passes' GLSL from real .glsl files and the frame's features.
+ *
+ * A feature that is off contributes no code: its #define is absent, so the preprocessor drops
+ * its blocks, and its helper functions are not inserted. Every substitution is checked; a
+ * marker that is missing is an error (never a silently unchanged shader).
+ */
+#ifndef vtkHybridShaderComposer_h
+#define vtkHybridShaderComposer_h
+
+#include "hybridvrRenderingHybridVolumeModule.h" // for export macro
+
+#include <string> // for std::string
+#include <vector> // for std::vector
+
+struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
+{
+  int BlendMode = 0;          ///< vtkVolumeMapper blend mode
+  bool Linear = true;         ///< trilinear (else nearest) interpolation
+  bool Holes = false;         ///< the frame has a hole-filling pass
+  bool operator==(const vtkHybridShaderFeatures& o) const
+  {
+    return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes;
+  }
+  bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
+  /// The names of the features that are on (for the frame statistics).
+  std::vector<std::string> Names() const;
+};
+
+class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderComposer
+{
+public:
+  enum Pass
+  {
+    SLAB = 0,
+    HOLE = 1,
+    COMPOSITE = 2
+  };
+  /// Fragment shader of a pass. Returns false (and sets error) when a substitution fails.
+  static bool FragmentShader(
+    int pass, const vtkHybridShaderFeatures& f, std::string& source, std::string& error);
+  /// Vertex shader of the hole-filling points.
+  static std::string HoleVertexShader();
+};
+
+#endif

@@ -1,0 +1,57 @@
+# Helpers every test directory of the project uses.
+#
+#   hybridvr_add_cxx_test(NAME <TestClassName> SOURCES <files...> LIBRARIES <targets...>
+#                         [ARGS <args...>] [LABELS <labels...>] [TIMEOUT <s>])
+#   hybridvr_add_python_test(NAME <name> FILE <test_file.py> [LABELS ...] [TIMEOUT <s>])
+#
+# Every test sees HYBRIDVR_SOURCE_DIR, HYBRIDVR_BINARY_DIR, HYBRIDVR_DATA_DIR,
+# HYBRIDVR_BASELINE_DIR and HYBRIDVR_TEMP_DIR (where images a test writes go, to be looked at).
+# A test that cannot run on this machine (a backend that is missing) prints a line that starts
+# with "SKIP:" and exits with 125; ctest reports it as skipped, never as passed.
+
+set(HYBRIDVR_BASELINE_DIR "${HYBRIDVR_SOURCE_DIR}/Testing/Data/Baseline")
+set(HYBRIDVR_TEMP_DIR "${CMAKE_BINARY_DIR}/Testing/Temporary")
+file(MAKE_DIRECTORY "${HYBRIDVR_TEMP_DIR}")
+
+set(_hybridvr_test_env
+  "HYBRIDVR_SOURCE_DIR=${HYBRIDVR_SOURCE_DIR}"
+  "HYBRIDVR_BINARY_DIR=${CMAKE_BINARY_DIR}"
+  "HYBRIDVR_DATA_DIR=${HYBRIDVR_DATA_DIR}"
+  "HYBRIDVR_BASELINE_DIR=${HYBRIDVR_BASELINE_DIR}"
+  "HYBRIDVR_TEMP_DIR=${HYBRIDVR_TEMP_DIR}"
+  "HYBRIDVR_CLI=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/hybridvr")
+
+function (hybridvr_add_cxx_test)
+  cmake_parse_arguments(_t "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;ARGS;LABELS" ${ARGN})
+  if (NOT TARGET ${_t_NAME})
+    add_executable(${_t_NAME} ${_t_SOURCES})
+    target_link_libraries(${_t_NAME} PRIVATE ${_t_LIBRARIES})
+    set_target_properties(${_t_NAME} PROPERTIES
+      RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/bin")
+  endif ()
+  add_test(NAME ${_t_NAME} COMMAND ${_t_NAME} ${_t_ARGS})
+  if (NOT _t_TIMEOUT)
+    set(_t_TIMEOUT 300)
+  endif ()
+  set_tests_properties(${_t_NAME} PROPERTIES
+    ENVIRONMENT "${_hybridvr_test_env}"
+    SKIP_RETURN_CODE 125
+    TIMEOUT ${_t_TIMEOUT}
+    LABELS "cxx;${_t_LABELS}")
+endfunction ()
+
+function (hybridvr_add_python_test)
+  cmake_parse_arguments(_t "" "NAME;FILE;TIMEOUT" "LABELS" ${ARGN})
+  if (NOT HYBRIDVR_WRAP_PYTHON)
+    return ()
+  endif ()
+  if (NOT _t_TIMEOUT)
+    set(_t_TIMEOUT 300)
+  endif ()
+  add_test(NAME ${_t_NAME}
+    COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs "${_t_FILE}")
+  set_tests_properties(${_t_NAME} PROPERTIES
+    ENVIRONMENT "${_hybridvr_test_env};PYTHONPATH=${HYBRIDVR_PYTHON_DIR}"
+    TIMEOUT ${_t_TIMEOUT}
+    LABELS "python;${_t_LABELS}")
+endfunction ()

@@ -1,0 +1,18 @@
+include("${CMAKE_CURRENT_SOURCE_DIR}/CMake/hybridvrTesting.cmake")
+
+# Each module keeps its own tests in <module>/Testing/CMakeLists.txt.
+file(GLOB _hybridvr_module_tests
+  "${HYBRIDVR_SOURCE_DIR}/Rendering/*/Testing/CMakeLists.txt")
+foreach (_f IN LISTS _hybridvr_module_tests)
+  get_filename_component(_dir "${_f}" DIRECTORY)
+  get_filename_component(_mod "${_dir}" DIRECTORY)
+  get_filename_component(_name "${_mod}" NAME)
+  add_subdirectory("${_dir}" "${CMAKE_BINARY_DIR}/Testing/Modules/${_name}")
+endforeach ()
+
+# Cross-module tests: reference integrator, stability suite, CLI, benchmark smoke test.
+foreach (_sub IN ITEMS Cxx Python Stability)
+  if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt")
+    add_subdirectory(${_sub})
+  endif ()
+endforeach ()

@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# hybridvr's entry point. On a fresh Debian 12 machine, as root:
+#   bash Utilities/run.sh demo    # install, build, render the demo volume headless, print statistics
+#   bash Utilities/run.sh test    # install, build, run the whole test suite (ctest)
+#   bash Utilities/run.sh build   # install and build only
+#   bash Utilities/run.sh bench   # install, build, run the benchmark (long)
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+BUILD="${HYBRIDVR_BUILD_DIR:-$ROOT/build}"
+JOBS="${HYBRIDVR_JOBS:-$(nproc)}"
+cmd="${1:-demo}"
+
+bash "$ROOT/Utilities/setup.sh"
+/usr/bin/python3 "$ROOT/Utilities/prepare_data.py" "$ROOT/data" || echo "run.sh: some volumes could not be prepared (tests that need them will say so)"
+cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+cmake --build "$BUILD" -j "$JOBS"
+
+case "$cmd" in
+  build) ;;
+  demo)
+    out="$BUILD/demo"
+    mkdir -p "$out"
+    "$BUILD/bin/hybridvr" render "$ROOT/Examples/Scenes/demo_head.json" \
+      --output "$out/demo_head.png" --stats "$out/demo_head_stats.json"
+    echo "demo image: $out/demo_head.png"
+    cat "$out/demo_head_stats.json"; echo
+    ;;
+  test)
+    cd "$BUILD"
+    ctest --output-on-failure -j "$JOBS" --timeout 600
+    ;;
+  bench)
+    /usr/bin/python3 "$ROOT/Testing/Benchmark/benchmark.py" --build "$BUILD" "${@:2}"
+    ;;
+  *) echo "usage: run.sh demo|test|build|bench" >&2; exit 2 ;;
+esac
