@@ -20,6 +20,9 @@ set(private_headers
 
 set(shader_files
   shaders/hybridCompositeFS.glsl
+  shaders/hybridGradient.glsl
+  shaders/hybridGradientOpacity.glsl
+  shaders/hybridShading.glsl
   shaders/hybridHoleFS.glsl
   shaders/hybridHoleVS.glsl
   shaders/hybridIntegrate.glsl

@@ -49,6 +49,7 @@ bool AttachAndClear(vtkOpenGLFramebufferObject* fbo, vtkTextureObject* tex,
   state->PushFramebufferBindings();
   fbo->SetContext(win);
   fbo->Bind();
+  fbo->RemoveColorAttachments(1); // the texture may have been re-allocated (resize)
   fbo->AddColorAttachment(0, tex);
   fbo->ActivateDrawBuffers(1);
   bool ok = fbo->CheckFrameBufferStatus(GL_FRAMEBUFFER) != 0;
@@ -153,6 +154,27 @@ void vtkHybridRayCastPasses::SetAverageRange(double lo, double hi, const double 
 }
 
 //------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::SetShading(
+  vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p)
+{
+  this->Shading = p;
+  if (!p.GradientTable.empty() &&
+    (p.GradientTable != this->UploadedGradientTable || !this->GradientTableTexture->GetHandle()))
+  {
+    vtkTextureObject* tex = this->GradientTableTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    tex->SetMinificationFilter(vtkTextureObject::Linear);
+    tex->SetMagnificationFilter(vtkTextureObject::Linear);
+    tex->Create2DFromRaw(static_cast<unsigned int>(p.GradientTable.size()), 1, 1, VTK_FLOAT,
+      const_cast<float*>(p.GradientTable.data()));
+    this->UploadedGradientTable = p.GradientTable;
+  }
+}
+
+//------------------------------------------------------------------------------
 bool vtkHybridRayCastPasses::ReadyPrograms(vtkOpenGLRenderWindow* win)
 {
   if (this->ProgramsReady && this->ProgramFeatures == this->Features && this->SlabQuad)
@@ -197,6 +219,47 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   {
     p->SetUniform2f("averageMap", this->AverageMap);
     p->SetUniform2f("averageRange", this->AverageRange);
+  }
+  if (this->Features.BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return;
+  }
+  vtkHybridShadingParameters& sh = this->Shading;
+  if (this->Features.GradientOpacity)
+  {
+    this->GradientTableTexture->Activate();
+    p->SetUniformi("gradientTableTex", this->GradientTableTexture->GetTextureUnit());
+    p->SetUniformMatrix3x3("gradientToWorld", sh.GradientToWorld);
+    p->SetUniform2f("gradientTableMap", sh.GradientTableMap);
+    p->SetUniformf("gradientTableSize", static_cast<float>(sh.GradientTable.size()));
+    p->SetUniformf("unitDistance", this->UnitDistance);
+  }
+  if (this->Features.Shading)
+  {
+    p->SetUniformMatrix3x3("gradientToView", sh.GradientToView);
+    p->SetUniformMatrix3x3("indexToView", sh.IndexToView);
+    p->SetUniformf("ambient", sh.Ambient);
+    p->SetUniformf("diffuseCoefficient", sh.Diffuse);
+    p->SetUniformf("specularCoefficient", sh.Specular);
+    p->SetUniformf("specularPower", sh.SpecularPower);
+    p->SetUniform3f("lightAmbient", sh.LightAmbient);
+    p->SetUniformi("lightCount", sh.LightCount);
+    p->SetUniformi("twoSidedLighting", sh.TwoSided);
+    p->SetUniform3fv("lightDirection", 8, sh.LightDirection);
+    p->SetUniform3fv("lightDiffuse", 8, sh.LightDiffuse);
+    p->SetUniform3fv("lightSpecular", 8, sh.LightSpecular);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::DeactivateIntegrationTextures()
+{
+  this->VolumeTexture->Deactivate();
+  this->TableTexture->Deactivate();
+  if (this->Features.GradientOpacity &&
+    this->Features.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    this->GradientTableTexture->Deactivate();
   }
 }
 
@@ -266,8 +329,7 @@ void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
     this->SlabQuad->Render();
     this->EntryTexture->Deactivate();
     this->DirectionTexture->Deactivate();
-    this->VolumeTexture->Deactivate();
-    this->TableTexture->Deactivate();
+    this->DeactivateIntegrationTextures();
   }
   state->PopFramebufferBindings();
   glFlush(); // let the GPU start on this tile while the CPU goes on
@@ -346,8 +408,7 @@ void vtkHybridRayCastPasses::DrawHoles(
     glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(points.size() / 4));
     this->SlabTexture->Deactivate();
     this->SegmentTexture->Deactivate();
-    this->VolumeTexture->Deactivate();
-    this->TableTexture->Deactivate();
+    this->DeactivateIntegrationTextures();
   }
   this->PointArray->Release();
   state->PopFramebufferBindings();
@@ -454,6 +515,8 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   this->HoleFramebuffer->ReleaseGraphicsResources(win);
   this->VolumeTexture->ReleaseGraphicsResources(win);
   this->TableTexture->ReleaseGraphicsResources(win);
+  this->GradientTableTexture->ReleaseGraphicsResources(win);
+  this->UploadedGradientTable.clear();
   this->EntryTexture->ReleaseGraphicsResources(win);
   this->DirectionTexture->ReleaseGraphicsResources(win);
   this->SlabTexture->ReleaseGraphicsResources(win);

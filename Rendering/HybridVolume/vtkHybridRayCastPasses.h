@@ -32,6 +32,23 @@ class vtkTextureObject;
 class vtkWindow;
 struct vtkHybridRayTile;
 
+/// Uniform values of the shading and gradient-opacity features (matrices column-major).
+struct vtkHybridShadingParameters
+{
+  float GradientToWorld[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  float GradientToView[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  float IndexToView[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  float Ambient = 0.1f, Diffuse = 0.7f, Specular = 0.2f, SpecularPower = 10.0f;
+  float LightAmbient[3] = { 1, 1, 1 };
+  int LightCount = 0;
+  int TwoSided = 1;
+  float LightDirection[24] = {};
+  float LightDiffuse[24] = {};
+  float LightSpecular[24] = {};
+  std::vector<float> GradientTable; ///< opacity factor over gradient magnitude
+  float GradientTableMap[2] = { 1, 0 };
+};
+
 class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridRayCastPasses : public vtkObject
 {
 public:
@@ -70,6 +87,9 @@ public:
   void SetAverageRange(double lo, double hi, const double dataRange[2]);
   ///@}
 
+  /// Shading / gradient-opacity values for this frame (used when those features are on).
+  void SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
+
   void ReleaseGraphicsResources(vtkWindow* win);
   const std::string& GetError() const { return this->Error; }
   /// Maximum 3D texture size of the context (0 before the first upload).
@@ -81,9 +101,11 @@ protected:
 
   bool ReadyPrograms(vtkOpenGLRenderWindow* win);
   void SetIntegrationUniforms(vtkShaderProgram* program);
+  void DeactivateIntegrationTextures();
 
   vtkNew<vtkTextureObject> VolumeTexture;
   vtkNew<vtkTextureObject> TableTexture;
+  vtkNew<vtkTextureObject> GradientTableTexture;
   vtkNew<vtkTextureObject> EntryTexture;
   vtkNew<vtkTextureObject> DirectionTexture;
   vtkNew<vtkTextureObject> SlabTexture;
@@ -100,6 +122,8 @@ protected:
   vtkShaderProgram* PointArrayProgram = nullptr;
 
   vtkHybridShaderFeatures Features;
+  vtkHybridShadingParameters Shading;
+  std::vector<float> UploadedGradientTable;
   bool ProgramsReady = false;
   vtkHybridShaderFeatures ProgramFeatures;
   int Width = 0, Height = 0;

@@ -4,9 +4,12 @@
 #include "vtkVolumeMapper.h"
 
 #include "hybridCompositeFS.h"
+#include "hybridGradient.h"
+#include "hybridGradientOpacity.h"
 #include "hybridHoleFS.h"
 #include "hybridHoleVS.h"
 #include "hybridIntegrate.h"
+#include "hybridShading.h"
 #include "hybridSlabFS.h"
 
 namespace
@@ -61,6 +64,18 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
       names.emplace_back("composite");
   }
   names.emplace_back(this->Linear ? "linear" : "nearest");
+  if (this->GradientOpacity)
+  {
+    names.emplace_back("gradient_opacity");
+  }
+  if (this->Shading)
+  {
+    names.emplace_back("shading");
+  }
+  if (this->Shading || this->GradientOpacity)
+  {
+    names.emplace_back("gradient");
+  }
   return names;
 }
 
@@ -84,6 +99,15 @@ bool vtkHybridShaderComposer::FragmentShader(
   {
     defines += "#define HYBRID_HOLES\n";
   }
+  const bool composite = f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  const bool shading = composite && f.Shading;
+  const bool gradientOpacity = composite && f.GradientOpacity;
+  if (pass != COMPOSITE)
+  {
+    defines += shading ? "#define HYBRID_SHADING\n" : "";
+    defines += gradientOpacity ? "#define HYBRID_GRADIENT_OPACITY\n" : "";
+    defines += (shading || gradientOpacity) ? "#define HYBRID_GRADIENT\n" : "";
+  }
   if (!Replace(source, "//HYBRID::Features", defines, error))
   {
     return false;
@@ -99,8 +123,38 @@ bool vtkHybridShaderComposer::FragmentShader(
     dec += "uniform vec2 averageMap;   // normalized scalar -> data value\n"
            "uniform vec2 averageRange; // vtkVolumeMapper::AverageIPScalarRange\n";
   }
+  std::string impl;
+  if (shading || gradientOpacity)
+  {
+    impl += hybridGradient;
+  }
+  if (gradientOpacity)
+  {
+    dec += "uniform mat3 gradientToWorld;  // index-space normalized gradient -> data units\n"
+           "uniform sampler2D gradientTableTex;\n"
+           "uniform vec2 gradientTableMap;\n"
+           "uniform float gradientTableSize;\n"
+           "uniform float unitDistance;\n";
+    impl += hybridGradientOpacity;
+  }
+  if (shading)
+  {
+    dec += "uniform mat3 gradientToView;  // index-space gradient -> view-space normal direction\n"
+           "uniform mat3 indexToView;     // index-space direction -> view space\n"
+           "uniform float ambient;\n"
+           "uniform float diffuseCoefficient;\n"
+           "uniform float specularCoefficient;\n"
+           "uniform float specularPower;\n"
+           "uniform vec3 lightAmbient;\n"
+           "uniform int lightCount;\n"
+           "uniform int twoSidedLighting;\n"
+           "uniform vec3 lightDirection[8];\n"
+           "uniform vec3 lightDiffuse[8];\n"
+           "uniform vec3 lightSpecular[8];\n";
+    impl += hybridShading;
+  }
   if (!Replace(integrate, "//HYBRID::IntegrateDec", dec, error) ||
-    !Replace(integrate, "//HYBRID::IntegrateImpl", "", error))
+    !Replace(integrate, "//HYBRID::IntegrateImpl", impl, error))
   {
     return false;
   }

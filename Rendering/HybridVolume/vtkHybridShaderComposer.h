@@ -19,9 +19,12 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   int BlendMode = 0;          ///< vtkVolumeMapper blend mode
   bool Linear = true;         ///< trilinear (else nearest) interpolation
   bool Holes = false;         ///< the frame has a hole-filling pass
+  bool Shading = false;       ///< Blinn-Phong with the renderer's lights (composite only)
+  bool GradientOpacity = false; ///< opacity scaled by the gradient-opacity function (composite)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
-    return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes;
+    return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
+      this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

@@ -10,12 +10,15 @@
 #include "vtkHybridScalarVolume.h"
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkImageData.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderTimer.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOpenGLState.h"
+#include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPropCollection.h"
@@ -229,11 +232,6 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     this->LastError = "blend mode " + std::to_string(blend) + " is not supported";
     return false;
   }
-  if (!this->WarnedShading && (property->GetShade(0) || property->HasGradientOpacity(0)))
-  {
-    vtkWarningMacro(<< "shading and gradient opacity are not supported yet; rendering without");
-    this->WarnedShading = true;
-  }
   this->Table->Update(property, this->Volume->GetRange());
   const bool linear = property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
 
@@ -244,6 +242,8 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   vtkHybridShaderFeatures features;
   features.BlendMode = blend;
   features.Linear = linear;
+  features.Shading = blend == COMPOSITE_BLEND && property->GetShade(0) != 0;
+  features.GradientOpacity = blend == COMPOSITE_BLEND && property->HasGradientOpacity(0);
   st.ShaderFeatures = features.Names();
   if (w < 1 || h < 1 || (blend == COMPOSITE_BLEND && this->Table->IsFullyTransparent()))
   {
@@ -254,6 +254,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
 
   // Geometry: NDC -> world, world -> index space.
   double ndcToWorld[16], worldToIndex[16];
+  vtkHybridShadingParameters shading;
   {
     vtkNew<vtkMatrix4x4> m;
     m->DeepCopy(ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
@@ -290,6 +291,10 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     {
       this->LastError = "the volume's index-to-world transform is singular (zero spacing or scale)";
       return false;
+    }
+    if (features.Shading || features.GradientOpacity)
+    {
+      this->ComputeShading(ren, property, indexToWorld, shading);
     }
     indexToWorld->Invert();
     ToArray(indexToWorld, worldToIndex);
@@ -399,7 +404,9 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   const double tauMax = this->OpacityThreshold >= 1.0
     ? 1e30
     : -std::log1p(-std::max(this->OpacityThreshold, 0.0));
-  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND;
+  // Gradient opacity can only lower the opacity, so the CPU bound would need the gradient:
+  // with it on, every candidate stays a hole and the GPU decides.
+  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND && !features.GradientOpacity;
   this->Predictor->SetVolume(this->Volume);
   this->Predictor->SetTable(this->Table);
   this->Predictor->SetTerminationDepth(tauMax);
@@ -413,6 +420,10 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   {
     this->LastError = this->Passes->GetError();
     return false;
+  }
+  if (features.Shading || features.GradientOpacity)
+  {
+    this->Passes->SetShading(win, shading);
   }
   if (blend == AVERAGE_INTENSITY_BLEND)
   {
@@ -463,12 +474,14 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   }
   int drawn[4] = { w, h, 0, 0 };
   int pending = -1;
+  bool predicted = false;
   auto predictTile = [&](int i) {
     const Clock::time_point p0 = Clock::now();
     vtkHybridRayTile& tile = tiles[i];
-    if (predict)
+    if (predict && !tile.Holes.empty())
     {
       st.PredictedSaturated += this->Predictor->Predict(tile);
+      predicted = true;
     }
     else
     {
@@ -523,7 +536,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     return true;
   }
   st.Passes.emplace_back("slab");
-  if (predict)
+  if (predicted)
   {
     st.Passes.emplace_back("hole_prediction");
   }
@@ -622,6 +635,118 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     this->Balance();
   }
   return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::ComputeShading(vtkRenderer* ren, vtkVolumeProperty* property,
+  vtkMatrix4x4* indexToWorld, vtkHybridShadingParameters& sh) const
+{
+  // A: index -> world (linear part); gradients transform with A^-T.
+  vtkNew<vtkMatrix3x3> a, aInvT, view, tmp;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      a->SetElement(r, c, indexToWorld->GetElement(r, c));
+    }
+  }
+  aInvT->DeepCopy(a);
+  aInvT->Invert();
+  aInvT->Transpose();
+  vtkMatrix4x4* viewMatrix = ren->GetActiveCamera()->GetViewTransformMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      view->SetElement(r, c, viewMatrix->GetElement(r, c));
+    }
+  }
+  auto columnMajor = [](vtkMatrix3x3* m, double scale, float out[9]) {
+    for (int r = 0; r < 3; ++r)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        out[3 * c + r] = static_cast<float>(scale * m->GetElement(r, c));
+      }
+    }
+  };
+  const double* range = this->Volume->GetRange();
+  columnMajor(aInvT, range[1] - range[0], sh.GradientToWorld);
+  vtkMatrix3x3::Multiply3x3(view, aInvT, tmp);
+  columnMajor(tmp, 1.0, sh.GradientToView);
+  vtkMatrix3x3::Multiply3x3(view, a, tmp);
+  columnMajor(tmp, 1.0, sh.IndexToView);
+
+  sh.Ambient = static_cast<float>(property->GetAmbient(0));
+  sh.Diffuse = static_cast<float>(property->GetDiffuse(0));
+  sh.Specular = static_cast<float>(property->GetSpecular(0));
+  sh.SpecularPower = static_cast<float>(property->GetSpecularPower(0));
+  sh.TwoSided = ren->GetTwoSidedLighting();
+  sh.LightCount = 0;
+  vtkLightCollection* lights = ren->GetLights();
+  vtkCollectionSimpleIterator it;
+  lights->InitTraversal(it);
+  while (vtkLight* light = lights->GetNextLight(it))
+  {
+    if (!light->GetSwitch() || sh.LightCount >= 8)
+    {
+      continue;
+    }
+    double l[3];
+    if (light->LightTypeIsHeadlight())
+    {
+      l[0] = 0.0;
+      l[1] = 0.0;
+      l[2] = 1.0;
+    }
+    else
+    {
+      double p[3], f[3], w[3];
+      light->GetTransformedPosition(p);
+      light->GetTransformedFocalPoint(f);
+      for (int c = 0; c < 3; ++c)
+      {
+        w[c] = p[c] - f[c];
+      }
+      view->MultiplyPoint(w, l);
+      const double len = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+      for (double& c : l)
+      {
+        c = len > 0.0 ? c / len : 0.0;
+      }
+    }
+    const double intensity = light->GetIntensity();
+    double dc[3], sc[3];
+    light->GetDiffuseColor(dc);
+    light->GetSpecularColor(sc);
+    for (int c = 0; c < 3; ++c)
+    {
+      sh.LightDirection[3 * sh.LightCount + c] = static_cast<float>(l[c]);
+      sh.LightDiffuse[3 * sh.LightCount + c] = static_cast<float>(dc[c] * intensity);
+      sh.LightSpecular[3 * sh.LightCount + c] = static_cast<float>(sc[c] * intensity);
+    }
+    ++sh.LightCount;
+  }
+
+  if (property->HasGradientOpacity(0))
+  {
+    vtkPiecewiseFunction* go = property->GetGradientOpacity(0);
+    double r[2];
+    go->GetRange(r);
+    if (!(r[1] > r[0]))
+    {
+      r[1] = r[0] + 1.0;
+    }
+    const int n = 1024;
+    sh.GradientTable.resize(n);
+    for (int i = 0; i < n; ++i)
+    {
+      const double v = go->GetValue(r[0] + (r[1] - r[0]) * i / (n - 1));
+      sh.GradientTable[i] = static_cast<float>(std::isfinite(v) ? std::min(std::max(v, 0.0), 1.0) : 0.0);
+    }
+    sh.GradientTableMap[0] = static_cast<float>((n - 1) / (r[1] - r[0]));
+    sh.GradientTableMap[1] = static_cast<float>(-r[0] * (n - 1) / (r[1] - r[0]));
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -18,8 +18,8 @@
  *
  * Usage is that of vtkGPUVolumeRayCastMapper: input vtkImageData (one-component point scalars
  * of any type), a vtkVolume with a vtkVolumeProperty. Blend modes: composite, MIP, MinIP,
- * average, additive. Shading and gradient opacity are not supported yet: the mapper warns once
- * and renders without them.
+ * average, additive; shading (Blinn-Phong with the renderer's lights, headlights and scene
+ * lights as directional lights) and gradient opacity in composite mode.
  *
  * Per-frame statistics: GetFrameStatisticsJSON() (C++ and Python).
  */
@@ -40,6 +40,9 @@ class vtkHybridRayGenerator;
 class vtkHybridScalarVolume;
 class vtkHybridTransferFunctionTable;
 class vtkOpenGLRenderTimer;
+class vtkMatrix4x4;
+class vtkVolumeProperty;
+struct vtkHybridShadingParameters;
 
 class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridVolumeRayCastMapper : public vtkVolumeMapper
 {
@@ -175,6 +178,8 @@ protected:
   void BuildPlanes(std::vector<double>& planes) const;
   bool ScreenRect(vtkRenderer* ren, vtkVolume* vol, int w, int h, int rect[4]) const;
   void Balance();
+  void ComputeShading(vtkRenderer* ren, vtkVolumeProperty* property, vtkMatrix4x4* indexToWorld,
+    vtkHybridShadingParameters& shading) const;
 
   int SlabSteps = 32;
   int TileSize = 64;
@@ -202,7 +207,6 @@ protected:
   vtkMTimeType ClassifiedTableTime = 0;
   vtkMTimeType ClassifiedGridTime = 0;
   int ClassifiedMode = -1;
-  bool WarnedShading = false;
 
   // AutoBalance state.
   double BalanceLastMs = -1.0;

@@ -1,7 +1,8 @@
 # Helpers every test directory of the project uses.
 #
 #   hybridvr_add_cxx_test(NAME <TestClassName> SOURCES <files...> LIBRARIES <targets...>
-#                         [ARGS <args...>] [LABELS <labels...>] [TIMEOUT <s>])
+#                         [TARGET <executable>] [ARGS <args...>] [LABELS <labels...>] [TIMEOUT <s>])
+#     TARGET: the executable (default NAME); several tests may share one, each with its ARGS.
 #   hybridvr_add_python_test(NAME <name> FILE <test_file.py> [LABELS ...] [TIMEOUT <s>])
 #
 # Every test sees HYBRIDVR_SOURCE_DIR, HYBRIDVR_BINARY_DIR, HYBRIDVR_DATA_DIR,
@@ -22,14 +23,17 @@ set(_hybridvr_test_env
   "HYBRIDVR_CLI=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/hybridvr")
 
 function (hybridvr_add_cxx_test)
-  cmake_parse_arguments(_t "" "NAME;TIMEOUT" "SOURCES;LIBRARIES;ARGS;LABELS" ${ARGN})
-  if (NOT TARGET ${_t_NAME})
-    add_executable(${_t_NAME} ${_t_SOURCES})
-    target_link_libraries(${_t_NAME} PRIVATE ${_t_LIBRARIES})
-    set_target_properties(${_t_NAME} PROPERTIES
+  cmake_parse_arguments(_t "" "NAME;TARGET;TIMEOUT" "SOURCES;LIBRARIES;ARGS;LABELS" ${ARGN})
+  if (NOT _t_TARGET)
+    set(_t_TARGET ${_t_NAME})
+  endif ()
+  if (NOT TARGET ${_t_TARGET})
+    add_executable(${_t_TARGET} ${_t_SOURCES})
+    target_link_libraries(${_t_TARGET} PRIVATE ${_t_LIBRARIES})
+    set_target_properties(${_t_TARGET} PROPERTIES
       RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/bin")
   endif ()
-  add_test(NAME ${_t_NAME} COMMAND ${_t_NAME} ${_t_ARGS})
+  add_test(NAME ${_t_NAME} COMMAND ${_t_TARGET} ${_t_ARGS})
   if (NOT _t_TIMEOUT)
     set(_t_TIMEOUT 300)
   endif ()

@@ -41,15 +41,19 @@ bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout ve
     float s = hybridScalar(q);
 #if defined(HYBRID_COMPOSITE)
     vec4 tf = hybridTable(s);
-    float x = tf.a * ds;
-#ifdef HYBRID_GRADIENT_OPACITY
-    x *= hybridGradientOpacity(q);
-#endif
-    if (x > 0.0)
+    if (tf.a > 0.0)
     {
+#ifdef HYBRID_GRADIENT
+      vec3 g = hybridGradient(q);
+#endif
+#ifdef HYBRID_GRADIENT_OPACITY
+      float x = hybridGradientOpacity(tf.a, g) * ds;
+#else
+      float x = tf.a * ds;
+#endif
       vec3 color = tf.rgb;
 #ifdef HYBRID_SHADING
-      color = hybridShade(q, color);
+      color = hybridShade(g, dq, color);
 #endif
       // Front to back: C += T * alpha * c, tau += sigma ds (compensated sums: a million tiny
       // steps must not round away).

@@ -1,0 +1,453 @@
+// Feature tests of vtkHybridVolumeRayCastMapper against vtkGPUVolumeRayCastMapper.
+// Each case renders the same scene with both mappers (same sample distance) in a headless
+// window and checks: the image is not blank, every value is finite, the RMSE against VTK's
+// mapper is under the case's tolerance, and the frame statistics name what ran.
+// Usage: TestHybridVolumeRayCastMapper <case>
+#include "hybridTestUtilities.h"
+
+#include "vtkActor.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHybridVolumeRayCastMapper.h"
+#include "vtkMatrix4x4.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkSphereSource.h"
+#include "vtkTestErrorObserver.h"
+#include "vtkTransform.h"
+
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <string>
+
+using namespace hybridtest;
+
+namespace
+{
+int Failures = 0;
+void Check(bool ok, const std::string& what)
+{
+  std::cout << (ok ? "  ok: " : "  FAILED: ") << what << "\n";
+  Failures += ok ? 0 : 1;
+}
+
+// True when the statistics' "passes" list names `pass`.
+bool RanPass(const std::string& json, const std::string& pass)
+{
+  const size_t b = json.find("\"passes\": [");
+  const size_t e = json.find(']', b);
+  return b != std::string::npos && json.substr(b, e - b).find("\"" + pass + "\"") != std::string::npos;
+}
+
+// Sphere-like density, 0 outside radius 0.8 (empty space around it), centred in the volume.
+vtkSmartPointer<vtkImageData> Blob(int n = 40, int type = VTK_FLOAT, double scale = 1.0, double shift = 0.0)
+{
+  auto img = MakeVolume(n, n, n, [&](double x, double y, double z) {
+    const double r = std::sqrt(x * x + y * y + 1.3 * z * z);
+    const double v = r < 0.8 ? (1.0 - r) * (1.0 + 0.3 * std::sin(6.0 * x)) : 0.0;
+    return shift + scale * v;
+  }, type);
+  img->SetOrigin(-(n - 1) / 2.0, -(n - 1) / 2.0, -(n - 1) / 2.0);
+  return img;
+}
+
+struct Case
+{
+  Scene S;
+  vtkNew<vtkGPUVolumeRayCastMapper> Gpu;
+  vtkNew<vtkHybridVolumeRayCastMapper> Hybrid;
+  double SampleDistance = 0.5;
+  bool Init(vtkImageData* img, double lo, double hi, double amax, int size = 96)
+  {
+    if (!this->S.Init(size, size))
+      return false;
+    this->S.Color->AddRGBPoint(lo, 0.2, 0.3, 1.0);
+    this->S.Color->AddRGBPoint(0.5 * (lo + hi), 1.0, 0.4, 0.2);
+    this->S.Color->AddRGBPoint(hi, 1.0, 1.0, 0.7);
+    this->S.Opacity->AddPoint(lo, 0.0);
+    this->S.Opacity->AddPoint(lo + 0.1 * (hi - lo), 0.0);
+    this->S.Opacity->AddPoint(hi, amax);
+    for (vtkVolumeMapper* m : { static_cast<vtkVolumeMapper*>(this->Gpu.Get()),
+           static_cast<vtkVolumeMapper*>(this->Hybrid.Get()) })
+      m->SetInputData(img);
+    this->Gpu->AutoAdjustSampleDistancesOff();
+    this->Gpu->SetSampleDistance(this->SampleDistance);
+    this->Hybrid->SetSampleDistance(this->SampleDistance);
+    this->Hybrid->SetVerifyPrediction(true);
+    this->S.LookFrom(30, -110, 40);
+    return true;
+  }
+  // Renders both; checks image sanity and the RMSE bound. Returns the hybrid image.
+  std::vector<float> Compare(double tolerance, const char* what, double minCoverage = 0.02)
+  {
+    std::vector<float> a = this->S.Render(this->Gpu);
+    std::vector<float> b = this->S.Render(this->Hybrid);
+    b = this->S.Render(this->Hybrid); // second frame: steady state
+    const double rmse = RMSE(a, b);
+    std::cout << what << ": rmse " << rmse << " max " << MaxAbs(a, b) << " coverage vtk "
+              << Coverage(a) << " hybrid " << Coverage(b) << "\n";
+    Check(AllFinite(b), std::string(what) + ": finite");
+    Check(Coverage(b) >= minCoverage, std::string(what) + ": not blank");
+    Check(rmse <= tolerance, std::string(what) + ": rmse <= " + std::to_string(tolerance));
+    const std::string json = this->Hybrid->GetFrameStatisticsJSON();
+    Check(this->Hybrid->GetNumberOfMissedHoles() <= 0, std::string(what) + ": no missed holes");
+    (void)json;
+    return b;
+  }
+};
+
+int Composite(bool nearest)
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+    return 125;
+  if (nearest)
+    c.S.Property->SetInterpolationTypeToNearest();
+  c.Compare(0.01, nearest ? "composite nearest" : "composite linear");
+  const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  std::cout << j << "\n";
+  Check(j.find(nearest ? "\"nearest\"" : "\"linear\"") != std::string::npos, "interpolation named");
+  Check(j.find("\"shading\"") == std::string::npos, "no shading code without shading");
+  Check(j.find("\"gradient") == std::string::npos, "no gradient code without gradient features");
+  Check(j.find("empty_space_skipping") != std::string::npos, "empty-space skipping ran");
+  Check(c.Hybrid->GetNumberOfSkippedSamples() > 0, "samples were skipped");
+  Check(RanPass(j, "slab") && RanPass(j, "hole_prediction"), "slab pass and prediction ran");
+  return 0;
+}
+
+int Blend(int mode, const char* name, double tolerance = 0.01)
+{
+  Case c;
+  // MinIP needs rays whose minimum is inside the object: invert the blob.
+  const bool inverted = mode == vtkVolumeMapper::MINIMUM_INTENSITY_BLEND;
+  auto img = inverted ? Blob(40, VTK_FLOAT, -1.0, 1.3) : Blob();
+  if (!c.Init(img, 0.0, 1.3, 0.8))
+    return 125;
+  if (inverted)
+  {
+    c.S.Opacity->RemoveAllPoints();
+    c.S.Opacity->AddPoint(0.0, 0.8);
+    c.S.Opacity->AddPoint(1.2, 0.0);
+  }
+  c.Gpu->SetBlendMode(mode);
+  c.Hybrid->SetBlendMode(mode);
+  c.Compare(tolerance, name);
+  const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  Check(j.find(std::string("\"") + name + "\"") != std::string::npos, "blend mode named");
+  Check(j.find("early_termination") == std::string::npos, "no early termination outside composite");
+  Check(!RanPass(j, "hole_prediction"), "no prediction outside composite");
+  return 0;
+}
+
+int Shading(bool gradientOpacity)
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.6))
+    return 125;
+  c.S.Property->ShadeOn();
+  c.S.Property->SetAmbient(0.2);
+  c.S.Property->SetDiffuse(0.7);
+  c.S.Property->SetSpecular(0.3);
+  c.S.Property->SetSpecularPower(20);
+  vtkNew<vtkPiecewiseFunction> go;
+  if (gradientOpacity)
+  {
+    go->AddPoint(0.0, 0.0);
+    go->AddPoint(0.05, 1.0);
+    c.S.Property->SetGradientOpacity(go);
+  }
+  c.Compare(0.03, gradientOpacity ? "shading + gradient opacity" : "shading");
+  const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  Check(j.find("\"shading\"") != std::string::npos, "shading named");
+  Check((j.find("\"gradient_opacity\"") != std::string::npos) == gradientOpacity,
+    "gradient opacity named exactly when on");
+  return 0;
+}
+
+int ScalarTypes()
+{
+  const int types[] = { VTK_CHAR, VTK_SIGNED_CHAR, VTK_UNSIGNED_CHAR, VTK_SHORT, VTK_UNSIGNED_SHORT,
+    VTK_INT, VTK_UNSIGNED_INT, VTK_FLOAT, VTK_DOUBLE };
+  std::vector<float> unsignedChar;
+  for (int type : types)
+  {
+    Case c;
+    const double scale = (type == VTK_FLOAT || type == VTK_DOUBLE) ? 1e30 : 90.0;
+    const double shift = (type == VTK_SHORT || type == VTK_INT || type == VTK_SIGNED_CHAR) ? -40.0 : 0.0;
+    if (!c.Init(Blob(40, type, scale, shift), shift, shift + 1.3 * scale, 0.4, 64))
+      return 125;
+    const std::string name = std::string("scalar type ") + vtkImageScalarTypeNameMacro(type);
+    if (type == VTK_CHAR)
+    {
+      // vtkGPUVolumeRayCastMapper (VTK 9.1) draws nothing for VTK_CHAR volumes; compare with
+      // the same values stored as unsigned char instead.
+      std::vector<float> vtkImage = c.S.Render(c.Gpu);
+      std::cout << name << ": vtkGPUVolumeRayCastMapper coverage " << Coverage(vtkImage)
+                << " (VTK 9.1 renders char volumes blank)\n";
+      Case u;
+      u.Init(Blob(40, VTK_UNSIGNED_CHAR, scale, shift), shift, shift + 1.3 * scale, 0.4, 64);
+      unsignedChar = u.S.Render(u.Gpu);
+      std::vector<float> b = c.S.Render(c.Hybrid);
+      std::cout << name << ": rmse vs unsigned char " << RMSE(unsignedChar, b) << "\n";
+      Check(Coverage(b) > 0.02 && RMSE(unsignedChar, b) < 0.012, name + " matches unsigned char");
+      continue;
+    }
+    c.Compare(0.012, name.c_str());
+  }
+  return 0;
+}
+
+int Projection(bool parallel, bool inside)
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, inside ? 0.1 : 0.4))
+    return 125;
+  vtkCamera* cam = c.S.Renderer->GetActiveCamera();
+  if (parallel)
+  {
+    cam->ParallelProjectionOn();
+    cam->SetParallelScale(25);
+  }
+  if (inside)
+  {
+    cam->SetFocalPoint(0, 10, 0);
+    cam->SetPosition(0, -5, 2);
+    cam->SetViewAngle(60);
+  }
+  c.Compare(0.012, parallel ? "parallel projection" : (inside ? "camera inside" : "perspective"));
+  return 0;
+}
+
+int CropClip(bool cropping)
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.5))
+    return 125;
+  if (cropping)
+  {
+    for (vtkVolumeMapper* m : { static_cast<vtkVolumeMapper*>(c.Gpu.Get()),
+           static_cast<vtkVolumeMapper*>(c.Hybrid.Get()) })
+    {
+      m->CroppingOn();
+      m->SetCroppingRegionPlanes(-20, 5, -20, 20, -3, 20);
+      m->SetCroppingRegionFlagsToSubVolume();
+    }
+  }
+  else
+  {
+    vtkNew<vtkPlane> plane;
+    plane->SetOrigin(0, 0, 0);
+    plane->SetNormal(1, 0.3, 0.2);
+    vtkNew<vtkPlaneCollection> planes;
+    planes->AddItem(plane);
+    c.Gpu->SetClippingPlanes(planes);
+    c.Hybrid->SetClippingPlanes(planes);
+  }
+  c.Compare(0.012, cropping ? "cropping" : "clipping plane");
+  const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  Check(j.find(cropping ? "\"cropping\"" : "\"clipping_planes\"") != std::string::npos,
+    "feature named");
+  return 0;
+}
+
+int Geometry()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.3))
+    return 125;
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(5, -5, 0);
+  sphere->SetRadius(8);
+  sphere->SetThetaResolution(32);
+  sphere->SetPhiResolution(32);
+  vtkNew<vtkPolyDataMapper> pm;
+  pm->SetInputConnection(sphere->GetOutputPort());
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(pm);
+  c.S.Renderer->AddActor(actor);
+  c.Compare(0.015, "opaque geometry");
+  Check(c.Hybrid->GetFrameStatisticsJSON().find("opaque_depth") != std::string::npos,
+    "depth clipping named");
+  // Without geometry there is no depth read-back.
+  c.S.Renderer->RemoveActor(actor);
+  c.S.Render(c.Hybrid);
+  Check(c.Hybrid->GetFrameStatisticsJSON().find("opaque_depth") == std::string::npos,
+    "no depth work without geometry");
+  return 0;
+}
+
+int Transforms()
+{
+  Case c;
+  auto img = Blob(32);
+  img->SetSpacing(1.5, 0.8, 1.2);
+  img->SetOrigin(-20, -10, -15);
+  if (!c.Init(img, 0.0, 1.3, 0.4))
+    return 125;
+  c.S.Volume->SetPosition(3, -2, 1);
+  c.S.Volume->SetOrientation(10, 25, -15);
+  c.S.Volume->SetScale(1.2, 1.0, 0.9);
+  vtkNew<vtkTransform> user;
+  user->Translate(1, 2, 0);
+  c.S.Volume->SetUserTransform(user);
+  c.Compare(0.015, "spacing, origin, position, orientation, scale, user matrix");
+  return 0;
+}
+
+int MultiAndResize()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+    return 125;
+  // Second volume beside the first, each with its own mapper instance.
+  vtkNew<vtkHybridVolumeRayCastMapper> hyb2;
+  vtkNew<vtkGPUVolumeRayCastMapper> gpu2;
+  auto img2 = Blob(24);
+  hyb2->SetInputData(img2);
+  hyb2->SetSampleDistance(0.5);
+  gpu2->SetInputData(img2);
+  gpu2->AutoAdjustSampleDistancesOff();
+  gpu2->SetSampleDistance(0.5);
+  vtkNew<vtkVolume> v2;
+  v2->SetProperty(c.S.Property);
+  v2->SetPosition(30, 0, 10);
+  c.S.Renderer->AddVolume(v2);
+  v2->SetMapper(gpu2);
+  std::vector<float> a = c.S.Render(c.Gpu);
+  v2->SetMapper(hyb2);
+  std::vector<float> b = c.S.Render(c.Hybrid);
+  std::cout << "two volumes: rmse " << RMSE(a, b) << "\n";
+  Check(RMSE(a, b) < 0.015 && Coverage(b) > 0.02, "two volumes");
+  // Resize, release, render again.
+  c.S.Window->SetSize(120, 80);
+  v2->SetMapper(gpu2);
+  a = c.S.Render(c.Gpu);
+  v2->SetMapper(hyb2);
+  b = c.S.Render(c.Hybrid);
+  std::cout << "resized: rmse " << RMSE(a, b) << "\n";
+  Check(b.size() == 4u * 120 * 80 && RMSE(a, b) < 0.015, "window resize");
+  c.Hybrid->ReleaseGraphicsResources(c.S.Window);
+  hyb2->ReleaseGraphicsResources(c.S.Window);
+  std::vector<float> d = c.S.Render(c.Hybrid);
+  Check(RMSE(b, d) < 1e-6, "ReleaseGraphicsResources then render again");
+  return 0;
+}
+
+int Extremes()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 1.0))
+    return 125;
+  // Opacity 1 where visible (stiff), very few and very many slab steps.
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(0.2, 0.0);
+  c.S.Opacity->AddPoint(0.21, 1.0);
+  // (The step at 0.2 makes edge pixels depend on where exactly samples fall: VTK samples from
+  // the box entry, the hybrid mapper at step midpoints.)
+  for (int n : { 1, 4, 1000000 })
+  {
+    c.Hybrid->SetSlabSteps(n);
+    c.Compare(0.02, ("opacity 1, SlabSteps " + std::to_string(n)).c_str());
+  }
+  // Without empty-space skipping every ray is one segment: N covering it leaves no holes.
+  c.Hybrid->EmptySpaceSkippingOff();
+  c.Compare(0.02, "opacity 1, SlabSteps 1000000, no skipping");
+  const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  Check(!RanPass(j, "hole_filling") && !RanPass(j, "hole_prediction"),
+    "no hole pass and no prediction when N covers every ray");
+  Check(j.find("empty_space_skipping") == std::string::npos, "no macro-cell work when off");
+  c.Hybrid->EmptySpaceSkippingOn();
+  // All transparent: nothing runs, nothing is drawn.
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(1.3, 0.0);
+  std::vector<float> b = c.S.Render(c.Hybrid);
+  Check(Coverage(b, 0.0f) == 0.0 && AllFinite(b), "all-transparent transfer function draws nothing");
+  Check(c.Hybrid->GetFrameStatisticsJSON().find("\"passes\": []") != std::string::npos,
+    "no pass for an all-transparent transfer function");
+  return 0;
+}
+
+int BadInput()
+{
+  Scene s;
+  if (!s.Init(48, 48))
+    return 125;
+  s.Opacity->AddPoint(0, 0);
+  s.Opacity->AddPoint(1, 0.5);
+  s.Color->AddRGBPoint(0, 1, 1, 1);
+  vtkNew<vtkHybridVolumeRayCastMapper> m;
+  m->SetSampleDistance(0.5);
+  s.LookFrom(0, -100, 0);
+  auto expectError = [&](vtkImageData* img, const char* what) {
+    m->SetInputData(img);
+    vtkNew<vtkTest::ErrorObserver> obs;
+    const unsigned long tag = m->AddObserver(vtkCommand::ErrorEvent, obs);
+    std::vector<float> px = s.Render(m);
+    m->RemoveObserver(tag);
+    Check(!m->GetLastError().empty(), std::string(what) + ": " + m->GetLastError());
+    Check(AllFinite(px), std::string(what) + ": no garbage drawn");
+  };
+  vtkNew<vtkImageData> empty;
+  expectError(empty, "empty image data");
+  vtkNew<vtkImageData> noScalars;
+  noScalars->SetDimensions(4, 4, 4);
+  expectError(noScalars, "no scalars");
+  vtkNew<vtkImageData> multi;
+  multi->SetDimensions(4, 4, 4);
+  multi->AllocateScalars(VTK_FLOAT, 3);
+  expectError(multi, "multi-component");
+  auto allNaN = MakeVolume(4, 4, 4, [](double, double, double) { return std::nan(""); });
+  expectError(allNaN, "no finite voxel");
+  // NaN and Inf voxels among finite ones: documented handling, finite image.
+  auto nan = Blob(32);
+  auto* arr = nan->GetPointData()->GetScalars();
+  for (vtkIdType i = 0; i < arr->GetNumberOfTuples(); i += 7)
+    arr->SetComponent(i, 0, i % 2 ? std::nan("") : (i % 3 ? 1.0 / 0.0 : -1.0 / 0.0));
+  m->SetInputData(nan);
+  std::vector<float> px = s.Render(m);
+  Check(m->GetLastError().empty() && AllFinite(px), "NaN/Inf voxels render finite");
+  // And the next valid render works.
+  m->SetInputData(Blob(32));
+  px = s.Render(m);
+  Check(m->GetLastError().empty() && Coverage(px) > 0.02, "valid render after bad input");
+  return 0;
+}
+}
+
+int main(int argc, char* argv[])
+{
+  const std::string which = argc > 1 ? argv[1] : "composite";
+  int rc = 0;
+  if (which == "composite") rc = Composite(false);
+  else if (which == "nearest") rc = Composite(true);
+  else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
+  else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
+  // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
+  // mapper's steps are L / ceil(L / d) <= d, so a slightly looser bound.
+  else if (which == "average") rc = Blend(vtkVolumeMapper::AVERAGE_INTENSITY_BLEND, "average", 0.02);
+  else if (which == "additive") rc = Blend(vtkVolumeMapper::ADDITIVE_BLEND, "additive");
+  else if (which == "shading") rc = Shading(false);
+  else if (which == "gradient-opacity") rc = Shading(true);
+  else if (which == "scalar-types") rc = ScalarTypes();
+  else if (which == "parallel") rc = Projection(true, false);
+  else if (which == "inside") rc = Projection(false, true);
+  else if (which == "cropping") rc = CropClip(true);
+  else if (which == "clipping") rc = CropClip(false);
+  else if (which == "geometry") rc = Geometry();
+  else if (which == "transforms") rc = Transforms();
+  else if (which == "multi-resize") rc = MultiAndResize();
+  else if (which == "extremes") rc = Extremes();
+  else if (which == "bad-input") rc = BadInput();
+  else
+  {
+    std::cerr << "unknown case " << which << "\n";
+    return 2;
+  }
+  if (rc == 125)
+    return 125;
+  std::cout << (Failures ? "FAILED" : "passed") << " (" << Failures << " failures)\n";
+  return Failures ? 1 : rc;
+}

@@ -1,0 +1,746 @@
+// TestHybridScene: scene parsing (defaults, every key), the volume formats, and the one-line
+// error message of every class of bad input.
+//
+// Volumes are written to a fresh folder under $HYBRIDVR_TEMP_DIR (or the system temp folder).
+
+#include "vtkHybridScene.h"
+
+#include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
+#include "vtkFixedPointVolumeRayCastMapper.h"
+#include "vtkFloatArray.h"
+#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkImageData.h"
+#include "vtkMath.h"
+#include "vtkMatrix3x3.h"
+#include "vtkMatrix4x4.h"
+#include "vtkMetaImageWriter.h"
+#include "vtkNIFTIImageWriter.h"
+#include "vtkNew.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkCellData.h"
+#include "vtkStructuredPointsWriter.h"
+#include "vtkUnsignedShortArray.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+#include "vtkXMLImageDataWriter.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+int Failures = 0;
+
+#define CHECK(cond)                                                                                \
+  do                                                                                               \
+  {                                                                                                \
+    if (!(cond))                                                                                   \
+    {                                                                                              \
+      std::cerr << __FILE__ << ":" << __LINE__ << ": CHECK failed: " #cond << "\n";                \
+      ++Failures;                                                                                  \
+    }                                                                                              \
+  } while (0)
+
+bool Near(double a, double b, double tol = 1e-9)
+{
+  return std::fabs(a - b) <= tol * std::max(1.0, std::fabs(b));
+}
+
+// A 16^3 float sphere field (1 at the center, 0 at radius 8 and beyond), spacing (0.5, 1, 2),
+// origin (1, 2, 3).
+vtkSmartPointer<vtkImageData> MakeSphere(int components = 1)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(16, 16, 16);
+  image->SetSpacing(0.5, 1.0, 2.0);
+  image->SetOrigin(1.0, 2.0, 3.0);
+  vtkNew<vtkFloatArray> values;
+  values->SetName("density");
+  values->SetNumberOfComponents(components);
+  values->SetNumberOfTuples(16 * 16 * 16);
+  for (int k = 0; k < 16; ++k)
+  {
+    for (int j = 0; j < 16; ++j)
+    {
+      for (int i = 0; i < 16; ++i)
+      {
+        const double r = std::sqrt((i - 7.5) * (i - 7.5) + (j - 7.5) * (j - 7.5) + (k - 7.5) * (k - 7.5));
+        const float v = static_cast<float>(std::max(0.0, 1.0 - r / 8.0));
+        for (int c = 0; c < components; ++c)
+        {
+          values->SetComponent(i + 16 * (j + 16 * k), c, v);
+        }
+      }
+    }
+  }
+  image->GetPointData()->SetScalars(values);
+  return image;
+}
+
+void WriteVTI(vtkImageData* image, const std::string& path)
+{
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetInputData(image);
+  writer->SetFileName(path.c_str());
+  writer->Write();
+}
+
+void WriteText(const std::string& path, const std::string& text)
+{
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string ReadText(const std::string& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A NRRD file (attached data) or header + detached raw file of the sphere.
+void WriteNrrd(vtkImageData* image, const std::string& path, bool detached)
+{
+  std::string header = "NRRD0004\ntype: float\ndimension: 3\nsizes: 16 16 16\n"
+                       "spacings: 0.5 1 2\nencoding: raw\nendian: little\n";
+  const auto* data = static_cast<const char*>(image->GetScalarPointer());
+  const size_t bytes = 16 * 16 * 16 * sizeof(float);
+  if (detached)
+  {
+    const std::string raw = fs::path(path).replace_extension(".raw").string();
+    header += "data file: " + fs::path(raw).filename().string() + "\n\n";
+    WriteText(path, header);
+    std::ofstream out(raw, std::ios::binary);
+    out.write(data, bytes);
+  }
+  else
+  {
+    header += "\n";
+    std::ofstream out(path, std::ios::binary);
+    out << header;
+    out.write(data, bytes);
+  }
+}
+
+// --- a minimal DICOM series (explicit VR little endian), enough for vtkDICOMImageReader ---
+void Put16(std::string& s, uint16_t v)
+{
+  s += static_cast<char>(v & 0xff);
+  s += static_cast<char>(v >> 8);
+}
+void Put32(std::string& s, uint32_t v)
+{
+  Put16(s, static_cast<uint16_t>(v & 0xffff));
+  Put16(s, static_cast<uint16_t>(v >> 16));
+}
+void Element(std::string& s, uint16_t group, uint16_t element, const char* vr, const std::string& value)
+{
+  std::string v = value;
+  if (v.size() % 2)
+  {
+    v += (std::string(vr) == "UI" || std::string(vr) == "OB") ? '\0' : ' ';
+  }
+  Put16(s, group);
+  Put16(s, element);
+  s += vr;
+  const std::string longVR[] = { "OB", "OW", "SQ", "UN", "UT" };
+  bool isLong = false;
+  for (const auto& l : longVR)
+  {
+    isLong = isLong || l == vr;
+  }
+  if (isLong)
+  {
+    Put16(s, 0);
+    Put32(s, static_cast<uint32_t>(v.size()));
+  }
+  else
+  {
+    Put16(s, static_cast<uint16_t>(v.size()));
+  }
+  s += v;
+}
+std::string US(uint16_t v)
+{
+  std::string s;
+  Put16(s, v);
+  return s;
+}
+void WriteDICOMSeries(const std::string& folder, int slices)
+{
+  fs::create_directories(folder);
+  for (int z = 0; z < slices; ++z)
+  {
+    std::string meta;
+    Element(meta, 0x0002, 0x0001, "OB", std::string("\0\1", 2));
+    Element(meta, 0x0002, 0x0002, "UI", "1.2.840.10008.5.1.4.1.1.7");
+    Element(meta, 0x0002, 0x0003, "UI", "1.2.3.4.5." + std::to_string(z + 1));
+    Element(meta, 0x0002, 0x0010, "UI", "1.2.840.10008.1.2.1");
+    std::string file(128, '\0');
+    file += "DICM";
+    std::string groupLength;
+    Put16(groupLength, 0x0002);
+    Put16(groupLength, 0x0000);
+    groupLength += "UL";
+    Put16(groupLength, 4);
+    Put32(groupLength, static_cast<uint32_t>(meta.size()));
+    file += groupLength + meta;
+    std::string data;
+    Element(data, 0x0008, 0x0016, "UI", "1.2.840.10008.5.1.4.1.1.7");
+    Element(data, 0x0008, 0x0018, "UI", "1.2.3.4.5." + std::to_string(z + 1));
+    Element(data, 0x0008, 0x0060, "CS", "OT");
+    Element(data, 0x0020, 0x000d, "UI", "1.2.3.4");
+    Element(data, 0x0020, 0x000e, "UI", "1.2.3.4.1");
+    Element(data, 0x0020, 0x0013, "IS", std::to_string(z + 1));
+    Element(data, 0x0020, 0x0032, "DS", "0\\0\\" + std::to_string(2 * z));
+    Element(data, 0x0020, 0x0037, "DS", "1\\0\\0\\0\\1\\0");
+    Element(data, 0x0028, 0x0002, "US", US(1));
+    Element(data, 0x0028, 0x0004, "CS", "MONOCHROME2");
+    Element(data, 0x0028, 0x0010, "US", US(8)); // rows
+    Element(data, 0x0028, 0x0011, "US", US(8)); // columns
+    Element(data, 0x0028, 0x0030, "DS", "1.5\\1.5");
+    Element(data, 0x0028, 0x0100, "US", US(16));
+    Element(data, 0x0028, 0x0101, "US", US(16));
+    Element(data, 0x0028, 0x0102, "US", US(15));
+    Element(data, 0x0028, 0x0103, "US", US(0));
+    std::string pixels;
+    for (int i = 0; i < 64; ++i)
+    {
+      Put16(pixels, static_cast<uint16_t>(100 * z + i));
+    }
+    Element(data, 0x7fe0, 0x0010, "OW", pixels);
+    WriteText(folder + "/slice" + std::to_string(z) + ".dcm", file + data);
+  }
+}
+
+std::string Scene(const std::string& volume, const std::string& rest = "")
+{
+  return "{\"volume\": {\"file\": \"" + volume + "\"}" + (rest.empty() ? "" : ", " + rest) + "}";
+}
+
+// Expect failure with a message that contains `expected`, starts with "scene: " and is one line.
+void ExpectError(const std::string& json, const std::string& dir, const std::string& expected)
+{
+  vtkNew<vtkHybridScene> scene;
+  const int ok = scene->LoadString(json.c_str(), dir.c_str());
+  const std::string message = scene->GetErrorMessage();
+  const bool good = !ok && message.find(expected) != std::string::npos &&
+    message.rfind("scene: ", 0) == 0 && message.find('\n') == std::string::npos &&
+    scene->GetVolumeData() == nullptr;
+  if (std::getenv("HYBRIDVR_TEST_VERBOSE"))
+  {
+    std::cout << message << "\n";
+  }
+  if (!good)
+  {
+    std::cerr << "expected error containing [" << expected << "] for " << json << "\n  got ok="
+              << ok << " message [" << message << "]\n";
+    ++Failures;
+  }
+}
+
+void ExpectLoads(const std::string& json, const std::string& dir, const char* what)
+{
+  vtkNew<vtkHybridScene> scene;
+  if (!scene->LoadString(json.c_str(), dir.c_str()))
+  {
+    std::cerr << what << ": expected success, got: " << scene->GetErrorMessage() << "\n";
+    ++Failures;
+  }
+}
+
+void TestDefaults(const std::string& dir)
+{
+  vtkNew<vtkHybridScene> scene;
+  CHECK(scene->LoadString(Scene("sphere.vti").c_str(), dir.c_str()) == 1);
+  CHECK(std::string(scene->GetErrorMessage()).empty());
+  CHECK(scene->IsLoaded());
+  vtkImageData* data = scene->GetVolumeData();
+  CHECK(data != nullptr);
+  if (!data)
+  {
+    return;
+  }
+  int dims[3];
+  data->GetDimensions(dims);
+  CHECK(dims[0] == 16 && dims[1] == 16 && dims[2] == 16);
+  CHECK(data->GetPointData()->GetScalars() != nullptr);
+  CHECK(data->GetPointData()->GetNumberOfArrays() == 1);
+  CHECK(std::string(scene->GetArrayName()) == "density");
+  CHECK(std::string(scene->GetVolumeFileName()) == (fs::path(dir) / "sphere.vti").string());
+  CHECK(scene->GetImageWidth() == 512 && scene->GetImageHeight() == 512);
+  CHECK(scene->GetBackground()[0] == 0.0 && scene->GetBackground()[2] == 0.0);
+  CHECK(scene->GetSampleDistance() == 0.5);
+  CHECK(scene->GetSlabSteps() == 16);
+  CHECK(!scene->GetJitter());
+  CHECK(scene->GetVolumeMatrix() == nullptr);
+  CHECK(scene->GetBlendMode() == vtkVolumeMapper::COMPOSITE_BLEND);
+  CHECK(std::string(scene->GetBlendModeName()) == "composite");
+
+  vtkVolumeProperty* property = scene->GetVolumeProperty();
+  CHECK(property->GetScalarOpacityUnitDistance() == 1.0);
+  CHECK(property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION);
+  CHECK(property->GetShade() == 0);
+  CHECK(Near(property->GetAmbient(), 0.1) && Near(property->GetDiffuse(), 0.7));
+  CHECK(Near(property->GetSpecular(), 0.2) && Near(property->GetSpecularPower(), 10.0));
+  CHECK(!property->HasGradientOpacity());
+  // Default ramps over the data range [0, max].
+  double range[2];
+  data->GetPointData()->GetScalars()->GetRange(range);
+  CHECK(property->GetScalarOpacity()->GetSize() == 2);
+  CHECK(Near(property->GetScalarOpacity()->GetValue(range[0]), 0.0));
+  CHECK(Near(property->GetScalarOpacity()->GetValue(range[1]), 1.0));
+  double rgb[3];
+  property->GetRGBTransferFunction()->GetColor(range[1], rgb);
+  CHECK(Near(rgb[0], 1.0) && Near(rgb[1], 1.0) && Near(rgb[2], 1.0));
+
+  // World bounds: origin (1, 2, 3) + 15 * spacing (0.5, 1, 2).
+  double bounds[6];
+  scene->GetWorldBounds(bounds);
+  CHECK(Near(bounds[0], 1.0) && Near(bounds[1], 8.5) && Near(bounds[2], 2.0) &&
+    Near(bounds[3], 17.0) && Near(bounds[4], 3.0) && Near(bounds[5], 33.0));
+
+  // Default camera: at the center, from -y, at ResetCamera's distance for 30 degrees.
+  vtkNew<vtkCamera> camera;
+  scene->ConfigureCamera(camera);
+  const double center[3] = { 4.75, 9.5, 18.0 };
+  const double radius = 0.5 * std::sqrt(7.5 * 7.5 + 15.0 * 15.0 + 30.0 * 30.0);
+  const double distance = radius / std::sin(vtkMath::RadiansFromDegrees(15.0));
+  double* fp = camera->GetFocalPoint();
+  double* pos = camera->GetPosition();
+  CHECK(Near(fp[0], center[0]) && Near(fp[1], center[1]) && Near(fp[2], center[2]));
+  CHECK(Near(pos[0], center[0]) && Near(pos[1], center[1] - distance) && Near(pos[2], center[2]));
+  CHECK(Near(camera->GetViewUp()[2], 1.0));
+  CHECK(Near(camera->GetViewAngle(), 30.0));
+  CHECK(!camera->GetParallelProjection());
+  CHECK(Near(camera->GetParallelScale(), radius));
+  double clip[2];
+  camera->GetClippingRange(clip);
+  CHECK(clip[0] > 0.0 && clip[0] < distance - 7.5 && clip[1] > distance + 7.5); // y half-size 7.5
+
+  // Mapper configuration.
+  vtkNew<vtkGPUVolumeRayCastMapper> gpu;
+  vtkSmartPointer<vtkVolume> volume = vtkSmartPointer<vtkVolume>::Take(scene->NewVolume(gpu));
+  CHECK(volume->GetMapper() == gpu.Get());
+  CHECK(volume->GetProperty() == property);
+  CHECK(gpu->GetInput() == data);
+  CHECK(gpu->GetAutoAdjustSampleDistances() == 0);
+  CHECK(Near(gpu->GetSampleDistance(), 0.5));
+  CHECK(gpu->GetUseJittering() == 0);
+  vtkNew<vtkFixedPointVolumeRayCastMapper> cpu;
+  scene->ConfigureMapper(cpu);
+  CHECK(cpu->GetAutoAdjustSampleDistances() == 0);
+  CHECK(Near(cpu->GetSampleDistance(), 0.5) && Near(cpu->GetInteractiveSampleDistance(), 0.5));
+  CHECK(Near(cpu->GetImageSampleDistance(), 1.0));
+  CHECK(scene->SupportsBlendMode(cpu) && scene->SupportsBlendMode(gpu));
+}
+
+void TestEveryKey(const std::string& dir)
+{
+  const std::string json = R"({
+    "volume": {"file": "two_arrays.vti", "array": "second"},
+    "transfer_function": {
+      "color": [[0, 1, 0, 0], [0.5, 0, 1, 0], [1, 0, 0, 1]],
+      "opacity": [[0, 0], [1, 0.5]],
+      "gradient_opacity": [[0, 0.2], [2, 1]],
+      "unit_distance": 2.5,
+      "interpolation": "nearest"
+    },
+    "blend_mode": "average",
+    "shading": {"enabled": true, "ambient": 0.3, "diffuse": 0.6, "specular": 0.4, "specular_power": 20},
+    "camera": {"position": [0, -50, 0], "focal_point": [1, 2, 3], "view_up": [0, 0, 2],
+               "view_angle": 45, "parallel_projection": true, "parallel_scale": 7},
+    "image": {"width": 64, "height": 32, "background": [0.1, 0.2, 0.3]},
+    "sampling": {"sample_distance": 0.25, "slab_steps": 8, "jitter": true},
+    "volume_matrix": [[2, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]]
+  })";
+  vtkNew<vtkHybridScene> scene;
+  const int ok = scene->LoadString(json.c_str(), dir.c_str());
+  if (!ok)
+  {
+    std::cerr << "every-key scene failed: " << scene->GetErrorMessage() << "\n";
+    ++Failures;
+    return;
+  }
+  CHECK(std::string(scene->GetArrayName()) == "second");
+  CHECK(scene->GetVolumeData()->GetPointData()->GetNumberOfArrays() == 1);
+  CHECK(Near(scene->GetVolumeData()->GetPointData()->GetScalars()->GetRange()[1], 2.0 * (1.0 - std::sqrt(0.75) / 8.0), 1e-5));
+  vtkVolumeProperty* p = scene->GetVolumeProperty();
+  CHECK(p->GetRGBTransferFunction()->GetSize() == 3);
+  double rgb[3];
+  p->GetRGBTransferFunction()->GetColor(0.5, rgb);
+  CHECK(Near(rgb[1], 1.0, 1e-6));
+  CHECK(Near(p->GetScalarOpacity()->GetValue(1.0), 0.5));
+  CHECK(p->HasGradientOpacity());
+  CHECK(Near(p->GetStoredGradientOpacity()->GetValue(0.0), 0.2));
+  CHECK(Near(p->GetScalarOpacityUnitDistance(), 2.5));
+  CHECK(p->GetInterpolationType() == VTK_NEAREST_INTERPOLATION);
+  CHECK(p->GetShade() == 1 && Near(p->GetAmbient(), 0.3) && Near(p->GetDiffuse(), 0.6));
+  CHECK(Near(p->GetSpecular(), 0.4) && Near(p->GetSpecularPower(), 20.0));
+  CHECK(scene->GetBlendMode() == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND);
+  CHECK(scene->GetImageWidth() == 64 && scene->GetImageHeight() == 32);
+  CHECK(Near(scene->GetBackground()[1], 0.2));
+  CHECK(Near(scene->GetSampleDistance(), 0.25) && scene->GetSlabSteps() == 8 && scene->GetJitter());
+  vtkMatrix4x4* m = scene->GetVolumeMatrix();
+  CHECK(m && Near(m->GetElement(0, 0), 2.0) && Near(m->GetElement(0, 3), 1.0) &&
+    Near(m->GetElement(2, 3), 3.0));
+  vtkNew<vtkCamera> camera;
+  scene->ConfigureCamera(camera);
+  CHECK(Near(camera->GetPosition()[1], -50.0) && Near(camera->GetFocalPoint()[2], 3.0));
+  CHECK(Near(camera->GetViewAngle(), 45.0) && camera->GetParallelProjection());
+  CHECK(Near(camera->GetParallelScale(), 7.0));
+  vtkNew<vtkFixedPointVolumeRayCastMapper> cpu;
+  CHECK(!scene->SupportsBlendMode(cpu));
+  vtkNew<vtkGPUVolumeRayCastMapper> gpu;
+  scene->ConfigureMapper(gpu);
+  CHECK(gpu->GetUseJittering() == 1 && gpu->GetBlendMode() == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND);
+  // World bounds with the matrix: x = 2 * [1, 8.5] + 1.
+  double bounds[6];
+  scene->GetWorldBounds(bounds);
+  CHECK(Near(bounds[0], 3.0) && Near(bounds[1], 18.0) && Near(bounds[2], 4.0));
+
+  // 16-number matrix, explicit nulls.
+  ExpectLoads(Scene("sphere.vti",
+                "\"volume_matrix\": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1], \"camera\": {}"),
+    dir, "16-number matrix");
+  ExpectLoads(R"({"volume": {"file": "sphere.vti", "array": null}, "volume_matrix": null})", dir,
+    "null array and matrix");
+  // A camera that looks along -y with view_up along y: the default position moves to +z.
+  {
+    vtkNew<vtkHybridScene> s;
+    CHECK(s->LoadString(Scene("sphere.vti", "\"camera\": {\"view_up\": [0, 1, 0]}").c_str(), dir.c_str()));
+    CHECK(s->GetCameraPosition()[2] > s->GetCameraFocalPoint()[2]);
+  }
+  // Parallel projection with the automatic camera: the bounding sphere radius.
+  {
+    vtkNew<vtkHybridScene> s;
+    CHECK(s->LoadString(
+      Scene("sphere.vti", "\"camera\": {\"parallel_projection\": true}, \"image\": {\"width\": 50, \"height\": 100}").c_str(),
+      dir.c_str()));
+    const double radius = 0.5 * std::sqrt(7.5 * 7.5 + 15.0 * 15.0 + 30.0 * 30.0);
+    CHECK(Near(s->GetCameraParallelScale(), 2.0 * radius));
+  }
+}
+
+void TestFormats(const std::string& dir)
+{
+  const char* files[] = { "sphere.vti", "sphere.mhd", "sphere.mha", "sphere.nii", "sphere.nii.gz",
+    "sphere.vtk", "sphere.nrrd", "sphere.nhdr", "SPHERE_UPPER.VTI" };
+  for (const char* file : files)
+  {
+    vtkNew<vtkHybridScene> scene;
+    if (!scene->LoadString(Scene(file).c_str(), dir.c_str()))
+    {
+      std::cerr << file << ": " << scene->GetErrorMessage() << "\n";
+      ++Failures;
+      continue;
+    }
+    vtkImageData* data = scene->GetVolumeData();
+    int dims[3];
+    data->GetDimensions(dims);
+    double spacing[3];
+    data->GetSpacing(spacing);
+    double range[2];
+    data->GetPointData()->GetScalars()->GetRange(range);
+    const bool good = dims[0] == 16 && dims[1] == 16 && dims[2] == 16 && Near(spacing[0], 0.5) &&
+      Near(spacing[1], 1.0) && Near(spacing[2], 2.0) && Near(range[1], 1.0 - std::sqrt(0.75) / 8.0, 1e-5);
+    if (!good)
+    {
+      std::cerr << file << ": wrong volume: dims " << dims[0] << " " << dims[1] << " " << dims[2]
+                << " spacing " << spacing[0] << " " << spacing[1] << " " << spacing[2]
+                << " max " << range[1] << "\n";
+      ++Failures;
+    }
+    const std::string name = file;
+    if (name.find(".nii") != std::string::npos || name.find(".nrrd") != std::string::npos ||
+      name.find(".nhdr") != std::string::npos)
+    {
+      // NIfTI: matrices ignored, origin 0; NRRD without "space origin": origin 0.
+      CHECK(Near(data->GetOrigin()[0], 0.0) && Near(data->GetOrigin()[2], 0.0));
+    }
+    else
+    {
+      CHECK(Near(data->GetOrigin()[0], 1.0) && Near(data->GetOrigin()[2], 3.0));
+    }
+  }
+
+  // A relative path with folders, from LoadFile: relative to the scene file.
+  fs::create_directories(dir + "/scenes");
+  WriteText(dir + "/scenes/rel.json", Scene("../sphere.vti"));
+  {
+    vtkNew<vtkHybridScene> scene;
+    CHECK(scene->LoadFile((dir + "/scenes/rel.json").c_str()) == 1);
+    CHECK(std::string(scene->GetVolumeFileName()) == (fs::path(dir) / "sphere.vti").string());
+  }
+
+  // DICOM series folder.
+  {
+    vtkNew<vtkHybridScene> scene;
+    if (!scene->LoadString(Scene("dicom").c_str(), dir.c_str()))
+    {
+      std::cerr << "dicom: " << scene->GetErrorMessage() << "\n";
+      ++Failures;
+    }
+    else
+    {
+      int dims[3];
+      scene->GetVolumeData()->GetDimensions(dims);
+      CHECK(dims[0] == 8 && dims[1] == 8 && dims[2] == 3);
+      CHECK(Near(scene->GetVolumeData()->GetSpacing()[0], 1.5));
+    }
+  }
+
+  // A direction matrix is folded into the volume matrix.
+  {
+    vtkNew<vtkHybridScene> scene;
+    CHECK(scene->LoadString(Scene("direction.vti").c_str(), dir.c_str()) == 1);
+    vtkMatrix4x4* m = scene->GetVolumeMatrix();
+    CHECK(m != nullptr);
+    if (m)
+    {
+      // Rotation of 90 degrees about z about the origin (1, 2, 3): x' = 1 - (y - 2).
+      CHECK(Near(m->GetElement(0, 1), -1.0) && Near(m->GetElement(1, 0), 1.0));
+      const double p[4] = { 1.0, 2.0, 3.0, 1.0 };
+      double q[4];
+      m->MultiplyPoint(p, q);
+      CHECK(Near(q[0], 1.0) && Near(q[1], 2.0) && Near(q[2], 3.0));
+    }
+    CHECK(scene->GetVolumeData()->GetDirectionMatrix()->IsIdentity());
+  }
+}
+
+void TestErrors(const std::string& dir)
+{
+  // JSON syntax and structure.
+  ExpectError("{\"volume\": ", dir, "invalid JSON: parse error at line 1");
+  ExpectError("", dir, "invalid JSON");
+  ExpectError("[1, 2]", dir, "the scene must be a JSON object, got [1,2]");
+  ExpectError("{}", dir, "\"volume\" is required");
+  ExpectError("{\"volume\": {}}", dir, "\"volume.file\" is required");
+  ExpectError("{\"volume\": \"sphere.vti\"}", dir, "\"volume\" must be an object, got \"sphere.vti\"");
+  ExpectError(R"({"volume": {"file": "sphere.vti"}, "image": {"width": 64, "width": 32}})", dir,
+    "duplicate key \"image.width\"");
+  // Unknown keys, with and without a hint.
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"colour": [[0, 1, 1, 1]]})"), dir,
+    "unknown key \"transfer_function.colour\" (did you mean \"color\"?)");
+  ExpectError(Scene("sphere.vti", R"("lights": [])"), dir, "unknown key \"lights\" (known keys:");
+  ExpectError(R"({"volume": {"file": "sphere.vti", "format": "vti"}})", dir, "unknown key \"volume.format\"");
+  ExpectError(Scene("sphere.vti", R"("camera": {"fov": 30})"), dir, "unknown key \"camera.fov\"");
+  // Types and ranges.
+  ExpectError(Scene("sphere.vti", R"("camera": {"view_angle": "abc"})"), dir,
+    "\"camera.view_angle\" must be a number in (0, 180), got \"abc\"");
+  ExpectError(Scene("sphere.vti", R"("camera": {"view_angle": 180})"), dir,
+    "\"camera.view_angle\" must be a number in (0, 180), got 180");
+  ExpectError(Scene("sphere.vti", R"("camera": {"position": [1, 2]})"), dir,
+    "\"camera.position\" must be [x, y, z] (3 numbers), got [1,2]");
+  ExpectError(Scene("sphere.vti", R"("camera": {"view_up": [0, 0, 0]})"), dir, "\"camera.view_up\" must be");
+  ExpectError(Scene("sphere.vti", R"("camera": {"parallel_scale": 0})"), dir,
+    "\"camera.parallel_scale\" must be a number > 0, got 0");
+  ExpectError(Scene("sphere.vti", R"("camera": {"parallel_projection": 1})"), dir,
+    "\"camera.parallel_projection\" must be true or false, got 1");
+  ExpectError(Scene("sphere.vti", R"("camera": {"position": [1, 2, 3], "focal_point": [1, 2, 3]})"),
+    dir, "\"camera.position\" must differ from \"camera.focal_point\"");
+  ExpectError(Scene("sphere.vti", R"("camera": {"position": [0, 0, 10], "focal_point": [0, 0, 0]})"),
+    dir, "\"camera.view_up\" must not be parallel to the view direction");
+  ExpectError(Scene("sphere.vti", R"("image": {"width": 0})"), dir,
+    "\"image.width\" must be an integer in [1, 16384], got 0");
+  ExpectError(Scene("sphere.vti", R"("image": {"height": 16385})"), dir,
+    "\"image.height\" must be an integer in [1, 16384], got 16385");
+  ExpectError(Scene("sphere.vti", R"("image": {"width": 12.5})"), dir,
+    "\"image.width\" must be an integer in [1, 16384], got 12.5");
+  ExpectError(Scene("sphere.vti", R"("image": {"background": [0, 0, 2]})"), dir,
+    "\"image.background\" must be [r, g, b] with values in [0, 1], got [0,0,2]");
+  ExpectError(Scene("sphere.vti", R"("image": [])"), dir, "\"image\" must be an object, got []");
+  ExpectError(Scene("sphere.vti", R"("sampling": {"sample_distance": -1})"), dir,
+    "\"sampling.sample_distance\" must be a number > 0, got -1");
+  ExpectError(Scene("sphere.vti", R"("sampling": {"sample_distance": 1e999})"), dir,
+    "invalid JSON: number overflow parsing '1e999'");
+  ExpectError(Scene("sphere.vti", R"("sampling": {"slab_steps": 0})"), dir,
+    "\"sampling.slab_steps\" must be an integer in [1, inf), got 0");
+  ExpectError(Scene("sphere.vti", R"("sampling": {"jitter": "yes"})"), dir,
+    "\"sampling.jitter\" must be true or false, got \"yes\"");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"unit_distance": 0})"), dir,
+    "\"transfer_function.unit_distance\" must be a number > 0, got 0");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"interpolation": "cubic"})"), dir,
+    "\"transfer_function.interpolation\" must be one of \"linear\", \"nearest\", got \"cubic\"");
+  ExpectError(Scene("sphere.vti", R"("blend_mode": "max")"), dir,
+    "\"blend_mode\" must be one of \"composite\", \"mip\", \"minip\", \"average\", \"additive\", got \"max\"");
+  ExpectError(Scene("sphere.vti", R"("shading": {"ambient": 1.5})"), dir,
+    "\"shading.ambient\" must be a number in [0, 1], got 1.5");
+  ExpectError(Scene("sphere.vti", R"("shading": {"specular_power": 200})"), dir,
+    "\"shading.specular_power\" must be a number in [0, 128], got 200");
+  ExpectError(Scene("sphere.vti", R"("shading": {"enabled": "true"})"), dir,
+    "\"shading.enabled\" must be true or false, got \"true\"");
+  // Transfer function points.
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"opacity": [[0, 0], [1, 1.5]]})"), dir,
+    "\"transfer_function.opacity[1]\" must be [scalar, opacity] with opacity in [0, 1], got [1,1.5]");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"opacity": [[1, 0], [0, 1]]})"), dir,
+    "\"transfer_function.opacity\" must be sorted by strictly increasing scalar: point 1 (0) follows 1");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"opacity": [[0, 0], [0, 1]]})"), dir,
+    "must be sorted by strictly increasing scalar");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"opacity": []})"), dir,
+    "\"transfer_function.opacity\" must be a non-empty array of [scalar, opacity]");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"color": [[0, 1, 1]]})"), dir,
+    "\"transfer_function.color[0]\" must be [scalar, r, g, b] with r, g, b in [0, 1], got [0,1,1]");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"color": [[0, 1, -1, 1]]})"), dir,
+    "\"transfer_function.color[0]\" must be [scalar, r, g, b]");
+  ExpectError(Scene("sphere.vti", R"("transfer_function": {"gradient_opacity": [[-1, 1]]})"), dir,
+    "\"transfer_function.gradient_opacity[0]\" must be [gradient magnitude >= 0, opacity]");
+  // Volume matrix.
+  ExpectError(Scene("sphere.vti", R"("volume_matrix": [1, 2, 3])"), dir,
+    "\"volume_matrix\" must be null, 16 numbers or 4 rows of 4 numbers (row-major), got [1,2,3]");
+  ExpectError(Scene("sphere.vti", R"("volume_matrix": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0]])"),
+    dir, "\"volume_matrix\" must be null, 16 numbers or 4 rows of 4 numbers");
+  ExpectError(Scene("sphere.vti", R"("volume_matrix": [0,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1])"), dir,
+    "\"volume_matrix\" must be invertible");
+  ExpectError(Scene("sphere.vti", R"("volume_matrix": [1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,1,1])"), dir,
+    "\"volume_matrix\" must be affine: its last row must be [0, 0, 0, 1]");
+  // Volume files.
+  const std::string abs = fs::path(dir).string();
+  ExpectError(Scene("missing.vti"), dir, "volume file not found: " + abs + "/missing.vti");
+  ExpectError(R"({"volume": {"file": ""}})", dir, "\"volume.file\" must be a non-empty string, got \"\"");
+  ExpectError(R"({"volume": {"file": 3}})", dir, "\"volume.file\" must be a non-empty string, got 3");
+  ExpectError(Scene("sphere.raw"), dir, "unsupported volume format: " + abs + "/sphere.raw (supported:");
+  ExpectError(Scene("garbage.vti"), dir, "cannot read volume " + abs + "/garbage.vti: not a VTK XML image data file");
+  ExpectError(Scene("truncated.vti"), dir, "cannot read volume " + abs + "/truncated.vti: ");
+  ExpectError(Scene("corrupt_raw.mhd"), dir, "cannot read volume " + abs + "/corrupt_raw.mhd: ");
+  ExpectError(Scene("garbage.mha"), dir, "cannot read volume " + abs + "/garbage.mha: not a MetaImage file");
+  ExpectError(Scene("garbage.nii"), dir, "cannot read volume " + abs + "/garbage.nii: not a NIfTI file");
+  ExpectError(Scene("garbage.nii.gz"), dir, "cannot read volume " + abs + "/garbage.nii.gz: not a NIfTI file");
+  ExpectError(Scene("garbage.nrrd"), dir, "cannot read volume " + abs + "/garbage.nrrd: not a NRRD file");
+  ExpectError(Scene("garbage.vtk"), dir, "cannot read volume " + abs + "/garbage.vtk: ");
+  ExpectError(Scene("polydata.vtk"), dir, "cannot read volume " + abs + "/polydata.vtk: ");
+  ExpectError(Scene("empty_dir"), dir, "cannot read volume " + abs + "/empty_dir: the folder holds no files");
+  ExpectError(Scene("not_dicom"), dir, "cannot read volume " + abs + "/not_dicom: ");
+  ExpectError(R"({"volume": {"file": "two_arrays.vti", "array": "third"}})", dir,
+    "volume array \"third\" not found in " + abs + "/two_arrays.vti (point arrays: \"density\", \"second\")");
+  ExpectError(Scene("vector.vti"), dir, "multi-component volumes are not supported yet");
+  ExpectError(Scene("cells.vti"), dir, "it has only cell data arrays (cell scalars are not supported yet)");
+
+  // LoadFile's own errors name the file.
+  {
+    vtkNew<vtkHybridScene> scene;
+    CHECK(scene->LoadFile((dir + "/nope.json").c_str()) == 0);
+    CHECK(std::string(scene->GetErrorMessage()) == "scene file not found: " + dir + "/nope.json");
+    WriteText(dir + "/bad.json", "{\"volume\": {\"file\": \"sphere.vti\"},\n \"camera\": {\"view_angle\": \"abc\"}}");
+    CHECK(scene->LoadFile((dir + "/bad.json").c_str()) == 0);
+    CHECK(std::string(scene->GetErrorMessage()) ==
+      dir + "/bad.json: \"camera.view_angle\" must be a number in (0, 180), got \"abc\"");
+    // A failure clears what a success loaded.
+    WriteText(dir + "/good.json", Scene("sphere.vti"));
+    CHECK(scene->LoadFile((dir + "/good.json").c_str()) == 1);
+    CHECK(scene->GetVolumeData() != nullptr);
+    CHECK(scene->LoadFile((dir + "/bad.json").c_str()) == 0);
+    CHECK(scene->GetVolumeData() == nullptr && scene->GetVolumeProperty() == nullptr);
+  }
+}
+} // namespace
+
+int main()
+{
+  const char* temp = std::getenv("HYBRIDVR_TEMP_DIR");
+  fs::path base = (temp && *temp) ? fs::path(temp) : fs::temp_directory_path();
+  const fs::path dirPath = fs::absolute(base / "TestHybridScene").lexically_normal();
+  fs::remove_all(dirPath);
+  fs::create_directories(dirPath);
+  const std::string dir = dirPath.string();
+
+  // The volumes.
+  vtkSmartPointer<vtkImageData> sphere = MakeSphere();
+  WriteVTI(sphere, dir + "/sphere.vti");
+  WriteVTI(sphere, dir + "/SPHERE_UPPER.VTI");
+  for (const char* name : { "sphere.mhd", "sphere.mha", "corrupt_raw.mhd" })
+  {
+    const std::string stem = fs::path(name).stem().string();
+    vtkNew<vtkMetaImageWriter> w;
+    w->SetInputData(sphere);
+    w->SetFileName((dir + "/" + name).c_str());
+    if (fs::path(name).extension() == ".mhd")
+    {
+      w->SetRAWFileName((dir + "/" + stem + ".zraw").c_str());
+    }
+    w->SetCompression(true);
+    w->Write();
+  }
+  // The compressed data of corrupt_raw.mhd is replaced by garbage of the same size.
+  WriteText(dir + "/corrupt_raw.zraw", std::string(fs::file_size(dir + "/corrupt_raw.zraw"), 'x'));
+  WriteText(dir + "/sphere.raw", "raw data\n");
+  for (const char* name : { "/sphere.nii", "/sphere.nii.gz" })
+  {
+    vtkNew<vtkNIFTIImageWriter> w;
+    w->SetInputData(sphere);
+    w->SetFileName((dir + name).c_str());
+    w->Write();
+  }
+  {
+    vtkNew<vtkStructuredPointsWriter> w;
+    w->SetInputData(sphere);
+    w->SetFileName((dir + "/sphere.vtk").c_str());
+    w->SetFileTypeToBinary();
+    w->Write();
+  }
+  WriteNrrd(sphere, dir + "/sphere.nrrd", false);
+  WriteNrrd(sphere, dir + "/sphere.nhdr", true);
+  WriteDICOMSeries(dir + "/dicom", 3);
+  {
+    auto two = MakeSphere();
+    vtkNew<vtkFloatArray> second;
+    second->SetName("second");
+    second->SetNumberOfTuples(two->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < two->GetNumberOfPoints(); ++i)
+    {
+      second->SetValue(i, 2.0f * two->GetPointData()->GetScalars()->GetComponent(i, 0));
+    }
+    two->GetPointData()->AddArray(second);
+    WriteVTI(two, dir + "/two_arrays.vti");
+    WriteVTI(MakeSphere(3), dir + "/vector.vti");
+    auto cells = vtkSmartPointer<vtkImageData>::New();
+    cells->SetDimensions(4, 4, 4);
+    vtkNew<vtkFloatArray> cellValues;
+    cellValues->SetName("cells");
+    cellValues->SetNumberOfTuples(27);
+    cellValues->Fill(1.0);
+    cells->GetCellData()->SetScalars(cellValues);
+    WriteVTI(cells, dir + "/cells.vti");
+    auto rotated = MakeSphere();
+    rotated->SetDirectionMatrix(0, -1, 0, 1, 0, 0, 0, 0, 1);
+    WriteVTI(rotated, dir + "/direction.vti");
+  }
+  // Broken files.
+  WriteText(dir + "/garbage.vti", "this is not XML\n");
+  {
+    const std::string good = ReadText(dir + "/sphere.vti");
+    WriteText(dir + "/truncated.vti", good.substr(0, good.size() / 2));
+  }
+  WriteText(dir + "/garbage.mha", "garbage garbage\n");
+  WriteText(dir + "/garbage.nii", std::string(400, 'x'));
+  WriteText(dir + "/garbage.nii.gz", std::string(400, 'x'));
+  WriteText(dir + "/garbage.nrrd", "not a nrrd\n");
+  WriteText(dir + "/garbage.vtk", "garbage\n");
+  WriteText(dir + "/polydata.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET POLYDATA\nPOINTS 1 float\n0 0 0\n");
+  fs::create_directories(dir + "/empty_dir");
+  fs::create_directories(dir + "/not_dicom");
+  WriteText(dir + "/not_dicom/readme.txt", "hello\n");
+
+  TestDefaults(dir);
+  TestEveryKey(dir);
+  TestFormats(dir);
+  TestErrors(dir);
+
+  if (Failures)
+  {
+    std::cerr << Failures << " check(s) failed\n";
+    return EXIT_FAILURE;
+  }
+  std::cout << "TestHybridScene: all checks passed\n";
+  return EXIT_SUCCESS;
+}
