@@ -22,7 +22,10 @@ case "$cmd" in
     mkdir -p "$out"
     "$BUILD/bin/hybridvr" render "$ROOT/Examples/Scenes/demo_head.json" \
       --output "$out/demo_head.png" --stats "$out/demo_head_stats.json"
-    echo "demo image: $out/demo_head.png"
+    # The PNG's alpha is the accumulated opacity; the preview drops it (RGB already holds the
+    # volume over the background) so that any viewer shows the picture of the README.
+    oiiotool --iconfig oiio:UnassociatedAlpha 1 "$out/demo_head.png" --ch R,G,B -o "$out/demo_head_preview.png"
+    echo "demo image: $out/demo_head.png (RGBA; opaque preview: $out/demo_head_preview.png)"
     cat "$out/demo_head_stats.json"; echo
     ;;
   test)

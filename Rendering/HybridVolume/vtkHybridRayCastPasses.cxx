@@ -336,8 +336,9 @@ void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::DrawHoles(
-  vtkOpenGLRenderWindow* win, const std::vector<float>& points, const std::vector<float>& segments)
+void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
+  const std::vector<float>& points, const std::vector<float>& segments, bool pixels,
+  const int rect[4])
 {
   if (!AllocateState(this->HoleTexture, win, this->Width, this->Height) ||
     !AttachAndClear(this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height,
@@ -349,40 +350,91 @@ void vtkHybridRayCastPasses::DrawHoles(
   {
     return;
   }
-  std::string fs, error;
-  if (!vtkHybridShaderComposer::FragmentShader(
-        vtkHybridShaderComposer::HOLE, this->Features, fs, error))
+  vtkHybridShaderFeatures f = this->Features;
+  f.HolePixels = pixels;
+  std::string fs;
+  if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::HOLE, f, fs, this->Error))
   {
-    this->Error = error;
     return;
   }
-  const std::string vs = vtkHybridShaderComposer::HoleVertexShader();
-  vtkShaderProgram* p = win->GetShaderCache()->ReadyShaderProgram(vs.c_str(), fs.c_str(), "");
+  vtkShaderProgram* p = nullptr;
+  if (pixels)
+  {
+    if (!this->HoleQuad || this->HoleQuadFeatures != f)
+    {
+      this->HoleQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
+      this->HoleQuadFeatures = f;
+    }
+    p = this->HoleQuad->Program;
+    if (p)
+    {
+      win->GetShaderCache()->ReadyShaderProgram(p);
+    }
+  }
+  else
+  {
+    const std::string vs = vtkHybridShaderComposer::HoleVertexShader();
+    p = win->GetShaderCache()->ReadyShaderProgram(vs.c_str(), fs.c_str(), "");
+  }
   if (!p)
   {
     this->Error = "the hole-filling shader failed to compile";
+    this->HoleQuad.reset();
     return;
   }
-  this->HoleProgram = p;
 
   this->SegmentBuffer->Upload(segments, vtkOpenGLBufferObject::TextureBuffer);
   this->SegmentTexture->SetContext(win);
   this->SegmentTexture->CreateTextureBuffer(
     static_cast<unsigned int>(segments.size() / 4), 4, VTK_FLOAT, this->SegmentBuffer);
-  this->PointBuffer->Upload(points, vtkOpenGLBufferObject::ArrayBuffer);
-  this->PointArray->Bind();
-  if (this->PointArrayProgram != p)
+
+  if (pixels)
   {
-    this->PointArray->ReleaseGraphicsResources();
-    this->PointArray->Bind();
-    if (!this->PointArray->AddAttributeArray(
-          p, this->PointBuffer, "holeVertex", 0, 4 * sizeof(float), VTK_FLOAT, 4, false))
+    // (first segment, count) per pixel of the viewport; zero count: no hole.
+    this->HoleIndex.assign(2 * static_cast<size_t>(this->Width) * this->Height, 0.0f);
+    for (size_t i = 0; i + 3 < points.size(); i += 4)
     {
-      this->Error = "could not bind the hole points";
-      this->PointArray->Release();
-      return;
+      const size_t pix = static_cast<size_t>(points[i + 1]) * this->Width +
+        static_cast<size_t>(points[i]);
+      this->HoleIndex[2 * pix] = points[i + 2];
+      this->HoleIndex[2 * pix + 1] = points[i + 3];
     }
-    this->PointArrayProgram = p;
+    vtkTextureObject* tex = this->HoleIndexTexture;
+    tex->SetContext(win);
+    if (static_cast<int>(tex->GetWidth()) != this->Width ||
+      static_cast<int>(tex->GetHeight()) != this->Height || !tex->GetHandle())
+    {
+      tex->ReleaseGraphicsResources(win);
+      tex->SetContext(win);
+      tex->SetMinificationFilter(vtkTextureObject::Nearest);
+      tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+      tex->Create2DFromRaw(this->Width, this->Height, 2, VTK_FLOAT, this->HoleIndex.data());
+    }
+    else
+    {
+      tex->Bind();
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RG, GL_FLOAT,
+        this->HoleIndex.data());
+    }
+  }
+  else
+  {
+    this->PointBuffer->Upload(points, vtkOpenGLBufferObject::ArrayBuffer);
+    this->PointArray->Bind();
+    if (this->PointArrayProgram != p)
+    {
+      this->PointArray->ReleaseGraphicsResources();
+      this->PointArray->Bind();
+      if (!this->PointArray->AddAttributeArray(
+            p, this->PointBuffer, "holeVertex", 0, 4 * sizeof(float), VTK_FLOAT, 4, false))
+      {
+        this->Error = "could not bind the hole points";
+        this->PointArray->Release();
+        return;
+      }
+      this->PointArrayProgram = p;
+    }
   }
 
   vtkOpenGLState* state = win->GetState();
@@ -391,13 +443,22 @@ void vtkHybridRayCastPasses::DrawHoles(
   this->HoleFramebuffer->ActivateDrawBuffers(1);
   {
     vtkOpenGLState::ScopedglViewport sv(state);
+    vtkOpenGLState::ScopedglScissor ssc(state);
     vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
     vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
     vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
     state->vtkglDisable(GL_BLEND);
     state->vtkglDisable(GL_DEPTH_TEST);
-    state->vtkglDisable(GL_SCISSOR_TEST);
     state->vtkglViewport(0, 0, this->Width, this->Height);
+    if (pixels)
+    {
+      state->vtkglEnable(GL_SCISSOR_TEST);
+      state->vtkglScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1]);
+    }
+    else
+    {
+      state->vtkglDisable(GL_SCISSOR_TEST);
+    }
     this->SetIntegrationUniforms(p);
     this->SlabTexture->Activate();
     this->SegmentTexture->Activate();
@@ -405,12 +466,22 @@ void vtkHybridRayCastPasses::DrawHoles(
     p->SetUniformi("segmentTex", this->SegmentTexture->GetTextureUnit());
     const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
     p->SetUniform2f("viewSize", size);
-    glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(points.size() / 4));
+    if (pixels)
+    {
+      this->HoleIndexTexture->Activate();
+      p->SetUniformi("holeIndexTex", this->HoleIndexTexture->GetTextureUnit());
+      this->HoleQuad->Render();
+      this->HoleIndexTexture->Deactivate();
+    }
+    else
+    {
+      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(points.size() / 4));
+      this->PointArray->Release();
+    }
     this->SlabTexture->Deactivate();
     this->SegmentTexture->Deactivate();
     this->DeactivateIntegrationTextures();
   }
-  this->PointArray->Release();
   state->PopFramebufferBindings();
 }
 
@@ -502,6 +573,8 @@ std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* 
 void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
 {
   this->SlabQuad.reset();
+  this->HoleQuad.reset();
+  this->HoleIndexTexture->ReleaseGraphicsResources(win);
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
   this->ProgramsReady = false;

@@ -67,11 +67,12 @@ public:
   /// Upload one tile's rays and draw its slab pass (scissored to the tile).
   void DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile);
   /**
-   * Draw the hole-filling points. `points`: 4 floats a hole (x, y, first segment, count);
-   * `segments`: 8 floats a segment.
+   * Draw the hole filling. `points`: 4 floats a hole (x, y, first segment, count);
+   * `segments`: 8 floats a segment. `pixels`: as a viewport pass restricted to `rect`
+   * (x0, y0, x1, y1) that reads a per-pixel hole index texture, else as GL_POINTS.
    */
   void DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<float>& points,
-    const std::vector<float>& segments);
+    const std::vector<float>& segments, bool pixels, const int rect[4]);
   /**
    * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
    * viewport; `holes`: add the hole-filling state (the frame had a hole pass).
@@ -117,11 +118,15 @@ protected:
   vtkNew<vtkOpenGLFramebufferObject> SlabFramebuffer;
   vtkNew<vtkOpenGLFramebufferObject> HoleFramebuffer;
   std::unique_ptr<vtkOpenGLQuadHelper> SlabQuad;
+  std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
+  vtkNew<vtkTextureObject> HoleIndexTexture;
+  std::vector<float> HoleIndex;
   std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[2]; // without / with the hole state
   vtkShaderProgram* HoleProgram = nullptr; // owned by the window's shader cache
   vtkShaderProgram* PointArrayProgram = nullptr;
 
   vtkHybridShaderFeatures Features;
+  vtkHybridShaderFeatures HoleQuadFeatures;
   vtkHybridShadingParameters Shading;
   std::vector<float> UploadedGradientTable;
   bool ProgramsReady = false;

@@ -102,6 +102,10 @@ bool vtkHybridShaderComposer::FragmentShader(
   const bool composite = f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
   const bool shading = composite && f.Shading;
   const bool gradientOpacity = composite && f.GradientOpacity;
+  if (pass == HOLE && f.HolePixels)
+  {
+    defines += "#define HYBRID_HOLE_PIXELS\n";
+  }
   if (pass != COMPOSITE)
   {
     defines += shading ? "#define HYBRID_SHADING\n" : "";

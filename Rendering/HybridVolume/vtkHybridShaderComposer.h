@@ -21,10 +21,12 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Holes = false;         ///< the frame has a hole-filling pass
   bool Shading = false;       ///< Blinn-Phong with the renderer's lights (composite only)
   bool GradientOpacity = false; ///< opacity scaled by the gradient-opacity function (composite)
+  bool HolePixels = false;    ///< hole filling as a viewport pass (else GL_POINTS)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
-      this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity;
+      this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
+      this->HolePixels == o.HolePixels;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

@@ -570,7 +570,8 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     {
       this->HoleTimer->ReusableStart();
     }
-    this->Passes->DrawHoles(win, points, segments);
+    this->Passes->DrawHoles(
+      win, points, segments, this->HoleFillMode == HOLE_FILL_PIXELS, drawn);
     if (this->HoleTimer)
     {
       this->HoleTimer->ReusableStop();
@@ -586,6 +587,8 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
       return false;
     }
     st.Passes.emplace_back("hole_filling");
+    st.ShaderFeatures.emplace_back(
+      this->HoleFillMode == HOLE_FILL_PIXELS ? "hole_pixels" : "hole_points");
   }
 
   if (this->VerifyPrediction && blend == COMPOSITE_BLEND)
@@ -790,4 +793,6 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "HolePrediction: " << this->HolePrediction << "\n";
   os << indent << "VerifyPrediction: " << this->VerifyPrediction << "\n";
   os << indent << "SynchronizeStages: " << this->SynchronizeStages << "\n";
+  os << indent << "HoleFillMode: "
+     << (this->HoleFillMode == HOLE_FILL_PIXELS ? "pixels" : "points") << "\n";
 }

@@ -124,6 +124,26 @@ public:
   vtkBooleanMacro(HolePrediction, bool);
   ///@}
 
+  /// How the hole-filling pass reaches the hole rays.
+  enum HoleFillModes
+  {
+    HOLE_FILL_POINTS = 0, ///< one GL_POINT per hole ray (the seed paper's way)
+    HOLE_FILL_PIXELS = 1  ///< a viewport pass over the drawn tiles; non-holes discard at once
+  };
+
+  ///@{
+  /**
+   * HOLE_FILL_POINTS or HOLE_FILL_PIXELS. Points cost per hole ray only, but rasterizers shade
+   * pixels in blocks (2x2 on GPUs, 4x4 and wider on llvmpipe), so isolated points waste most of
+   * each block; pixels keep neighbouring holes in one block. Default HOLE_FILL_PIXELS (see the
+   * benchmark).
+   */
+  vtkSetClampMacro(HoleFillMode, int, HOLE_FILL_POINTS, HOLE_FILL_PIXELS);
+  vtkGetMacro(HoleFillMode, int);
+  void SetHoleFillModeToPoints() { this->SetHoleFillMode(HOLE_FILL_POINTS); }
+  void SetHoleFillModeToPixels() { this->SetHoleFillMode(HOLE_FILL_PIXELS); }
+  ///@}
+
   ///@{
   /**
    * Debugging: read the slab state back each frame and count wrong predictions (FalseHoles,
@@ -192,6 +212,7 @@ protected:
   bool HolePrediction = true;
   bool VerifyPrediction = false;
   bool SynchronizeStages = false;
+  int HoleFillMode = HOLE_FILL_PIXELS;
 
   vtkNew<vtkHybridScalarVolume> Volume;
   vtkNew<vtkHybridTransferFunctionTable> Table;

@@ -4,13 +4,30 @@
 //HYBRID::Features
 uniform sampler2D slabTex;
 uniform samplerBuffer segmentTex;
+#ifdef HYBRID_HOLE_PIXELS
+// Pixel mode: a viewport quad; each pixel reads (first segment, count) from holeIndexTex.
+uniform sampler2D holeIndexTex;
+uniform vec2 viewSize;
+in vec2 texCoord;
+#else
+// Point mode (the seed paper's): one GL_POINT per hole ray.
 flat in vec2 holeSegments;
+#endif
 //VTK::Output::Dec
 //HYBRID::Integrate
 
 void main()
 {
+#ifdef HYBRID_HOLE_PIXELS
+  ivec2 pix = ivec2(texCoord * viewSize);
+  vec2 holeSegments = texelFetch(holeIndexTex, pix, 0).xy;
+  if (holeSegments.y <= 0.0)
+  {
+    discard;
+  }
+#else
   ivec2 pix = ivec2(gl_FragCoord.xy);
+#endif
   vec4 slab = texelFetch(slabTex, pix, 0);
 #ifdef HYBRID_COMPOSITE
   // The GPU confirms the CPU's prediction: a saturated ray stops here.
