@@ -33,7 +33,7 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}"
 set(CMAKE_BUILD_RPATH "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 
 set(HYBRIDVR_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
-set(HYBRIDVR_DATA_DIR "${CMAKE_BINARY_DIR}/data" CACHE PATH "Where the real volumes are prepared")
+set(HYBRIDVR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "Where Utilities/prepare_data.py puts the real volumes")
 
 file(GLOB _hybridvr_module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/*/vtk.module"

@@ -90,12 +90,14 @@ void vtkHybridVolumeRayCastMapper::BuildBoxes(vtkImageData* input, std::vector<d
   }
   // Cropping planes are in data coordinates; the regions are numbered x + 3y + 9z.
   double origin[3], spacing[3], cut[6];
+  int extent[6];
   input->GetOrigin(origin);
   input->GetSpacing(spacing);
+  input->GetExtent(extent);
   for (int a = 0; a < 3; ++a)
   {
-    double p0 = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a];
-    double p1 = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a];
+    double p0 = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a] - extent[2 * a];
+    double p1 = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a] - extent[2 * a];
     cut[2 * a] = std::min(p0, p1);
     cut[2 * a + 1] = std::max(p0, p1);
   }
@@ -262,18 +264,24 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     m->Invert();
     ToArray(m, ndcToWorld);
 
+    // Index space counts from the extent's first point: data = origin + D * spacing * (ext0 + ijk).
     double origin[3], spacing[3];
+    int extent[6];
     input->GetOrigin(origin);
     input->GetSpacing(spacing);
+    input->GetExtent(extent);
     vtkNew<vtkMatrix4x4> indexToData;
     vtkMatrix3x3* dir = input->GetDirectionMatrix();
     for (int r = 0; r < 3; ++r)
     {
+      double t = origin[r];
       for (int c = 0; c < 3; ++c)
       {
-        indexToData->SetElement(r, c, (dir ? dir->GetElement(r, c) : (r == c)) * spacing[c]);
+        const double e = (dir ? dir->GetElement(r, c) : (r == c)) * spacing[c];
+        indexToData->SetElement(r, c, e);
+        t += e * extent[2 * c];
       }
-      indexToData->SetElement(r, 3, origin[r]);
+      indexToData->SetElement(r, 3, t);
     }
     vtkNew<vtkMatrix4x4> indexToWorld;
     vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), indexToData, indexToWorld);

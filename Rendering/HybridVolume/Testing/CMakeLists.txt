@@ -10,3 +10,19 @@ foreach (_case IN LISTS _hybrid_cases)
       VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::FiltersSources VTK::TestingCore
     LABELS mapper)
 endforeach ()
+
+hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-points
+  TARGET TestHybridVolumeRayCastMapper ARGS points LABELS mapper)
+
+foreach (_mode IN ITEMS composite shaded mip)
+  hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapperBaseline-${_mode}
+    TARGET TestHybridVolumeRayCastMapperBaseline
+    ARGS ${_mode}
+    SOURCES TestHybridVolumeRayCastMapperBaseline.cxx
+    LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless HybridVR::IOOIIO
+      VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
+    LABELS mapper baseline)
+endforeach ()
+
+hybridvr_add_python_test(NAME PythonHybridVolumeRayCastMapper
+  FILE "${CMAKE_CURRENT_SOURCE_DIR}/test_hybrid_mapper.py" LABELS mapper)

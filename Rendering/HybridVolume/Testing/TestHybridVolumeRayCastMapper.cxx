@@ -97,15 +97,19 @@ struct Case
   }
 };
 
-int Composite(bool nearest)
+int Composite(bool nearest, bool points = false)
 {
   Case c;
   if (!c.Init(Blob(), 0.0, 1.3, 0.4))
     return 125;
+  if (points)
+    c.Hybrid->SetHoleFillModeToPoints();
   if (nearest)
     c.S.Property->SetInterpolationTypeToNearest();
-  c.Compare(0.01, nearest ? "composite nearest" : "composite linear");
+  c.Compare(0.01, nearest ? "composite nearest" : (points ? "composite, hole points" : "composite linear"));
   const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  Check(j.find(points ? "\"hole_points\"" : "\"hole_pixels\"") != std::string::npos,
+    "hole fill mode named");
   std::cout << j << "\n";
   Check(j.find(nearest ? "\"nearest\"" : "\"linear\"") != std::string::npos, "interpolation named");
   Check(j.find("\"shading\"") == std::string::npos, "no shading code without shading");
@@ -423,6 +427,7 @@ int main(int argc, char* argv[])
   int rc = 0;
   if (which == "composite") rc = Composite(false);
   else if (which == "nearest") rc = Composite(true);
+  else if (which == "points") rc = Composite(false, true);
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
