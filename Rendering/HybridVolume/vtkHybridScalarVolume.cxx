@@ -23,6 +23,14 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
     this->Error = "no input image data";
     return false;
   }
+  int dims[3];
+  image->GetDimensions(dims);
+  const vtkIdType count = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || count == 0)
+  {
+    this->Error = "the input image data is empty";
+    return false;
+  }
   vtkDataArray* scalars = arrayName && *arrayName
     ? image->GetPointData()->GetArray(arrayName)
     : image->GetPointData()->GetScalars();
@@ -31,14 +39,6 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
     this->Error = arrayName && *arrayName
       ? std::string("the input has no point array named \"") + arrayName + "\""
       : std::string("the input has no point scalars (cell scalars are not supported yet)");
-    return false;
-  }
-  int dims[3];
-  image->GetDimensions(dims);
-  const vtkIdType count = static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2];
-  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || count == 0)
-  {
-    this->Error = "the input image data is empty";
     return false;
   }
   if (scalars->GetNumberOfTuples() != count)

@@ -374,6 +374,35 @@ int Extremes()
   return 0;
 }
 
+int Balance()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+    return 125;
+  std::vector<float> ref = c.S.Render(c.Gpu);
+  c.Hybrid->AutoBalanceOn();
+  c.Hybrid->SetSlabSteps(16);
+  std::vector<int> steps;
+  std::vector<float> b;
+  for (int f = 0; f < 6; ++f)
+  {
+    b = c.S.Render(c.Hybrid);
+    steps.push_back(c.Hybrid->GetSlabSteps());
+    Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
+        std::to_string(steps.back()) + ") matches");
+  }
+  Check(steps.front() != 16, "AutoBalance changes SlabSteps");
+  // AutoAdjustSampleDistances: half the smallest world spacing.
+  c.Hybrid->AutoBalanceOff();
+  c.Hybrid->AutoAdjustSampleDistancesOn();
+  c.S.Volume->SetScale(2.0, 1.0, 1.0);
+  c.S.Render(c.Hybrid);
+  const std::string j = c.Hybrid->GetFrameStatisticsJSON();
+  Check(j.find("\"sample_distance\": 0.5,") != std::string::npos,
+    "AutoAdjustSampleDistances gives half the smallest world spacing");
+  return 0;
+}
+
 int BadInput()
 {
   Scene s;
@@ -403,6 +432,9 @@ int BadInput()
   multi->SetDimensions(4, 4, 4);
   multi->AllocateScalars(VTK_FLOAT, 3);
   expectError(multi, "multi-component");
+  // Larger than GL_MAX_3D_TEXTURE_SIZE along one axis (llvmpipe: 2048; 16384 exceeds any GPU's).
+  auto wide = MakeVolume(16385, 2, 2, [](double x, double, double) { return x; });
+  expectError(wide, "dimension above GL_MAX_3D_TEXTURE_SIZE");
   auto allNaN = MakeVolume(4, 4, 4, [](double, double, double) { return std::nan(""); });
   expectError(allNaN, "no finite voxel");
   // NaN and Inf voxels among finite ones: documented handling, finite image.
@@ -446,6 +478,7 @@ int main(int argc, char* argv[])
   else if (which == "multi-resize") rc = MultiAndResize();
   else if (which == "extremes") rc = Extremes();
   else if (which == "bad-input") rc = BadInput();
+  else if (which == "balance") rc = Balance();
   else
   {
     std::cerr << "unknown case " << which << "\n";
