@@ -369,13 +369,25 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     {
       depth.resize(static_cast<size_t>(w) * h);
       vtkOpenGLState* state = win->GetState();
-      GLint drawFbo = 0;
-      glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
-      state->PushReadFramebufferBinding();
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo);
-      glPixelStorei(GL_PACK_ALIGNMENT, 4);
-      glReadPixels(x0, y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-      state->PopReadFramebufferBinding();
+      GLint samples = 0;
+      glGetIntegerv(GL_SAMPLES, &samples);
+      if (samples > 0)
+      {
+        // A multisampled target: VTK's read-back resolves it first.
+        vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
+        win->GetZbufferData(x0, y0, x0 + w - 1, y0 + h - 1, depth.data());
+      }
+      else
+      {
+        // Whatever framebuffer the opaque pass drew into (a render pass's, or the window's).
+        GLint drawFbo = 0;
+        glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
+        state->PushReadFramebufferBinding();
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo);
+        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        glReadPixels(x0, y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+        state->PopReadFramebufferBinding();
+      }
       st.CPUFeatures.emplace_back("opaque_depth");
     }
   }

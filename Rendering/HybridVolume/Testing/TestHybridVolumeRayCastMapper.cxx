@@ -273,6 +273,9 @@ int Geometry()
   c.Compare(0.015, "opaque geometry");
   Check(c.Hybrid->GetFrameStatisticsJSON().find("opaque_depth") != std::string::npos,
     "depth clipping named");
+  // A multisampled window (VTK's default) keeps its depth in a multisample buffer.
+  c.S.Window->SetMultiSamples(4);
+  c.Compare(0.015, "opaque geometry, multisampled window");
   // Without geometry there is no depth read-back.
   c.S.Renderer->RemoveActor(actor);
   c.S.Render(c.Hybrid);
