@@ -338,7 +338,7 @@ void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
 //------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   const std::vector<float>& points, const std::vector<float>& segments, bool pixels,
-  const int rect[4])
+  const std::vector<int>& rects)
 {
   if (!AllocateState(this->HoleTexture, win, this->Width, this->Height) ||
     !AttachAndClear(this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height,
@@ -450,15 +450,7 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     state->vtkglDisable(GL_BLEND);
     state->vtkglDisable(GL_DEPTH_TEST);
     state->vtkglViewport(0, 0, this->Width, this->Height);
-    if (pixels)
-    {
-      state->vtkglEnable(GL_SCISSOR_TEST);
-      state->vtkglScissor(rect[0], rect[1], rect[2] - rect[0], rect[3] - rect[1]);
-    }
-    else
-    {
-      state->vtkglDisable(GL_SCISSOR_TEST);
-    }
+    state->vtkglDisable(GL_SCISSOR_TEST);
     this->SetIntegrationUniforms(p);
     this->SlabTexture->Activate();
     this->SegmentTexture->Activate();
@@ -470,7 +462,13 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     {
       this->HoleIndexTexture->Activate();
       p->SetUniformi("holeIndexTex", this->HoleIndexTexture->GetTextureUnit());
-      this->HoleQuad->Render();
+      state->vtkglEnable(GL_SCISSOR_TEST);
+      for (size_t r = 0; r + 3 < rects.size(); r += 4)
+      {
+        state->vtkglScissor(
+          rects[r], rects[r + 1], rects[r + 2] - rects[r], rects[r + 3] - rects[r + 1]);
+        this->HoleQuad->Render();
+      }
       this->HoleIndexTexture->Deactivate();
     }
     else

@@ -68,11 +68,11 @@ public:
   void DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile);
   /**
    * Draw the hole filling. `points`: 4 floats a hole (x, y, first segment, count);
-   * `segments`: 8 floats a segment. `pixels`: as a viewport pass restricted to `rect`
-   * (x0, y0, x1, y1) that reads a per-pixel hole index texture, else as GL_POINTS.
+   * `segments`: 8 floats a segment. `pixels`: as viewport passes over `rects` (x0, y0, x1, y1
+   * each: the tiles that have holes) reading a per-pixel hole index texture; else as GL_POINTS.
    */
   void DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<float>& points,
-    const std::vector<float>& segments, bool pixels, const int rect[4]);
+    const std::vector<float>& segments, bool pixels, const std::vector<int>& rects);
   /**
    * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
    * viewport; `holes`: add the hole-filling state (the frame had a hole pass).

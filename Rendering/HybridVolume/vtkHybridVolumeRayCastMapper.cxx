@@ -563,8 +563,10 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
 
   // Step 4: one point per hole ray, its remaining segments in a buffer texture.
   std::vector<float> points, segments;
+  std::vector<int> holeTiles; // x0, y0, x1, y1 of each tile that keeps a hole
   for (const vtkHybridRayTile& tile : tiles)
   {
+    const size_t before = points.size();
     for (size_t k = 0; k < tile.Holes.size(); ++k)
     {
       ++st.HoleCandidates;
@@ -580,6 +582,11 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
         tile.Segments.begin() + 8 * (hole.FirstSegment + hole.NumberOfSegments));
       st.HoleSamples += hole.RemainingSamples;
     }
+    if (points.size() > before)
+    {
+      holeTiles.insert(holeTiles.end(),
+        { tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height });
+    }
   }
   st.HoleRays = static_cast<long long>(points.size() / 4);
   const bool holes = st.HoleRays > 0;
@@ -591,7 +598,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
       this->HoleTimer->ReusableStart();
     }
     this->Passes->DrawHoles(
-      win, points, segments, this->HoleFillMode == HOLE_FILL_PIXELS, drawn);
+      win, points, segments, this->HoleFillMode == HOLE_FILL_PIXELS, holeTiles);
     if (this->HoleTimer)
     {
       this->HoleTimer->ReusableStop();

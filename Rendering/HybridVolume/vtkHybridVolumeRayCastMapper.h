@@ -116,8 +116,10 @@ public:
 
   ///@{
   /**
-   * Predict on the CPU which rays the slab pass saturates, so that they get no hole point.
-   * Off: every ray with samples left gets a point and the GPU checks. Default on.
+   * Predict on the CPU, while the GPU renders the slabs, which rays the slab pass saturates,
+   * so that they get no hole work: no point (HOLE_FILL_POINTS), and no hole draw for a tile
+   * whose rays all saturate, no hole pass at all when every ray does (HOLE_FILL_PIXELS).
+   * Off: every ray with samples left is a hole and the GPU checks. Default on.
    */
   vtkSetMacro(HolePrediction, bool);
   vtkGetMacro(HolePrediction, bool);

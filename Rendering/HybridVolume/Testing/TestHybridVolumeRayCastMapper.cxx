@@ -353,10 +353,18 @@ int Extremes()
   c.S.Opacity->AddPoint(0.21, 1.0);
   // (The step at 0.2 makes edge pixels depend on where exactly samples fall: VTK samples from
   // the box entry, the hybrid mapper at step midpoints.)
-  for (int n : { 1, 4, 1000000 })
+  for (int n : { 1, 4, 32, 1000000 })
   {
     c.Hybrid->SetSlabSteps(n);
     c.Compare(0.02, ("opacity 1, SlabSteps " + std::to_string(n)).c_str());
+    if (n == 32)
+    {
+      const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+      std::cout << "  predicted saturated " << st.PredictedSaturated << " of "
+                << st.HoleCandidates << " candidates, false holes " << st.FalseHoles << "\n";
+      Check(st.PredictedSaturated > st.HoleCandidates / 4,
+        "the CPU proves most opaque rays saturated after 32 samples");
+    }
   }
   // Without empty-space skipping every ray is one segment: N covering it leaves no holes.
   c.Hybrid->EmptySpaceSkippingOff();
