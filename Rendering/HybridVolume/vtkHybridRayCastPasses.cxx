@@ -70,6 +70,47 @@ bool AttachAndClear(vtkOpenGLFramebufferObject* fbo, vtkTextureObject* tex,
   state->PopFramebufferBindings();
   return ok;
 }
+
+// The GL state of a pass into one of our float framebuffers: bound for drawing, full viewport,
+// no blending, no depth test, no scissor; everything restored when it goes out of scope.
+class OffscreenPass
+{
+public:
+  OffscreenPass(vtkOpenGLState* state, vtkOpenGLFramebufferObject* fbo, int w, int h)
+    : State(state)
+    , Viewport(state)
+    , Scissor(state)
+    , Blend(state, GL_BLEND)
+    , Depth(state, GL_DEPTH_TEST)
+    , ScissorTest(state, GL_SCISSOR_TEST)
+  {
+    state->PushFramebufferBindings();
+    fbo->Bind();
+    fbo->ActivateDrawBuffers(1);
+    state->vtkglDisable(GL_BLEND);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    state->vtkglDisable(GL_SCISSOR_TEST);
+    state->vtkglViewport(0, 0, w, h);
+  }
+  ~OffscreenPass() { this->State->PopFramebufferBindings(); }
+  OffscreenPass(const OffscreenPass&) = delete;
+  OffscreenPass& operator=(const OffscreenPass&) = delete;
+
+  /// Restrict the pass to (x0, y0, x1, y1).
+  void Restrict(int x0, int y0, int x1, int y1)
+  {
+    this->State->vtkglEnable(GL_SCISSOR_TEST);
+    this->State->vtkglScissor(x0, y0, x1 - x0, y1 - y0);
+  }
+
+private:
+  vtkOpenGLState* State;
+  vtkOpenGLState::ScopedglViewport Viewport;
+  vtkOpenGLState::ScopedglScissor Scissor;
+  vtkOpenGLState::ScopedglEnableDisable Blend;
+  vtkOpenGLState::ScopedglEnableDisable Depth;
+  vtkOpenGLState::ScopedglEnableDisable ScissorTest;
+};
 }
 
 //------------------------------------------------------------------------------
@@ -302,21 +343,9 @@ void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
       GL_FLOAT, data.data());
   }
 
-  state->PushFramebufferBindings();
-  this->SlabFramebuffer->Bind();
-  this->SlabFramebuffer->ActivateDrawBuffers(1);
   {
-    vtkOpenGLState::ScopedglViewport sv(state);
-    vtkOpenGLState::ScopedglScissor ssc(state);
-    vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
-    vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
-    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
-    state->vtkglDisable(GL_BLEND);
-    state->vtkglDisable(GL_DEPTH_TEST);
-    state->vtkglEnable(GL_SCISSOR_TEST);
-    state->vtkglViewport(0, 0, this->Width, this->Height);
-    state->vtkglScissor(tile.X0, tile.Y0, tile.Width, tile.Height);
-
+    OffscreenPass pass(state, this->SlabFramebuffer, this->Width, this->Height);
+    pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
     win->GetShaderCache()->ReadyShaderProgram(this->SlabQuad->Program);
     vtkShaderProgram* p = this->SlabQuad->Program;
     this->SetIntegrationUniforms(p);
@@ -331,7 +360,6 @@ void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
     this->DirectionTexture->Deactivate();
     this->DeactivateIntegrationTextures();
   }
-  state->PopFramebufferBindings();
   glFlush(); // let the GPU start on this tile while the CPU goes on
 }
 
@@ -438,19 +466,8 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   }
 
   vtkOpenGLState* state = win->GetState();
-  state->PushFramebufferBindings();
-  this->HoleFramebuffer->Bind();
-  this->HoleFramebuffer->ActivateDrawBuffers(1);
   {
-    vtkOpenGLState::ScopedglViewport sv(state);
-    vtkOpenGLState::ScopedglScissor ssc(state);
-    vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
-    vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
-    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
-    state->vtkglDisable(GL_BLEND);
-    state->vtkglDisable(GL_DEPTH_TEST);
-    state->vtkglViewport(0, 0, this->Width, this->Height);
-    state->vtkglDisable(GL_SCISSOR_TEST);
+    OffscreenPass pass(state, this->HoleFramebuffer, this->Width, this->Height);
     this->SetIntegrationUniforms(p);
     this->SlabTexture->Activate();
     this->SegmentTexture->Activate();
@@ -462,11 +479,9 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     {
       this->HoleIndexTexture->Activate();
       p->SetUniformi("holeIndexTex", this->HoleIndexTexture->GetTextureUnit());
-      state->vtkglEnable(GL_SCISSOR_TEST);
       for (size_t r = 0; r + 3 < rects.size(); r += 4)
       {
-        state->vtkglScissor(
-          rects[r], rects[r + 1], rects[r + 2] - rects[r], rects[r + 3] - rects[r + 1]);
+        pass.Restrict(rects[r], rects[r + 1], rects[r + 2], rects[r + 3]);
         this->HoleQuad->Render();
       }
       this->HoleIndexTexture->Deactivate();
@@ -480,7 +495,6 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     this->SegmentTexture->Deactivate();
     this->DeactivateIntegrationTextures();
   }
-  state->PopFramebufferBindings();
 }
 
 //------------------------------------------------------------------------------
