@@ -2,7 +2,8 @@
 // Debian libvolpack1-dev, prepared into $HYBRIDVR_DATA_DIR by Utilities/prepare_data.py),
 // rendered by the hybrid mapper in a headless window and compared with the stored baseline
 // through the project's OpenImageIO regression helper; the same scene through
-// vtkGPUVolumeRayCastMapper must agree within a stated RMSE.
+// vtkGPUVolumeRayCastMapper must agree within a stated RMSE (and, in composite mode, VTK's image
+// is checked against its own baseline too).
 // Usage: TestHybridVolumeRayCastMapperBaseline [composite|shaded|mip]
 #include "hybridTestUtilities.h"
 
@@ -70,16 +71,27 @@ int main(int argc, char* argv[])
   }
 
   std::vector<float> ref = s.Render(gpu);
+  vtkNew<vtkHybridWindowCapture> capture;
+  capture->SetRenderWindow(s.Window);
+  capture->SetShouldRender(false);
+  capture->SetReadFrontBuffer(false);
+  int failures = 0;
+  // vtkGPUVolumeRayCastMapper's own image of the real volume through the headless window,
+  // against its stored baseline (the foundation's regression test).
+  if (mode == "composite")
+  {
+    vtkNew<vtkHybridImageRegression> vtkRegression;
+    const int vtkOk = capture->Capture() &&
+      vtkRegression->Run(capture->GetOutput(), "vtkGPUVolumeRayCastMapper_brainsmall", 0.01);
+    std::cout << vtkRegression->GetReport() << "\n";
+    failures += vtkOk ? 0 : 1;
+  }
   s.Render(hybrid);
   std::vector<float> img = s.Render(hybrid);
   const double rmse = hybridtest::RMSE(ref, img);
   std::cout << hybrid->GetFrameStatisticsJSON() << "\n";
   std::cout << "RMSE vs vtkGPUVolumeRayCastMapper: " << rmse << "\n";
 
-  vtkNew<vtkHybridWindowCapture> capture;
-  capture->SetRenderWindow(s.Window);
-  capture->SetShouldRender(false);
-  capture->SetReadFrontBuffer(false);
   if (!capture->Capture())
   {
     std::cout << "FAILED: capture: " << capture->GetErrorMessage() << "\n";
@@ -89,7 +101,7 @@ int main(int argc, char* argv[])
   const int ok = regression->Run(
     capture->GetOutput(), ("TestHybridVolumeRayCastMapper_brainsmall_" + mode).c_str(), 0.01);
   std::cout << regression->GetReport() << "\n";
-  int failures = ok ? 0 : 1;
+  failures += ok ? 0 : 1;
   if (!(rmse < 0.02))
   {
     std::cout << "FAILED: differs from vtkGPUVolumeRayCastMapper by RMSE " << rmse << "\n";
