@@ -317,9 +317,7 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
   const bool resized = width != this->Width || height != this->Height;
   this->Width = width;
   this->Height = height;
-  if (!AllocateState(this->EntryTexture, win, width, height) ||
-    !AllocateState(this->DirectionTexture, win, width, height) ||
-    !AllocateState(this->SlabTexture, win, width, height))
+  if (!AllocateState(this->SlabTexture, win, width, height))
   {
     this->Error = "could not allocate the per-pixel ray textures";
     return false;
@@ -329,18 +327,27 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile)
+void vtkHybridRayCastPasses::DrawSlab(
+  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, int tileSize)
 {
   vtkOpenGLState* state = win->GetState();
-  // Sub-image uploads of this tile's rays.
-  for (vtkTextureObject* tex : { this->EntryTexture.Get(), this->DirectionTexture.Get() })
+  while (static_cast<int>(this->TileTextures.size()) < 2 * (slot + 1))
   {
-    const std::vector<float>& data =
-      tex == this->EntryTexture.Get() ? tile.Entry : tile.Direction;
+    this->TileTextures.push_back(vtkSmartPointer<vtkTextureObject>::New());
+  }
+  vtkTextureObject* entry = this->TileTextures[2 * slot];
+  vtkTextureObject* direction = this->TileTextures[2 * slot + 1];
+  for (vtkTextureObject* tex : { entry, direction })
+  {
+    if (!AllocateState(tex, win, tileSize, tileSize))
+    {
+      this->Error = "could not allocate the tile ray textures";
+      return;
+    }
     tex->Bind();
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, tile.X0, tile.Y0, tile.Width, tile.Height, GL_RGBA,
-      GL_FLOAT, data.data());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.Width, tile.Height, GL_RGBA, GL_FLOAT,
+      (tex == entry ? tile.Entry : tile.Direction).data());
   }
 
   {
@@ -349,15 +356,17 @@ void vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
     win->GetShaderCache()->ReadyShaderProgram(this->SlabQuad->Program);
     vtkShaderProgram* p = this->SlabQuad->Program;
     this->SetIntegrationUniforms(p);
-    this->EntryTexture->Activate();
-    this->DirectionTexture->Activate();
-    p->SetUniformi("entryTex", this->EntryTexture->GetTextureUnit());
-    p->SetUniformi("directionTex", this->DirectionTexture->GetTextureUnit());
+    entry->Activate();
+    direction->Activate();
+    p->SetUniformi("entryTex", entry->GetTextureUnit());
+    p->SetUniformi("directionTex", direction->GetTextureUnit());
     const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
     p->SetUniform2f("viewSize", size);
+    const int origin[2] = { tile.X0, tile.Y0 };
+    p->SetUniform2i("tileOrigin", origin);
     this->SlabQuad->Render();
-    this->EntryTexture->Deactivate();
-    this->DirectionTexture->Deactivate();
+    entry->Deactivate();
+    direction->Deactivate();
     this->DeactivateIntegrationTextures();
   }
   glFlush(); // let the GPU start on this tile while the CPU goes on
@@ -602,8 +611,11 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   this->TableTexture->ReleaseGraphicsResources(win);
   this->GradientTableTexture->ReleaseGraphicsResources(win);
   this->UploadedGradientTable.clear();
-  this->EntryTexture->ReleaseGraphicsResources(win);
-  this->DirectionTexture->ReleaseGraphicsResources(win);
+  for (vtkTextureObject* tex : this->TileTextures)
+  {
+    tex->ReleaseGraphicsResources(win);
+  }
+  this->TileTextures.clear();
   this->SlabTexture->ReleaseGraphicsResources(win);
   this->HoleTexture->ReleaseGraphicsResources(win);
   this->VolumeTime = 0;

@@ -15,6 +15,7 @@
 #include "vtkHybridShaderComposer.h"             // for vtkHybridShaderFeatures
 #include "vtkNew.h"                              // for vtkNew
 #include "vtkObject.h"
+#include "vtkSmartPointer.h" // for vtkSmartPointer
 
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
@@ -61,11 +62,15 @@ public:
   /// Upload the transfer-function table (when it changed).
   bool UploadTable(vtkOpenGLRenderWindow* win, vtkHybridTransferFunctionTable* table);
 
-  /// Size the per-pixel textures to the viewport and clear the slab state.
+  /// Size the state textures to the viewport and clear the slab state.
   bool BeginFrame(vtkOpenGLRenderWindow* win, int width, int height,
     const vtkHybridShaderFeatures& features, float terminationDepth);
-  /// Upload one tile's rays and draw its slab pass (scissored to the tile).
-  void DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile);
+  /**
+   * Upload one tile's rays and draw its slab pass (scissored to the tile). `slot`: the tile's
+   * number in this frame; every slot has textures of its own, so that uploading tile i + 1
+   * never waits for the GPU to finish reading tile i (what one shared texture would force).
+   */
+  void DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, int tileSize);
   /**
    * Draw the hole filling. `points`: 4 floats a hole (x, y, first segment, count);
    * `segments`: 8 floats a segment. `pixels`: as viewport passes over `rects` (x0, y0, x1, y1
@@ -107,8 +112,7 @@ protected:
   vtkNew<vtkTextureObject> VolumeTexture;
   vtkNew<vtkTextureObject> TableTexture;
   vtkNew<vtkTextureObject> GradientTableTexture;
-  vtkNew<vtkTextureObject> EntryTexture;
-  vtkNew<vtkTextureObject> DirectionTexture;
+  std::vector<vtkSmartPointer<vtkTextureObject>> TileTextures; // entry, direction per slot
   vtkNew<vtkTextureObject> SlabTexture;
   vtkNew<vtkTextureObject> HoleTexture;
   vtkNew<vtkTextureObject> SegmentTexture;

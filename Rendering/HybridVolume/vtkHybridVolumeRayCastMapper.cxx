@@ -523,7 +523,12 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
       continue; // no GPU draw for a tile that no ray enters
     }
     t = Clock::now();
-    this->Passes->DrawSlab(win, tile);
+    this->Passes->DrawSlab(win, tile, st.TilesDrawn, ts);
+    if (!this->Passes->GetError().empty())
+    {
+      this->LastError = this->Passes->GetError();
+      return false;
+    }
     if (this->SynchronizeStages)
     {
       glFinish();
