@@ -256,6 +256,7 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   p->SetUniform2f("tableMap", this->TableMap);
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);
+  p->SetUniformf("kahanOne", 1.0f);
   if (this->Features.BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND)
   {
     p->SetUniform2f("averageMap", this->AverageMap);
@@ -375,7 +376,7 @@ void vtkHybridRayCastPasses::DrawSlab(
 //------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   const std::vector<float>& points, const std::vector<float>& segments, bool pixels,
-  const std::vector<int>& rects)
+  const std::vector<int>& rects, int unroll)
 {
   if (!AllocateState(this->HoleTexture, win, this->Width, this->Height) ||
     !AttachAndClear(this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height,
@@ -389,6 +390,7 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   }
   vtkHybridShaderFeatures f = this->Features;
   f.HolePixels = pixels;
+  f.Unroll = unroll;
   std::string fs;
   if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::HOLE, f, fs, this->Error))
   {

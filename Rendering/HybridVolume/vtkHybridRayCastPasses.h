@@ -77,7 +77,8 @@ public:
    * each: the tiles that have holes) reading a per-pixel hole index texture; else as GL_POINTS.
    */
   void DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<float>& points,
-    const std::vector<float>& segments, bool pixels, const std::vector<int>& rects);
+    const std::vector<float>& segments, bool pixels, const std::vector<int>& rects,
+    int unroll);
   /**
    * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
    * viewport; `holes`: add the hole-filling state (the frame had a hole pass).

@@ -64,6 +64,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
       names.emplace_back("composite");
   }
   names.emplace_back(this->Linear ? "linear" : "nearest");
+  if (this->Unroll > 1)
+  {
+    names.emplace_back("unrolled_" + std::to_string(this->Unroll));
+  }
   if (this->GradientOpacity)
   {
     names.emplace_back("gradient_opacity");
@@ -157,12 +161,36 @@ bool vtkHybridShaderComposer::FragmentShader(
            "uniform vec3 lightSpecular[8];\n";
     impl += hybridShading;
   }
+  // The unrolled block of hybridIntegrate (see the comment there), only when a ray needs it.
+  const int unroll = f.Unroll;
+  if (unroll > 1)
+  {
+    dec += "#define HYBRID_UNROLL " + std::to_string(unroll) + "\n";
+  }
+  std::string unrolled;
+  for (int i = 0; i < unroll && unroll > 1; ++i)
+  {
+    unrolled += "    if (hybridSample(q0 + float(k + " + std::to_string(i) +
+      ") * dq, dq, ds, acc, comp)) { return true; }\n";
+  }
   if (!Replace(integrate, "//HYBRID::IntegrateDec", dec, error) ||
-    !Replace(integrate, "//HYBRID::IntegrateImpl", impl, error))
+    !Replace(integrate, "//HYBRID::IntegrateImpl", impl, error) ||
+    !Replace(integrate, "//HYBRID::Unrolled", unrolled, error))
   {
     return false;
   }
   return Replace(source, "//HYBRID::Integrate", integrate, error);
+}
+
+//------------------------------------------------------------------------------
+int vtkHybridShaderComposer::UnrollFor(double samples)
+{
+  int unroll = 1;
+  while (unroll < 256 && samples / unroll > 60000.0)
+  {
+    unroll *= 2;
+  }
+  return unroll;
 }
 
 //------------------------------------------------------------------------------

@@ -22,11 +22,12 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Shading = false;       ///< Blinn-Phong with the renderer's lights (composite only)
   bool GradientOpacity = false; ///< opacity scaled by the gradient-opacity function (composite)
   bool HolePixels = false;    ///< hole filling as a viewport pass (else GL_POINTS)
+  int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
       this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
-      this->HolePixels == o.HolePixels;
+      this->HolePixels == o.HolePixels && this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).
@@ -47,6 +48,14 @@ public:
     int pass, const vtkHybridShaderFeatures& f, std::string& source, std::string& error);
   /// Vertex shader of the hole-filling points.
   static std::string HoleVertexShader();
+
+  /**
+   * The unroll factor a pass needs for rays of up to `samples` samples: 1 (a plain loop) up to
+   * 60000 samples, else the power of two that keeps the loop under 60000 iterations (at most
+   * 256). Mesa's llvmpipe ends a shader invocation's loops after 65535 iterations in all; GPUs
+   * have no such cap, and unrolling only costs compile time there.
+   */
+  static int UnrollFor(double samples);
 };
 
 #endif

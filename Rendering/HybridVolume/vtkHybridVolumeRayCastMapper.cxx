@@ -8,6 +8,7 @@
 #include "vtkHybridRayGenerator.h"
 #include "vtkHybridRayTile.h"
 #include "vtkHybridScalarVolume.h"
+#include "vtkHybridShaderComposer.h"
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
@@ -246,6 +247,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   features.Linear = linear;
   features.Shading = blend == COMPOSITE_BLEND && property->GetShade(0) != 0;
   features.GradientOpacity = blend == COMPOSITE_BLEND && property->HasGradientOpacity(0);
+  features.Unroll = vtkHybridShaderComposer::UnrollFor(this->SlabSteps);
   st.ShaderFeatures = features.Names();
   if (w < 1 || h < 1 || (blend == COMPOSITE_BLEND && this->Table->IsFullyTransparent()))
   {
@@ -569,6 +571,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   // Step 4: one point per hole ray, its remaining segments in a buffer texture.
   std::vector<float> points, segments;
   std::vector<int> holeTiles; // x0, y0, x1, y1 of each tile that keeps a hole
+  double longestHole = 0.0;
   for (const vtkHybridRayTile& tile : tiles)
   {
     const size_t before = points.size();
@@ -586,6 +589,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
       segments.insert(segments.end(), tile.Segments.begin() + 8 * hole.FirstSegment,
         tile.Segments.begin() + 8 * (hole.FirstSegment + hole.NumberOfSegments));
       st.HoleSamples += hole.RemainingSamples;
+      longestHole = std::max(longestHole, hole.RemainingSamples);
     }
     if (points.size() > before)
     {
@@ -603,7 +607,8 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
       this->HoleTimer->ReusableStart();
     }
     this->Passes->DrawHoles(
-      win, points, segments, this->HoleFillMode == HOLE_FILL_PIXELS, holeTiles);
+      win, points, segments, this->HoleFillMode == HOLE_FILL_PIXELS, holeTiles,
+      vtkHybridShaderComposer::UnrollFor(longestHole));
     if (this->HoleTimer)
     {
       this->HoleTimer->ReusableStop();
@@ -621,6 +626,11 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     st.Passes.emplace_back("hole_filling");
     st.ShaderFeatures.emplace_back(
       this->HoleFillMode == HOLE_FILL_PIXELS ? "hole_pixels" : "hole_points");
+    const int unroll = vtkHybridShaderComposer::UnrollFor(longestHole);
+    if (unroll > 1)
+    {
+      st.ShaderFeatures.emplace_back("hole_unrolled_" + std::to_string(unroll));
+    }
   }
 
   if (this->VerifyPrediction && blend == COMPOSITE_BLEND)
