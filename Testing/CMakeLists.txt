@@ -11,7 +11,7 @@ foreach (_f IN LISTS _hybridvr_module_tests)
 endforeach ()
 
 # Cross-module tests: reference integrator, stability suite, CLI, benchmark smoke test.
-foreach (_sub IN ITEMS Cxx Python Stability)
+foreach (_sub IN ITEMS Cxx Python Stability Benchmark)
   if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt")
     add_subdirectory(${_sub})
   endif ()

@@ -328,6 +328,34 @@ int vtkHybridReferenceIntegrator::Render()
   // --- Scalar normalization (average / additive): finite range of component 0.
   double range[2] = { 0.0, 0.0 };
   scalars->GetFiniteRange(range, 0);
+
+  // --- Non-finite voxels, the project's convention (the mapper's too): NaN and -Inf become
+  // the lowest finite value, +Inf the highest, before any interpolation.
+  // (A volume without any finite value stays as it is: every cell empty, the background.)
+  vtkSmartPointer<vtkDataArray> cleaned;
+  if ((scalars->GetDataType() == VTK_FLOAT || scalars->GetDataType() == VTK_DOUBLE) &&
+    range[0] <= range[1])
+  {
+    const vtkIdType n = scalars->GetNumberOfTuples();
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const double v = scalars->GetComponent(i, 0);
+      if (std::isfinite(v))
+      {
+        continue;
+      }
+      if (!cleaned)
+      {
+        cleaned = vtkSmartPointer<vtkDataArray>::Take(scalars->NewInstance());
+        cleaned->DeepCopy(scalars);
+      }
+      cleaned->SetComponent(i, 0, v > 0.0 ? range[1] : range[0]);
+    }
+    if (cleaned)
+    {
+      scalars = cleaned;
+    }
+  }
   s.ScalarMin = range[0];
   s.ScalarInvWidth = (range[1] > range[0]) ? 1.0 / (range[1] - range[0]) : 0.0;
   if (mode == Blend::Average)

@@ -80,9 +80,10 @@
  * them on; the reference integrates the unshaded emission-absorption model), cropping,
  * clipping planes, 2D transfer functions (refused), several components (component 0 is used).
  *
- * Non-finite voxels: a NaN voxel makes every cell it is a corner of empty (opacity 0, no
- * emission; with nearest interpolation only its own voxel region); +-Inf (and any value
- * beyond +-1e300) is clamped to +-1e300, i.e. it behaves like a very large scalar. Volumes
+ * Non-finite voxels, the project's convention (vtkHybridVolumeRayCastMapper follows it too):
+ * before any interpolation NaN and -Inf become the lowest finite value of component 0, +Inf
+ * the highest. (The kernel itself would still treat a NaN as an empty cell and clamp values
+ * beyond +-1e300.) Volumes
  * with fewer than 2 points along an axis have no thickness and render as background. The
  * output never contains NaN.
  *
