@@ -345,8 +345,9 @@ void vtkHybridRayCastPasses::DrawSlab(
       this->Error = "could not allocate the tile ray textures";
       return;
     }
+    // (Rows of RGBA or RG floats are multiples of 8 bytes: right under any pack/unpack
+    // alignment, so the mapper leaves GL's pixel-store state as VTK set it.)
     tex->Bind();
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.Width, tile.Height, GL_RGBA, GL_FLOAT,
       (tex == entry ? tile.Entry : tile.Direction).data());
   }
@@ -452,7 +453,6 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     else
     {
       tex->Bind();
-      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
       glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RG, GL_FLOAT,
         this->HoleIndex.data());
     }
@@ -586,7 +586,6 @@ std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* 
   state->PushFramebufferBindings();
   this->SlabFramebuffer->Bind(GL_READ_FRAMEBUFFER);
   this->SlabFramebuffer->ActivateReadBuffer(0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 4);
   glReadPixels(0, 0, this->Width, this->Height, GL_RGBA, GL_FLOAT, out.data());
   state->PopFramebufferBindings();
   return out;

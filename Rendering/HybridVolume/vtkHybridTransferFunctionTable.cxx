@@ -114,9 +114,11 @@ void vtkHybridTransferFunctionTable::BuildQueries()
   const int n = this->Size;
   this->VisiblePrefix.assign(n + 1, 0);
   this->TransparentEntries = 0;
+  this->MaxSigma = 0.0f;
   int firstVisible = -1, lastVisible = -1;
   for (int i = 0; i < n; ++i)
   {
+    this->MaxSigma = std::max(this->MaxSigma, this->Table[4 * i + 3]);
     const bool visible = this->Table[4 * i + 3] > 0.0f;
     this->VisiblePrefix[i + 1] = this->VisiblePrefix[i] + (visible ? 1 : 0);
     if (visible)

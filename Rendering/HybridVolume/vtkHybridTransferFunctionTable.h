@@ -94,6 +94,9 @@ public:
   /// True when some scalar in [snMin, snMax] has non-zero opacity.
   bool IsRangeVisible(float snMin, float snMax) const;
 
+  /// The largest extinction in the table (per world unit).
+  float GetMaxSigma() const { return this->MaxSigma; }
+
   /// True when some entry has zero opacity (empty-space skipping can pay off).
   bool HasTransparentRange() const { return this->TransparentEntries > 0; }
   /// True when every entry has zero opacity (nothing to draw).
@@ -125,6 +128,7 @@ protected:
   double DataRange[2] = { 0.0, 1.0 };
   double UnitDistance = 1.0;
   int TransparentEntries = 0;
+  float MaxSigma = 0.0f;
   float VisibleMin = 1.0f;
   float VisibleMax = 0.0f;
   vtkMTimeType PropertyTime = 0;

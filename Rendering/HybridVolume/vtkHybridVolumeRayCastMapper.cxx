@@ -41,6 +41,28 @@ double Ms(Clock::time_point a, Clock::time_point b)
 {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
+// Gradient opacity that can change the image: on, and not the constant 1 that
+// vtkVolumeProperty creates as soon as anyone asks for the function.
+bool HasEffectiveGradientOpacity(vtkVolumeProperty* property)
+{
+  if (!property->HasGradientOpacity(0) || property->GetDisableGradientOpacity(0))
+  {
+    return false;
+  }
+  vtkPiecewiseFunction* go = property->GetGradientOpacity(0);
+  const int n = go->GetSize();
+  for (int i = 0; i < n; ++i)
+  {
+    double node[4];
+    go->GetNodeValue(i, node);
+    if (node[1] != 1.0)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
 void ToArray(vtkMatrix4x4* m, double out[16])
 {
   for (int r = 0; r < 4; ++r)
@@ -246,7 +268,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   features.BlendMode = blend;
   features.Linear = linear;
   features.Shading = blend == COMPOSITE_BLEND && property->GetShade(0) != 0;
-  features.GradientOpacity = blend == COMPOSITE_BLEND && property->HasGradientOpacity(0);
+  features.GradientOpacity = blend == COMPOSITE_BLEND && HasEffectiveGradientOpacity(property);
   features.Unroll = vtkHybridShaderComposer::UnrollFor(this->SlabSteps);
   st.ShaderFeatures = features.Names();
   if (w < 1 || h < 1 || (blend == COMPOSITE_BLEND && this->Table->IsFullyTransparent()))
@@ -386,7 +408,8 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
         glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
         state->PushReadFramebufferBinding();
         glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo);
-        glPixelStorei(GL_PACK_ALIGNMENT, 4);
+        // One float a pixel: rows need pack alignment 1 (VTK's own value) for any width.
+        state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1);
         glReadPixels(x0, y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
         state->PopReadFramebufferBinding();
       }
@@ -428,7 +451,12 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     : -std::log1p(-std::max(this->OpacityThreshold, 0.0));
   // Gradient opacity can only lower the opacity, so the CPU bound would need the gradient:
   // with it on, every candidate stays a hole and the GPU decides.
-  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND && !features.GradientOpacity;
+  // And no prediction when no ray can saturate within the slab: N steps of at most the
+  // table's largest extinction stay below the termination depth.
+  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND &&
+    !features.GradientOpacity &&
+    static_cast<double>(this->SlabSteps) * st.SampleDistance * this->Table->GetMaxSigma() >=
+      tauMax;
   this->Predictor->SetVolume(this->Volume);
   this->Predictor->SetTable(this->Table);
   this->Predictor->SetTerminationDepth(tauMax);
@@ -773,7 +801,7 @@ void vtkHybridVolumeRayCastMapper::ComputeShading(vtkRenderer* ren, vtkVolumePro
     ++sh.LightCount;
   }
 
-  if (property->HasGradientOpacity(0))
+  if (HasEffectiveGradientOpacity(property))
   {
     vtkPiecewiseFunction* go = property->GetGradientOpacity(0);
     double r[2];
@@ -797,15 +825,27 @@ void vtkHybridVolumeRayCastMapper::ComputeShading(vtkRenderer* ren, vtkVolumePro
 //------------------------------------------------------------------------------
 void vtkHybridVolumeRayCastMapper::Balance()
 {
-  // Hill climbing on the frame time: keep stepping N the same way while frames get faster.
+  // Hill climbing on the frame time: keep stepping N the same way while frames get faster;
+  // on a slower frame turn back with a smaller step. Once the step is below 5 % N stays, until
+  // the frame time drifts by more than 25 % from the settled one (a new view, new data).
   const double ms = this->Statistics.FrameMs;
+  const double magnitude = std::fabs(std::log(this->BalanceFactor));
+  if (magnitude < std::log(1.05))
+  {
+    if (this->BalanceLastMs > 0.0 && std::fabs(ms - this->BalanceLastMs) > 0.25 * this->BalanceLastMs)
+    {
+      this->BalanceFactor = 1.5; // probe again
+      this->BalanceLastMs = ms;
+    }
+    return;
+  }
   if (this->BalanceLastMs > 0.0 && ms > this->BalanceLastMs)
   {
-    this->BalanceFactor = 1.0 / this->BalanceFactor;
+    this->BalanceFactor = 1.0 / std::sqrt(this->BalanceFactor); // back, half the log step
   }
   this->BalanceLastMs = ms;
   const int next = static_cast<int>(std::lround(this->SlabSteps * this->BalanceFactor));
-  this->SlabSteps = std::min(4096, std::max(1, next == this->SlabSteps ? next + 1 : next));
+  this->SlabSteps = std::min(4096, std::max(1, next));
 }
 
 //------------------------------------------------------------------------------
