@@ -52,6 +52,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
     << ", \"shader_features\": " << List(this->ShaderFeatures)
     << ", \"passes\": " << List(this->Passes)
-    << ", \"cpu_features\": " << List(this->CPUFeatures) << "}";
+    << ", \"cpu_features\": " << List(this->CPUFeatures)
+    << ", \"hole_prediction_skipped\": \"" << this->PredictionSkipped << "\"}";
   return s.str();
 }

@@ -44,6 +44,9 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   std::vector<std::string> ShaderFeatures;
   std::vector<std::string> Passes;
   std::vector<std::string> CPUFeatures; ///< CPU work that ran (empty-space skipping, ...)
+  /// Why hole prediction was left out ("" when it ran or does not apply): "cannot_saturate"
+  /// (N samples cannot reach the termination depth), "spared_nothing_last_frame" (same scene).
+  std::string PredictionSkipped;
 
   /// One JSON object.
   std::string ToJSON() const;

@@ -452,11 +452,24 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   // Gradient opacity can only lower the opacity, so the CPU bound would need the gradient:
   // with it on, every candidate stays a hole and the GPU decides.
   // And no prediction when no ray can saturate within the slab: N steps of at most the
-  // table's largest extinction stay below the termination depth.
-  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND &&
-    !features.GradientOpacity &&
+  // table's largest extinction stay below the termination depth; nor when the last frame of
+  // the very same scene (camera, volume, property, data, mapper settings) proved almost no ray
+  // saturated: the GPU checks every hole anyway.
+  vtkMTimeType sceneTime = std::max(ren->GetActiveCamera()->GetMTime(), vol->GetMTime());
+  sceneTime = std::max(sceneTime, property->GetMTime());
+  sceneTime = std::max(sceneTime, this->Table->GetMTime());
+  sceneTime = std::max(sceneTime, this->Volume->GetBuildTime());
+  sceneTime = std::max(sceneTime, this->GetMTime());
+  const bool provedUseless = !this->PredictionPaysOff && sceneTime == this->PredictionSceneTime;
+  const bool canSaturate =
     static_cast<double>(this->SlabSteps) * st.SampleDistance * this->Table->GetMaxSigma() >=
-      tauMax;
+    tauMax;
+  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND &&
+    !features.GradientOpacity && canSaturate && !provedUseless;
+  if (this->HolePrediction && blend == COMPOSITE_BLEND && !features.GradientOpacity && !predict)
+  {
+    st.PredictionSkipped = !canSaturate ? "cannot_saturate" : "spared_nothing_last_frame";
+  }
   this->Predictor->SetVolume(this->Volume);
   this->Predictor->SetTable(this->Table);
   this->Predictor->SetTerminationDepth(tauMax);
@@ -594,6 +607,21 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   if (predicted)
   {
     st.Passes.emplace_back("hole_prediction");
+  }
+  if (predict)
+  {
+    // Worth it again next frame only if it spared a noticeable share of the holes.
+    long long candidates = 0;
+    for (const vtkHybridRayTile& tile : tiles)
+    {
+      candidates += static_cast<long long>(tile.Holes.size());
+    }
+    this->PredictionPaysOff = st.PredictedSaturated * 100 >= candidates;
+    this->PredictionSceneTime = sceneTime;
+  }
+  else if (!provedUseless)
+  {
+    this->PredictionPaysOff = true;
   }
 
   // Step 4: one point per hole ray, its remaining segments in a buffer texture.

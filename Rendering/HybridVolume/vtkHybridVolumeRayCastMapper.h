@@ -119,7 +119,10 @@ public:
    * Predict on the CPU, while the GPU renders the slabs, which rays the slab pass saturates,
    * so that they get no hole work: no point (HOLE_FILL_POINTS), and no hole draw for a tile
    * whose rays all saturate, no hole pass at all when every ray does (HOLE_FILL_PIXELS).
-   * Off: every ray with samples left is a hole and the GPU checks. Default on.
+   * Off: every ray with samples left is a hole and the GPU checks. Default on. Even when on,
+   * the mapper leaves it out when no ray can saturate within SlabSteps samples, and for a
+   * frame of an unchanged scene (camera, volume, property, data) whose last prediction spared
+   * under 1 % of the holes.
    */
   vtkSetMacro(HolePrediction, bool);
   vtkGetMacro(HolePrediction, bool);
@@ -230,6 +233,10 @@ protected:
   vtkMTimeType ClassifiedTableTime = 0;
   vtkMTimeType ClassifiedGridTime = 0;
   int ClassifiedMode = -1;
+
+  // Hole prediction that found (almost) nothing is not repeated for an unchanged scene.
+  bool PredictionPaysOff = true;
+  vtkMTimeType PredictionSceneTime = 0;
 
   // AutoBalance state.
   double BalanceLastMs = -1.0;

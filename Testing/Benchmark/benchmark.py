@@ -4,7 +4,7 @@
 Runs build/bin/hybridvr-benchmark once per scene (one process, one window, the reference image
 cached next to the results) over a list of mapper configurations: the hybrid mapper with several
 slab steps N, tile sizes, hole prediction and empty-space skipping on/off, hole filling by points
-or by pixels, AutoBalance, at sample distances of 1, 0.5 and 0.25 voxel; vtkGPUVolumeRayCastMapper
+or by pixels, AutoBalance, at sample distances of 2, 1, 0.5 and 0.25 voxel; vtkGPUVolumeRayCastMapper
 and vtkFixedPointVolumeRayCastMapper at the same sample distances. Every error number is
 vtkOIIOImageCompare's (RMSE, max abs, PSNR over RGBA) against vtkHybridReferenceIntegrator.
 
@@ -53,7 +53,7 @@ def log(msg):
 def configs(quick):
     """The configurations of one scene: VTK's mappers first, then the hybrid mapper."""
     rows = []
-    sds = [1.0, 0.5] if quick else [1.0, 0.5, 0.25]
+    sds = [1.0, 0.5] if quick else [2.0, 1.0, 0.5, 0.25]
     for sdf in sds:
         rows.append({"mapper": "vtk-gpu", "sdf": sdf})
     for sdf in ([0.5] if quick else sds):
@@ -212,10 +212,10 @@ def sd_key(r):
 
 def speedups(rows):
     """speedup vs vtk-gpu at the same sample distance (vtk-gpu median / row median)."""
-    gpu = {sd_key(r): r["median_ms"] for r in ok_rows(rows) if r["mapper"] == "vtk-gpu"}
+    gpu = {(r["scene"], sd_key(r)): r["median_ms"] for r in ok_rows(rows) if r["mapper"] == "vtk-gpu"}
     out = {}
     for r in ok_rows(rows):
-        g = gpu.get(sd_key(r))
+        g = gpu.get((r["scene"], sd_key(r)))
         out[id(r)] = g / r["median_ms"] if g and r["median_ms"] > 0 else None
     return out
 

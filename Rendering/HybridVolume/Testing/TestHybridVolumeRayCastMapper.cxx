@@ -116,7 +116,21 @@ int Composite(bool nearest, bool points = false)
   Check(j.find("\"gradient") == std::string::npos, "no gradient code without gradient features");
   Check(j.find("empty_space_skipping") != std::string::npos, "empty-space skipping ran");
   Check(c.Hybrid->GetNumberOfSkippedSamples() > 0, "samples were skipped");
-  Check(RanPass(j, "slab") && RanPass(j, "hole_prediction"), "slab pass and prediction ran");
+  Check(RanPass(j, "slab"), "slab pass ran");
+  // Prediction runs on a frame of a changed scene; when it spared no hole, the next frame of
+  // the same scene leaves it out (the GPU checks every hole anyway).
+  c.S.Renderer->GetActiveCamera()->Azimuth(1.0);
+  c.S.Render(c.Hybrid);
+  const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+  Check(RanPass(c.Hybrid->GetFrameStatisticsJSON(), "hole_prediction"),
+    "prediction ran after the camera moved");
+  const bool spared = st.PredictedSaturated * 100 >= st.HoleCandidates;
+  c.S.Render(c.Hybrid);
+  const std::string j2 = c.Hybrid->GetFrameStatisticsJSON();
+  Check(spared == RanPass(j2, "hole_prediction") &&
+      (spared || j2.find("spared_nothing_last_frame") != std::string::npos),
+    "prediction repeated only if it spared holes (" + std::to_string(st.PredictedSaturated) + " of " +
+      std::to_string(st.HoleCandidates) + ")");
   return 0;
 }
 
