@@ -96,32 +96,6 @@ std::string Join(const std::string& path, const std::string& key)
   return path.empty() ? key : path + "." + key;
 }
 
-std::string OneLine(std::string text)
-{
-  for (char& c : text)
-  {
-    if (c == '\n' || c == '\r' || c == '\t')
-    {
-      c = ' ';
-    }
-  }
-  // Collapse runs of blanks and trim.
-  std::string out;
-  for (char c : text)
-  {
-    if (c == ' ' && (out.empty() || out.back() == ' '))
-    {
-      continue;
-    }
-    out += c;
-  }
-  while (!out.empty() && out.back() == ' ')
-  {
-    out.pop_back();
-  }
-  return out;
-}
-
 std::string Lower(std::string text)
 {
   std::transform(text.begin(), text.end(), text.begin(),
@@ -758,7 +732,7 @@ public:
       {
         continue;
       }
-      line = OneLine(line);
+      line = vtkHybridScene::OneLine(line);
       if (line.empty())
       {
         continue;
@@ -770,7 +744,7 @@ public:
       {
         line = line.substr(close + 3);
       }
-      return OneLine(line);
+      return vtkHybridScene::OneLine(line);
     }
     return std::string();
   }
@@ -796,7 +770,7 @@ public:
     std::string line;
     while (std::getline(lines, line))
     {
-      line = OneLine(line);
+      line = vtkHybridScene::OneLine(line);
       if (!line.empty())
       {
         return line;
@@ -1628,4 +1602,31 @@ void vtkHybridScene::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "CameraParallelProjection: " << (this->CameraParallelProjection ? "true" : "false")
      << "\n";
   os << indent << "CameraParallelScale: " << this->CameraParallelScale << "\n";
+}
+
+//------------------------------------------------------------------------------
+std::string vtkHybridScene::OneLine(std::string text)
+{
+  for (char& c : text)
+  {
+    if (c == '\n' || c == '\r' || c == '\t')
+    {
+      c = ' ';
+    }
+  }
+  // Collapse runs of blanks and trim.
+  std::string out;
+  for (char c : text)
+  {
+    if (c == ' ' && (out.empty() || out.back() == ' '))
+    {
+      continue;
+    }
+    out += c;
+  }
+  while (!out.empty() && out.back() == ' ')
+  {
+    out.pop_back();
+  }
+  return out;
 }

@@ -103,6 +103,12 @@ public:
   vtkTypeMacro(vtkHybridScene, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /**
+   * `text` as one line: line breaks and tabs become blanks, runs of blanks collapse, the ends
+   * are trimmed (every error message of the scene and of the hybridvr program goes through it).
+   */
+  static std::string OneLine(std::string text);
+
   ///@{
   /**
    * Load a scene from a file, or from a JSON string whose relative paths are relative to

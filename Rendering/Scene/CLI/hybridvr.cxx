@@ -169,29 +169,9 @@ extern "C" void hybridvrSignalHandler(int sig)
   ::_exit(sig == SIGINT || sig == SIGTERM ? 130 : 1);
 }
 
-std::string OneLine(std::string text)
+std::string OneLine(const std::string& text)
 {
-  for (char& c : text)
-  {
-    if (c == '\n' || c == '\r' || c == '\t')
-    {
-      c = ' ';
-    }
-  }
-  std::string out;
-  for (char c : text)
-  {
-    if (c == ' ' && (out.empty() || out.back() == ' '))
-    {
-      continue;
-    }
-    out += c;
-  }
-  while (!out.empty() && out.back() == ' ')
-  {
-    out.pop_back();
-  }
-  return out;
+  return vtkHybridScene::OneLine(text);
 }
 
 //------------------------------------------------------------------------------
