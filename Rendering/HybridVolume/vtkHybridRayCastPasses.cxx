@@ -315,7 +315,6 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
   {
     return false;
   }
-  const bool resized = width != this->Width || height != this->Height;
   this->Width = width;
   this->Height = height;
   if (!AllocateState(this->SlabTexture, win, width, height))
@@ -323,7 +322,6 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
     this->Error = "could not allocate the per-pixel ray textures";
     return false;
   }
-  (void)resized;
   return AttachAndClear(this->SlabFramebuffer, this->SlabTexture, win, width, height, this->Error);
 }
 
@@ -600,7 +598,6 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
   this->ProgramsReady = false;
-  this->HoleProgram = nullptr;
   this->PointArrayProgram = nullptr;
   this->PointArray->ReleaseGraphicsResources();
   this->PointBuffer->ReleaseGraphicsResources();

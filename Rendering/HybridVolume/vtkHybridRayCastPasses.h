@@ -127,8 +127,7 @@ protected:
   vtkNew<vtkTextureObject> HoleIndexTexture;
   std::vector<float> HoleIndex;
   std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[2]; // without / with the hole state
-  vtkShaderProgram* HoleProgram = nullptr; // owned by the window's shader cache
-  vtkShaderProgram* PointArrayProgram = nullptr;
+  vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
 
   vtkHybridShaderFeatures Features;
   vtkHybridShaderFeatures HoleQuadFeatures;

@@ -559,6 +559,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     gen->Generate(tile);
     st.RayDeterminationMs += Ms(t, Clock::now());
     st.Rays += tile.Rays;
+    st.HoleCandidates += static_cast<long long>(tile.Holes.size());
     st.SlabSamples += tile.SlabSamples;
     st.SkippedSamples += std::max(0.0, tile.BoxSamples - tile.PlannedSamples);
     if (tile.Rays == 0)
@@ -611,12 +612,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   if (predict)
   {
     // Worth it again next frame only if it spared a noticeable share of the holes.
-    long long candidates = 0;
-    for (const vtkHybridRayTile& tile : tiles)
-    {
-      candidates += static_cast<long long>(tile.Holes.size());
-    }
-    this->PredictionPaysOff = st.PredictedSaturated * 100 >= candidates;
+    this->PredictionPaysOff = st.PredictedSaturated * 100 >= st.HoleCandidates;
     this->PredictionSceneTime = sceneTime;
   }
   else if (!provedUseless)
@@ -633,7 +629,6 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
     const size_t before = points.size();
     for (size_t k = 0; k < tile.Holes.size(); ++k)
     {
-      ++st.HoleCandidates;
       if (tile.PredictedSaturated.size() == tile.Holes.size() && tile.PredictedSaturated[k])
       {
         continue;
