@@ -113,6 +113,7 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
   const int py = tile.Y0 + row;
   const double d = this->SampleDistance;
   std::vector<double> intervals, merged, segments;
+  std::vector<std::pair<double, double>> pairs;
   for (int col = 0; col < tile.Width; ++col)
   {
     const int px = tile.X0 + col;
@@ -212,16 +213,21 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
     {
       continue;
     }
-    // Union of the box intervals, front to back.
+    // Union of the box intervals, front to back (one box: nothing to merge).
     merged.clear();
+    if (intervals.size() == 2)
     {
-      std::vector<std::pair<double, double>> iv;
+      merged = intervals;
+    }
+    else
+    {
+      pairs.clear();
       for (size_t i = 0; i < intervals.size(); i += 2)
       {
-        iv.emplace_back(intervals[i], intervals[i + 1]);
+        pairs.emplace_back(intervals[i], intervals[i + 1]);
       }
-      std::sort(iv.begin(), iv.end());
-      for (const auto& v : iv)
+      std::sort(pairs.begin(), pairs.end());
+      for (const auto& v : pairs)
       {
         if (!merged.empty() && v.first <= merged.back())
         {

@@ -65,7 +65,8 @@ def test_drop_in_replacement_and_statistics():
     coverage = sum(1 for v in b[3::4] if v > 0.02) / (len(b) / 4)
     assert coverage > 0.05, "blank image"
     assert rmse(a, b) < 0.01
-    stats = json.loads(hybrid.GetFrameStatisticsJSON())
+    stats = hybridvr.frame_statistics(hybrid)
+    assert stats == json.loads(hybrid.GetFrameStatisticsJSON())
     for key in ("frame_ms", "stages_ms", "rays", "hole_rays", "gpu_samples", "skipped_samples",
                 "shader_features", "passes"):
         assert key in stats

@@ -27,3 +27,12 @@ for _name in _MODULES:
         if _key.startswith("vtk"):
             globals()[_key] = getattr(_mod, _key)
 del _importlib, _name
+
+
+def frame_statistics(mapper):
+    """The last frame's statistics of a vtkHybridVolumeRayCastMapper as a dict (the keys of
+    DESIGN.md section 4: frame_ms, stages_ms, rays, hole_rays, gpu_samples, skipped_samples,
+    shader_features, passes, and the mapper's own)."""
+    import json
+
+    return json.loads(mapper.GetFrameStatisticsJSON())
