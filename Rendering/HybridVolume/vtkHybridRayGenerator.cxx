@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 vtkStandardNewMacro(vtkHybridRayGenerator);
@@ -18,6 +19,18 @@ void Transform(const double m[16], const double in[4], double out[4])
   {
     out[r] = m[4 * r] * in[0] + m[4 * r + 1] * in[1] + m[4 * r + 2] * in[2] + m[4 * r + 3] * in[3];
   }
+}
+
+// A fixed pseudo-random number in [0, 1) for a pixel (integer hash, no state).
+double PixelHash(int x, int y)
+{
+  uint32_t h = static_cast<uint32_t>(x) * 0x8da6b343u ^ static_cast<uint32_t>(y) * 0xd8163841u;
+  h ^= h >> 15;
+  h *= 0x2c1b3c6du;
+  h ^= h >> 12;
+  h *= 0x297a2d39u;
+  h ^= h >> 15;
+  return (h >> 8) * (1.0 / 16777216.0);
 }
 
 // Clip [t0, t1] of p(t) = o + t d by the box; returns false when nothing is left.
@@ -117,6 +130,7 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
   for (int col = 0; col < tile.Width; ++col)
   {
     const int px = tile.X0 + col;
+    const double offset = this->Jitter ? PixelHash(px, py) : 0.5;
     const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
     const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
     double ndcNear[4] = { nx, ny, -1.0, 1.0 }, ndcFar[4] = { nx, ny, 1.0, 1.0 };
@@ -276,7 +290,7 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
         continue; // beyond float-exact counts: the caller limits the sample distance
       }
       const double ds = L / n;
-      const double t = segments[i] + 0.5 * ds;
+      const double t = segments[i] + offset * ds;
       double q[3], step[3];
       for (int a = 0; a < 3; ++a)
       {

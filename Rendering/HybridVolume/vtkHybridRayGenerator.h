@@ -60,6 +60,16 @@ public:
   vtkGetMacro(SlabSteps, int);
   ///@}
 
+  ///@{
+  /**
+   * Jitter each segment's first sample by a per-pixel offset in [0, 1) of a step (a fixed hash
+   * of the pixel, so CPU prediction and GPU see the same positions) instead of the step's
+   * midpoint. Trades banding for noise. Default off.
+   */
+  vtkSetMacro(Jitter, bool);
+  vtkGetMacro(Jitter, bool);
+  ///@}
+
   /// Fill `tile` (its X0, Y0, Width, Height must be set).
   void Generate(vtkHybridRayTile& tile) const;
 
@@ -79,6 +89,7 @@ protected:
   const vtkHybridMacroCellGrid* Grid = nullptr;
   double SampleDistance = 1.0;
   int SlabSteps = 32;
+  bool Jitter = false;
 
 private:
   vtkHybridRayGenerator(const vtkHybridRayGenerator&) = delete;

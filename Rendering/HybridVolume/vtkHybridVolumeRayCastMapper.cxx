@@ -445,6 +445,11 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   gen->SetGrid(classify >= 0 ? this->Grid.Get() : nullptr);
   gen->SetSampleDistance(st.SampleDistance);
   gen->SetSlabSteps(this->SlabSteps);
+  gen->SetJitter(this->UseJittering);
+  if (this->UseJittering)
+  {
+    st.CPUFeatures.emplace_back("jittering");
+  }
 
   const double tauMax = this->OpacityThreshold >= 1.0
     ? 1e30
@@ -894,6 +899,7 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
   os << indent << "OpacityThreshold: " << this->OpacityThreshold << "\n";
   os << indent << "MacroCellSize: " << this->MacroCellSize << "\n";
+  os << indent << "UseJittering: " << this->UseJittering << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "HolePrediction: " << this->HolePrediction << "\n";
   os << indent << "VerifyPrediction: " << this->VerifyPrediction << "\n";

@@ -102,6 +102,17 @@ public:
   ///@}
 
   ///@{
+  /**
+   * Offset each ray's samples by a fixed per-pixel fraction of a step (as
+   * vtkGPUVolumeRayCastMapper::UseJittering does with a noise texture): trades banding
+   * (wood-grain rings) for fine noise. Default off.
+   */
+  vtkSetMacro(UseJittering, bool);
+  vtkGetMacro(UseJittering, bool);
+  vtkBooleanMacro(UseJittering, bool);
+  ///@}
+
+  ///@{
   /// Voxels per macro-cell edge for empty-space skipping. Default 8.
   vtkSetClampMacro(MacroCellSize, int, 1, 256);
   vtkGetMacro(MacroCellSize, int);
@@ -213,6 +224,7 @@ protected:
   bool AutoAdjustSampleDistances = false;
   double OpacityThreshold = 0.998;
   int MacroCellSize = 8;
+  bool UseJittering = false;
   bool EmptySpaceSkipping = true;
   bool HolePrediction = true;
   bool VerifyPrediction = false;

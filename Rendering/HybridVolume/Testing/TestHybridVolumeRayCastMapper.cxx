@@ -417,6 +417,17 @@ int Balance()
         std::to_string(steps.back()) + ") matches");
   }
   Check(steps.front() != 16, "AutoBalance changes SlabSteps");
+  // Jittering: noise instead of banding, same image on average, finite, named.
+  c.Hybrid->AutoBalanceOff();
+  c.Hybrid->UseJitteringOn();
+  std::vector<float> jittered = c.S.Render(c.Hybrid);
+  c.Hybrid->UseJitteringOff();
+  Check(AllFinite(jittered) && RMSE(ref, jittered) < 0.01, "jittered image matches");
+  c.Hybrid->UseJitteringOn();
+  c.S.Render(c.Hybrid);
+  Check(c.Hybrid->GetFrameStatisticsJSON().find("\"jittering\"") != std::string::npos,
+    "jittering named");
+  c.Hybrid->UseJitteringOff();
   // AutoAdjustSampleDistances: half the smallest world spacing.
   c.Hybrid->AutoBalanceOff();
   c.Hybrid->AutoAdjustSampleDistancesOn();

@@ -635,6 +635,7 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
     m->SetSampleDistance(scene->GetSampleDistance());
     m->SetAutoAdjustSampleDistances(false);
     m->SetAutoBalance(false); // N is the scene's slab_steps
+    m->SetUseJittering(scene->GetJitter());
     hybrid = m;
     mapper = m;
   }
