@@ -97,7 +97,66 @@ vtkIdType vtkHybridMacroCellGrid::Classify(vtkHybridTransferFunctionTable* table
     nonEmpty += local;
   });
   this->NonEmpty = nonEmpty;
+  this->ComputeDistances();
   return this->NonEmpty;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridMacroCellGrid::ComputeDistances()
+{
+  // Chebyshev (chessboard) distance in blocks to the nearest non-empty block, capped at 255:
+  // two raster passes over the 26-neighbourhood give it exactly.
+  const int* g = this->GridDims;
+  this->Distance.resize(this->Empty.size());
+  for (size_t id = 0; id < this->Empty.size(); ++id)
+  {
+    this->Distance[id] = this->Empty[id] ? 255 : 0;
+  }
+  auto at = [g](int i, int j, int k) {
+    return (static_cast<size_t>(k) * g[1] + j) * g[0] + i;
+  };
+  for (int pass = 0; pass < 2; ++pass)
+  {
+    const int s = pass == 0 ? 1 : -1;
+    for (int kk = 0; kk < g[2]; ++kk)
+    {
+      const int k = pass == 0 ? kk : g[2] - 1 - kk;
+      for (int jj = 0; jj < g[1]; ++jj)
+      {
+        const int j = pass == 0 ? jj : g[1] - 1 - jj;
+        for (int ii = 0; ii < g[0]; ++ii)
+        {
+          const int i = pass == 0 ? ii : g[0] - 1 - ii;
+          uint8_t& d = this->Distance[at(i, j, k)];
+          if (d == 0)
+          {
+            continue;
+          }
+          // The 13 neighbours already visited in this pass's scan order.
+          for (int dk = -1; dk <= 0; ++dk)
+          {
+            for (int dj = -1; dj <= 1; ++dj)
+            {
+              for (int di = -1; di <= 1; ++di)
+              {
+                if (dk == 0 && (dj > 0 || (dj == 0 && di >= 0)))
+                {
+                  continue;
+                }
+                const int ni = i + s * di, nj = j + s * dj, nk = k + s * dk;
+                if (ni < 0 || nj < 0 || nk < 0 || ni >= g[0] || nj >= g[1] || nk >= g[2])
+                {
+                  continue;
+                }
+                const int nd = this->Distance[at(ni, nj, nk)] + 1;
+                d = static_cast<uint8_t>(std::min<int>(d, std::min(nd, 255)));
+              }
+            }
+          }
+        }
+      }
+    }
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -109,34 +168,43 @@ void vtkHybridMacroCellGrid::Traverse(const double q0[3], const double dq[3], do
     return;
   }
   const double bs = this->BlockSize;
+  const double nudge = 1e-9 * (tOut - tIn);
   int cell[3], step[3];
   double tMax[3], tDelta[3];
-  const double tMid = tIn + 1e-9 * (tOut - tIn);
-  for (int a = 0; a < 3; ++a)
-  {
-    const double p = q0[a] + tMid * dq[a];
-    int c = static_cast<int>(std::floor(p / bs));
-    c = std::min(std::max(c, 0), this->GridDims[a] - 1);
-    cell[a] = c;
-    if (dq[a] > 0.0)
+  // Start the 3D DDA at t (in the cell the ray is in just after t). False: outside the grid.
+  auto enter = [&](double t) {
+    for (int a = 0; a < 3; ++a)
     {
-      step[a] = 1;
-      tMax[a] = ((c + 1) * bs - q0[a]) / dq[a];
-      tDelta[a] = bs / dq[a];
+      const double p = q0[a] + (t + nudge) * dq[a];
+      int c = static_cast<int>(std::floor(p / bs));
+      if (t > tIn && (c < 0 || c >= this->GridDims[a]))
+      {
+        return false;
+      }
+      c = std::min(std::max(c, 0), this->GridDims[a] - 1);
+      cell[a] = c;
+      if (dq[a] > 0.0)
+      {
+        step[a] = 1;
+        tMax[a] = ((c + 1) * bs - q0[a]) / dq[a];
+        tDelta[a] = bs / dq[a];
+      }
+      else if (dq[a] < 0.0)
+      {
+        step[a] = -1;
+        tMax[a] = (c * bs - q0[a]) / dq[a];
+        tDelta[a] = -bs / dq[a];
+      }
+      else
+      {
+        step[a] = 0;
+        tMax[a] = std::numeric_limits<double>::infinity();
+        tDelta[a] = std::numeric_limits<double>::infinity();
+      }
     }
-    else if (dq[a] < 0.0)
-    {
-      step[a] = -1;
-      tMax[a] = (c * bs - q0[a]) / dq[a];
-      tDelta[a] = -bs / dq[a];
-    }
-    else
-    {
-      step[a] = 0;
-      tMax[a] = std::numeric_limits<double>::infinity();
-      tDelta[a] = std::numeric_limits<double>::infinity();
-    }
-  }
+    return true;
+  };
+  enter(tIn);
   double t = tIn;
   bool open = false;
   double segStart = 0.0;
@@ -144,7 +212,9 @@ void vtkHybridMacroCellGrid::Traverse(const double q0[3], const double dq[3], do
   {
     const int a = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
     const double tNext = std::min(tMax[a], tOut);
-    const bool empty = this->IsEmpty(cell[0], cell[1], cell[2]);
+    const size_t id =
+      (static_cast<size_t>(cell[2]) * this->GridDims[1] + cell[1]) * this->GridDims[0] + cell[0];
+    const bool empty = this->Empty[id] != 0;
     if (!empty && !open)
     {
       open = true;
@@ -155,6 +225,33 @@ void vtkHybridMacroCellGrid::Traverse(const double q0[3], const double dq[3], do
       open = false;
       segments.push_back(segStart);
       segments.push_back(t);
+    }
+    if (empty && this->Distance[id] >= 2)
+    {
+      // Every block within Chebyshev distance Distance - 1 is empty: jump to where the ray
+      // leaves that cube of blocks.
+      const int r = this->Distance[id] - 1;
+      double tExit = std::numeric_limits<double>::infinity();
+      for (int b = 0; b < 3; ++b)
+      {
+        if (dq[b] > 0.0)
+        {
+          tExit = std::min(tExit, ((cell[b] + r + 1) * bs - q0[b]) / dq[b]);
+        }
+        else if (dq[b] < 0.0)
+        {
+          tExit = std::min(tExit, ((cell[b] - r) * bs - q0[b]) / dq[b]);
+        }
+      }
+      if (tExit > tNext)
+      {
+        t = std::min(tExit, tOut);
+        if (t >= tOut || !enter(t))
+        {
+          break;
+        }
+        continue;
+      }
     }
     t = tNext;
     if (t >= tOut)

@@ -6,7 +6,9 @@
  * Block b along an axis covers index-space [b * BlockSize, (b + 1) * BlockSize]; its min and max
  * include the voxels on both faces, so any (trilinear or nearest) sample inside the block lies in
  * [min, max]. `UpdateRanges` runs when the scalars change, `Classify` when the transfer function
- * (or the blend mode) changes; both are parallel (vtkSMPTools).
+ * (or the blend mode) changes; both are parallel (vtkSMPTools). Classify also computes each
+ * empty block's Chebyshev distance (in blocks) to the nearest non-empty one, so that Traverse
+ * jumps over a whole empty neighbourhood at once instead of stepping block by block.
  */
 #ifndef vtkHybridMacroCellGrid_h
 #define vtkHybridMacroCellGrid_h
@@ -65,6 +67,7 @@ public:
 
 protected:
   vtkHybridMacroCellGrid();
+  void ComputeDistances();
   ~vtkHybridMacroCellGrid() override;
 
   int BlockSize = 8;
@@ -72,6 +75,7 @@ protected:
   int VolumeDims[3] = { 0, 0, 0 };
   std::vector<float> Min, Max;
   std::vector<uint8_t> Empty;
+  std::vector<uint8_t> Distance; // blocks to the nearest non-empty block (Chebyshev, <= 255)
   vtkIdType NonEmpty = 0;
   vtkMTimeType RangesTime = 0;
   vtkMTimeType SourceTime = 0;
