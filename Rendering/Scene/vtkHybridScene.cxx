@@ -693,7 +693,8 @@ public:
     {
       return; // warnings are dropped
     }
-    const std::string text = Clean(callData ? static_cast<const char*>(callData) : "");
+    const std::string text =
+      vtkHybridScene::CleanVTKMessage(callData ? static_cast<const char*>(callData) : "");
     if (text.empty())
     {
       return;
@@ -718,35 +719,6 @@ public:
       return this->Errors.front();
     }
     return this->PipelineErrors.empty() ? std::string() : this->PipelineErrors.front();
-  }
-
-  // "ERROR: In file, line N\nvtkClass (0x1234): message\n\n" -> "message" (first line only).
-  static std::string Clean(const std::string& raw)
-  {
-    std::istringstream lines(raw);
-    std::string line;
-    while (std::getline(lines, line))
-    {
-      if (line.rfind("ERROR: In ", 0) == 0 || line.rfind("Warning: In ", 0) == 0 ||
-        line.rfind("Generic Warning: In ", 0) == 0)
-      {
-        continue;
-      }
-      line = vtkHybridScene::OneLine(line);
-      if (line.empty())
-      {
-        continue;
-      }
-      const size_t paren = line.find(" (0x");
-      const size_t close = line.find("): ");
-      if (paren != std::string::npos && close != std::string::npos && paren < close &&
-        line.find(' ') == paren)
-      {
-        line = line.substr(close + 3);
-      }
-      return vtkHybridScene::OneLine(line);
-    }
-    return std::string();
   }
 
   std::vector<std::string> Errors;
@@ -1629,4 +1601,33 @@ std::string vtkHybridScene::OneLine(std::string text)
     out.pop_back();
   }
   return out;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkHybridScene::CleanVTKMessage(const std::string& raw)
+{
+  std::istringstream lines(raw);
+  std::string line;
+  while (std::getline(lines, line))
+  {
+    if (line.rfind("ERROR: In ", 0) == 0 || line.rfind("Warning: In ", 0) == 0 ||
+      line.rfind("Generic Warning: In ", 0) == 0)
+    {
+      continue;
+    }
+    line = vtkHybridScene::OneLine(line);
+    if (line.empty())
+    {
+      continue;
+    }
+    const size_t paren = line.find(" (0x");
+    const size_t close = line.find("): ");
+    if (paren != std::string::npos && close != std::string::npos && paren < close &&
+      line.find(' ') == paren)
+    {
+      line = line.substr(close + 3);
+    }
+    return vtkHybridScene::OneLine(line);
+  }
+  return std::string();
 }

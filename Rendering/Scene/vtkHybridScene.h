@@ -109,6 +109,12 @@ public:
    */
   static std::string OneLine(std::string text);
 
+  /**
+   * The message of a VTK error or warning event as one line: the "ERROR: In file, line N" /
+   * "Warning: In ..." header and the "vtkClass (0x...): " prefix dropped.
+   */
+  static std::string CleanVTKMessage(const std::string& raw);
+
   ///@{
   /**
    * Load a scene from a file, or from a JSON string whose relative paths are relative to

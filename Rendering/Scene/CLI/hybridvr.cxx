@@ -191,7 +191,7 @@ public:
   }
   void DisplayErrorText(const char* text) override
   {
-    const std::string line = Clean(text ? text : "");
+    const std::string line = vtkHybridScene::CleanVTKMessage(text ? text : "");
     if (!line.empty())
     {
       this->Errors.push_back(line);
@@ -201,34 +201,6 @@ public:
   void DisplayWarningText(const char* text) override { this->DisplayText(text); }
   void DisplayGenericWarningText(const char* text) override { this->DisplayText(text); }
   void DisplayDebugText(const char* text) override { this->DisplayText(text); }
-
-  // "ERROR: In file, line N\nvtkClass (0x1234): message\n..." -> "message"
-  static std::string Clean(const std::string& raw)
-  {
-    std::istringstream lines(raw);
-    std::string line;
-    while (std::getline(lines, line))
-    {
-      if (line.rfind("ERROR: In ", 0) == 0)
-      {
-        continue;
-      }
-      line = OneLine(line);
-      if (line.empty())
-      {
-        continue;
-      }
-      const size_t paren = line.find(" (0x");
-      const size_t close = line.find("): ");
-      if (paren != std::string::npos && close != std::string::npos && paren < close &&
-        line.find(' ') == paren)
-      {
-        line = line.substr(close + 3);
-      }
-      return OneLine(line);
-    }
-    return std::string();
-  }
 
   bool Verbose = false;
   std::vector<std::string> Errors;
