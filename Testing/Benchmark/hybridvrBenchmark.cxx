@@ -128,19 +128,10 @@ public:
   }
   void DisplayErrorText(const char* text) override
   {
-    std::string line = text ? text : "";
-    // Keep the message, not "ERROR: In file, line N".
-    std::istringstream lines(line);
-    std::string l, last;
-    while (std::getline(lines, l))
-    {
-      if (!l.empty() && l.rfind("ERROR: In ", 0) != 0)
-      {
-        last = l;
-        break;
-      }
-    }
-    this->Errors.push_back(last.empty() ? line : last);
+    // Keep the message, not "ERROR: In file, line N" (the scene module's cleaner).
+    const std::string line = text ? text : "";
+    const std::string message = vtkHybridScene::CleanVTKMessage(line);
+    this->Errors.push_back(message.empty() ? line : message);
     this->DisplayText(text);
   }
   void DisplayWarningText(const char* text) override { this->DisplayText(text); }
