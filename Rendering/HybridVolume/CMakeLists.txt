@@ -2,11 +2,15 @@ set(classes
   vtkHybridVolumeRayCastMapper)
 
 set(nowrap_classes
+  vtkHybridFrameTimer
   vtkHybridHolePredictor
   vtkHybridMacroCellGrid
+  vtkHybridPreIntegrationTable
   vtkHybridRayCastPasses
   vtkHybridRayGenerator
   vtkHybridScalarVolume
+  vtkHybridStageGovernor
+  vtkHybridTileScheduler
   vtkHybridTransferFunctionTable)
 
 set(sources

@@ -37,8 +37,9 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"hole_prediction\": " << Number(this->HolePredictionMs)
     << ", \"hole_filling\": " << Number(this->HoleFillingMs)
     << ", \"composite\": " << Number(this->CompositeMs) << "}"
-    << ", \"gpu_timer_ms\": {\"slab\": " << Number(this->GPUSlabMs)
-    << ", \"hole_filling\": " << Number(this->GPUHoleMs) << "}"
+    << ", \"synchronize_ms\": " << Number(this->SynchronizeMs)
+    << ", \"frame_id\": " << this->FrameId << ", \"gpu_frame_ms\": " << Number(this->GPUFrameMs)
+    << ", \"measured_frame\": " << this->MeasuredFrame
     << ", \"rays\": " << this->Rays << ", \"hole_candidates\": " << this->HoleCandidates
     << ", \"hole_rays\": " << this->HoleRays
     << ", \"predicted_saturated\": " << this->PredictedSaturated
@@ -47,12 +48,25 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"slab_samples\": " << Number(this->SlabSamples)
     << ", \"hole_samples\": " << Number(this->HoleSamples)
     << ", \"skipped_samples\": " << Number(this->SkippedSamples) << ", \"tiles\": " << this->Tiles
-    << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"slab_steps\": " << this->SlabSteps
+    << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"tile_size\": " << this->TileSize
+    << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles
+    << ", \"longest_ray\": " << Number(this->LongestRay) << ", \"slab_steps\": " << this->SlabSteps
     << ", \"sample_distance\": " << Number(this->SampleDistance)
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
     << ", \"shader_features\": " << List(this->ShaderFeatures)
     << ", \"passes\": " << List(this->Passes)
     << ", \"cpu_features\": " << List(this->CPUFeatures)
-    << ", \"hole_prediction_skipped\": \"" << this->PredictionSkipped << "\"}";
+    << ", \"hole_prediction_skipped\": \"" << this->PredictionSkipped << "\""
+    << ", \"stages\": {";
+  for (size_t i = 0; i < this->Stages.size(); ++i)
+  {
+    const Stage& g = this->Stages[i];
+    s << (i ? ", " : "") << "\"" << g.Name << "\": {\"eligible\": " << (g.Eligible ? "true" : "false")
+      << ", \"ran\": " << (g.Ran ? "true" : "false")
+      << ", \"exploring\": " << (g.Exploring ? "true" : "false")
+      << ", \"cost_ms\": " << Number(g.CostMs) << ", \"gain_ms\": " << Number(g.GainMs)
+      << ", \"explorations\": " << g.Explorations << ", \"reason\": \"" << g.Reason << "\"}";
+  }
+  s << "}}";
   return s.str();
 }

@@ -6,13 +6,21 @@
  * skipped_samples, shader_features, passes) plus the mapper's own (slab_steps, tiles, ...).
  * Stage times are CPU wall-clock milliseconds of each step as the mapper issues it; GPU passes
  * run asynchronously, so "slab" and "hole_filling" are submission times unless
- * SynchronizeStages is on in the mapper (then each GPU pass is waited for).
+ * SynchronizeStages is on in the mapper (then each GPU pass is waited for). What a frame
+ * really cost, CPU and GPU together, is "gpu_frame_ms": the span from the start of a frame to
+ * the GPU's completion of its last command, measured by timer queries and known a frame or
+ * two later ("measured_frame" names which frame it was).
+ *
+ * "stages" says, for every optional stage the mapper may leave out, whether it ran, why, and
+ * what it measurably cost and saved: hole prediction and tiling are decided per frame by
+ * vtkHybridStageGovernor from the frame costs of recent frames with and without them.
  */
 #ifndef vtkHybridFrameStatistics_h
 #define vtkHybridFrameStatistics_h
 
 #include "hybridvrRenderingHybridVolumeModule.h" // for export macro
 
+#include <limits> // for quiet_NaN
 #include <string> // for std::string
 #include <vector> // for std::vector
 
@@ -25,8 +33,10 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   double HolePredictionMs = 0.0;
   double HoleFillingMs = 0.0;
   double CompositeMs = 0.0;
-  double GPUSlabMs = -1.0; ///< GPU timer query of the previous frame's slab pass (-1: none)
-  double GPUHoleMs = -1.0; ///< likewise for hole filling
+  double SynchronizeMs = 0.0; ///< SynchronizeStages: time spent waiting for the GPU
+  long long FrameId = 0;     ///< frames rendered by this mapper, this one included
+  double GPUFrameMs = -1.0;  ///< real cost of frame MeasuredFrame (-1: none measured yet)
+  long long MeasuredFrame = -1;
   long long Rays = 0;
   long long HoleCandidates = 0;  ///< rays with samples left after the slab
   long long HoleRays = 0;        ///< candidates drawn by the hole pass
@@ -38,15 +48,33 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   double SkippedSamples = 0.0;
   int Tiles = 0;
   int TilesDrawn = 0;
+  int TileSize = 0;      ///< tile edge used (0: one tile for the volume's screen rectangle)
+  int GPUIdleTiles = 0;  ///< tiles whose predecessor the GPU had finished before they came
+  double LongestRay = 0; ///< most steps of any ray
   int SlabSteps = 0;
   double SampleDistance = 0.0;
   int Width = 0, Height = 0;
   std::vector<std::string> ShaderFeatures;
   std::vector<std::string> Passes;
   std::vector<std::string> CPUFeatures; ///< CPU work that ran (empty-space skipping, ...)
-  /// Why hole prediction was left out ("" when it ran or does not apply): "cannot_saturate"
-  /// (N samples cannot reach the termination depth), "spared_nothing_last_frame" (same scene).
+  /// Why hole prediction was left out ("" when it ran or does not apply): "disabled",
+  /// "cannot_saturate" (N samples cannot reach the termination depth), "no_holes",
+  /// "gradient_opacity", "costs_more_than_it_saves" (the governor measured it).
   std::string PredictionSkipped;
+
+  /// An optional stage of this frame, for the statistics.
+  struct Stage
+  {
+    std::string Name;
+    bool Eligible = false;  ///< the stage applies to this frame
+    bool Ran = false;       ///< it ran
+    bool Exploring = false; ///< this frame measures it (governor exploration)
+    double CostMs = -1.0;   ///< its own CPU time this frame (-1: not separable)
+    double GainMs = std::numeric_limits<double>::quiet_NaN(); ///< measured frame cost on - off
+    int Explorations = 0;
+    std::string Reason;     ///< why it ran or not
+  };
+  std::vector<Stage> Stages;
 
   /// One JSON object.
   std::string ToJSON() const;

@@ -3,11 +3,13 @@
  * @brief   Step 3 of the hybrid frame: which rays are still unsaturated after the slab pass.
  *
  * Runs on the CPU while the GPU renders the slabs, and errs in one direction only. For each
- * hole candidate it walks the same sample positions as the slab shader (entry + k * step, in
- * float) and adds, per sample, the smallest extinction that any interpolation of the voxels
- * around the sample can give (vtkHybridScalarVolume::ValueBounds, then
- * vtkHybridTransferFunctionTable::MinSigma): a lower bound of the optical depth the GPU
- * accumulates, whatever its filtering precision. A ray is predicted saturated only when that
+ * hole candidate it walks the same sample positions as the slab shader (segment start + k *
+ * step, in float, across the ray's segments up to where the slab stops) and adds, per step, the
+ * smallest extinction that any interpolation of the voxels around the sample can give
+ * (vtkHybridScalarVolume::ValueBounds, then vtkHybridTransferFunctionTable::MinSigma; with
+ * pre-integration over the scalar bounds of both ends of the step, widened by the
+ * pre-integration table's cell): a lower bound of the optical depth the GPU accumulates,
+ * whatever its filtering precision. A ray is predicted saturated only when that
  * bound reaches the termination depth; every other candidate stays a hole, and the hole-filling
  * shader reads the slab's real opacity first, so a wrong "hole" costs one texture read and a
  * wrong "saturated" cannot happen (up to float rounding of sample positions, which the
@@ -44,6 +46,18 @@ public:
   vtkGetMacro(LinearInterpolation, bool);
   ///@}
 
+  ///@{
+  /**
+   * The slab integrates pre-integrated steps (both ends of each step). `TableWidening`: point
+   * table texels by which the pre-integration table's bilinear filtering can reach beyond a
+   * step's scalar interval. Default off, 0.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkSetMacro(TableWidening, int);
+  vtkGetMacro(TableWidening, int);
+  ///@}
+
   /**
    * Fill tile.PredictedSaturated (one flag per hole). Returns the number of holes that were
    * predicted saturated. Parallel over holes (vtkSMPTools).
@@ -58,6 +72,8 @@ protected:
   const vtkHybridTransferFunctionTable* Table = nullptr;
   double TerminationDepth = 6.2146080984221914; // -ln(1 - 0.998)
   bool LinearInterpolation = true;
+  bool PreIntegration = false;
+  int TableWidening = 0;
 
 private:
   vtkHybridHolePredictor(const vtkHybridHolePredictor&) = delete;

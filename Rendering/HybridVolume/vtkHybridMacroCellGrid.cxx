@@ -102,15 +102,17 @@ vtkIdType vtkHybridMacroCellGrid::Classify(vtkHybridTransferFunctionTable* table
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridMacroCellGrid::ComputeDistances()
+void vtkHybridMacroCellGrid::ChamferDistance(bool toEmpty, std::vector<uint8_t>& distance) const
 {
-  // Chebyshev (chessboard) distance in blocks to the nearest non-empty block, capped at 255:
-  // two raster passes over the 26-neighbourhood give it exactly.
+  // Chebyshev (chessboard) distance in blocks to the nearest target block (a non-empty block,
+  // or an empty one when `toEmpty`), capped at 255: two raster passes over the
+  // 26-neighbourhood give it exactly. Blocks outside the grid are never targets.
   const int* g = this->GridDims;
-  this->Distance.resize(this->Empty.size());
+  distance.resize(this->Empty.size());
   for (size_t id = 0; id < this->Empty.size(); ++id)
   {
-    this->Distance[id] = this->Empty[id] ? 255 : 0;
+    const bool target = toEmpty ? this->Empty[id] != 0 : this->Empty[id] == 0;
+    distance[id] = target ? 0 : 255;
   }
   auto at = [g](int i, int j, int k) {
     return (static_cast<size_t>(k) * g[1] + j) * g[0] + i;
@@ -127,7 +129,7 @@ void vtkHybridMacroCellGrid::ComputeDistances()
         for (int ii = 0; ii < g[0]; ++ii)
         {
           const int i = pass == 0 ? ii : g[0] - 1 - ii;
-          uint8_t& d = this->Distance[at(i, j, k)];
+          uint8_t& d = distance[at(i, j, k)];
           if (d == 0)
           {
             continue;
@@ -148,7 +150,7 @@ void vtkHybridMacroCellGrid::ComputeDistances()
                 {
                   continue;
                 }
-                const int nd = this->Distance[at(ni, nj, nk)] + 1;
+                const int nd = distance[at(ni, nj, nk)] + 1;
                 d = static_cast<uint8_t>(std::min<int>(d, std::min(nd, 255)));
               }
             }
@@ -157,6 +159,13 @@ void vtkHybridMacroCellGrid::ComputeDistances()
       }
     }
   }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridMacroCellGrid::ComputeDistances()
+{
+  this->ChamferDistance(false, this->Distance);
+  this->ChamferDistance(true, this->FullDistance);
 }
 
 //------------------------------------------------------------------------------
@@ -226,11 +235,13 @@ void vtkHybridMacroCellGrid::Traverse(const double q0[3], const double dq[3], do
       segments.push_back(segStart);
       segments.push_back(t);
     }
-    if (empty && this->Distance[id] >= 2)
+    const int reach = empty ? this->Distance[id] : this->FullDistance[id];
+    if (reach >= 2)
     {
-      // Every block within Chebyshev distance Distance - 1 is empty: jump to where the ray
-      // leaves that cube of blocks.
-      const int r = this->Distance[id] - 1;
+      // Every block within Chebyshev distance reach - 1 is of the same kind (empty, or
+      // non-empty): jump to where the ray leaves that cube of blocks. An open segment stays
+      // open across a non-empty cube; blocks outside the grid end the ray at tOut anyway.
+      const int r = reach - 1;
       double tExit = std::numeric_limits<double>::infinity();
       for (int b = 0; b < 3; ++b)
       {

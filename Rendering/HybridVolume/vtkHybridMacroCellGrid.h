@@ -7,8 +7,10 @@
  * include the voxels on both faces, so any (trilinear or nearest) sample inside the block lies in
  * [min, max]. `UpdateRanges` runs when the scalars change, `Classify` when the transfer function
  * (or the blend mode) changes; both are parallel (vtkSMPTools). Classify also computes each
- * empty block's Chebyshev distance (in blocks) to the nearest non-empty one, so that Traverse
- * jumps over a whole empty neighbourhood at once instead of stepping block by block.
+ * empty block's Chebyshev distance (in blocks) to the nearest non-empty one, and each
+ * non-empty block's distance to the nearest empty one, so that Traverse jumps over a whole
+ * empty neighbourhood, or through a whole solid one, at once instead of stepping block by
+ * block: its cost follows the number of empty/non-empty transitions along the ray.
  */
 #ifndef vtkHybridMacroCellGrid_h
 #define vtkHybridMacroCellGrid_h
@@ -68,6 +70,7 @@ public:
 protected:
   vtkHybridMacroCellGrid();
   void ComputeDistances();
+  void ChamferDistance(bool toEmpty, std::vector<uint8_t>& distance) const;
   ~vtkHybridMacroCellGrid() override;
 
   int BlockSize = 8;
@@ -75,7 +78,8 @@ protected:
   int VolumeDims[3] = { 0, 0, 0 };
   std::vector<float> Min, Max;
   std::vector<uint8_t> Empty;
-  std::vector<uint8_t> Distance; // blocks to the nearest non-empty block (Chebyshev, <= 255)
+  std::vector<uint8_t> Distance;     // empty blocks: to the nearest non-empty one (Chebyshev, <= 255)
+  std::vector<uint8_t> FullDistance; // non-empty blocks: to the nearest empty one (<= 255)
   vtkIdType NonEmpty = 0;
   vtkMTimeType RangesTime = 0;
   vtkMTimeType SourceTime = 0;

@@ -1,11 +1,11 @@
 #include "vtkHybridRayCastPasses.h"
 
+#include "vtkHybridPreIntegrationTable.h"
 #include "vtkHybridRayTile.h"
 #include "vtkHybridScalarVolume.h"
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
-#include "vtkOpenGLError.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -17,9 +17,43 @@
 #include "vtkVolumeMapper.h"
 #include "vtk_glew.h"
 
+#include <iomanip>
+#include <sstream>
+
 vtkStandardNewMacro(vtkHybridRayCastPasses);
 
-vtkHybridRayCastPasses::vtkHybridRayCastPasses() = default;
+// The GL objects of one tile of a frame: its ray index (integer texture), its segments (a
+// buffer texture) and the fence after its slab pass.
+struct vtkHybridRayCastPasses::TileSlot
+{
+  vtkNew<vtkTextureObject> Index;
+  vtkNew<vtkOpenGLBufferObject> SegmentBuffer;
+  vtkNew<vtkTextureObject> Segments;
+  GLsync Fence = nullptr;
+  int Width = 0, Height = 0;
+
+  void Release(vtkWindow* win)
+  {
+    this->Index->ReleaseGraphicsResources(win);
+    this->Segments->ReleaseGraphicsResources(win);
+    this->SegmentBuffer->ReleaseGraphicsResources();
+    if (this->Fence)
+    {
+      glDeleteSync(this->Fence);
+      this->Fence = nullptr;
+    }
+    this->Width = this->Height = 0;
+  }
+};
+
+vtkHybridRayCastPasses::vtkHybridRayCastPasses()
+  : PointBuffer(vtkSmartPointer<vtkOpenGLBufferObject>::New())
+  , PointArray(vtkSmartPointer<vtkOpenGLVertexArrayObject>::New())
+{
+}
+
+// GL objects are released in ReleaseGraphicsResources (VTK calls it with the context current
+// when a window goes away); a destructor has no context to delete them in.
 vtkHybridRayCastPasses::~vtkHybridRayCastPasses() = default;
 
 namespace
@@ -111,6 +145,77 @@ private:
   vtkOpenGLState::ScopedglEnableDisable Depth;
   vtkOpenGLState::ScopedglEnableDisable ScissorTest;
 };
+
+const char* GLErrorName(GLenum e)
+{
+  switch (e)
+  {
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "GL error";
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UseContext(vtkOpenGLRenderWindow* win)
+{
+  if (this->Context == win)
+  {
+    return true;
+  }
+  if (this->Context)
+  {
+    // Our objects live in another window's context: release them there, then rebuild here.
+    vtkOpenGLRenderWindow* old = this->Context;
+    old->MakeCurrent();
+    this->ReleaseGraphicsResources(old);
+    win->MakeCurrent();
+  }
+  else if (this->HasResources)
+  {
+    this->AbandonGraphicsResources(); // that context is gone, and its objects with it
+  }
+  this->Context = win;
+  this->HasResources = true;
+  this->Max3DSize = vtkTextureObject::GetMaximumTextureSize3D(win);
+  this->MaxTextureSize = vtkTextureObject::GetMaximumTextureSize(win);
+  GLint buffer = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &buffer);
+  this->MaxTextureBufferSize = buffer;
+  while (glGetError() != GL_NO_ERROR)
+  {
+    // errors raised before the mapper ran are not ours
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::CheckGLErrors(const char* where)
+{
+  GLenum e = glGetError();
+  if (e == GL_NO_ERROR)
+  {
+    return true;
+  }
+  std::ostringstream os;
+  os << "OpenGL error in the " << where << ": " << GLErrorName(e) << " (0x" << std::hex << e
+     << ")";
+  while ((e = glGetError()) != GL_NO_ERROR)
+  {
+    os << ", " << GLErrorName(e);
+  }
+  this->Error = os.str();
+  return false;
 }
 
 //------------------------------------------------------------------------------
@@ -118,7 +223,7 @@ bool vtkHybridRayCastPasses::UploadVolume(
   vtkOpenGLRenderWindow* win, const vtkHybridScalarVolume* volume, bool linear)
 {
   this->Error.clear();
-  this->Max3DSize = vtkTextureObject::GetMaximumTextureSize3D(win);
+  this->UseContext(win);
   const int* dims = volume->GetDimensions();
   for (int a = 0; a < 3; ++a)
   {
@@ -129,8 +234,7 @@ bool vtkHybridRayCastPasses::UploadVolume(
       return false;
     }
   }
-  if (volume->GetBuildTime() != this->VolumeTime || !this->VolumeTexture->GetHandle() ||
-    this->VolumeTexture->GetContext() != win)
+  if (volume->GetBuildTime() != this->VolumeTime || !this->VolumeTexture->GetHandle())
   {
     this->VolumeTexture->ReleaseGraphicsResources(win);
     this->VolumeTexture->SetContext(win);
@@ -138,9 +242,13 @@ bool vtkHybridRayCastPasses::UploadVolume(
     this->VolumeTexture->SetWrapT(vtkTextureObject::ClampToEdge);
     this->VolumeTexture->SetWrapR(vtkTextureObject::ClampToEdge);
     if (!this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT,
-          const_cast<float*>(volume->GetData())))
+          const_cast<float*>(volume->GetData())) ||
+      !this->CheckGLErrors("volume upload"))
     {
-      this->Error = "could not create the volume's 3D texture (out of GPU memory?)";
+      this->Error = "could not create the volume's 3D texture of " + std::to_string(dims[0]) +
+        "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+        " floats (out of GPU memory?)" + (this->Error.empty() ? "" : ": " + this->Error);
+      this->VolumeTexture->ReleaseGraphicsResources(win);
       return false;
     }
     this->VolumeTime = volume->GetBuildTime();
@@ -161,8 +269,8 @@ bool vtkHybridRayCastPasses::UploadVolume(
 bool vtkHybridRayCastPasses::UploadTable(
   vtkOpenGLRenderWindow* win, vtkHybridTransferFunctionTable* table)
 {
-  if (table->GetMTime() != this->TableTime || !this->TableTexture->GetHandle() ||
-    this->TableTexture->GetContext() != win)
+  this->UseContext(win);
+  if (table->GetMTime() != this->TableTime || !this->TableTexture->GetHandle())
   {
     this->TableTexture->ReleaseGraphicsResources(win);
     this->TableTexture->SetContext(win);
@@ -171,7 +279,8 @@ bool vtkHybridRayCastPasses::UploadTable(
     this->TableTexture->SetMinificationFilter(vtkTextureObject::Linear);
     this->TableTexture->SetMagnificationFilter(vtkTextureObject::Linear);
     if (!this->TableTexture->Create2DFromRaw(
-          table->GetSize(), 1, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())))
+          table->GetSize(), 1, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())) ||
+      !this->CheckGLErrors("transfer-function upload"))
     {
       this->Error = "could not create the transfer-function texture";
       return false;
@@ -186,6 +295,42 @@ bool vtkHybridRayCastPasses::UploadTable(
 }
 
 //------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UploadPreIntegrationTable(
+  vtkOpenGLRenderWindow* win, vtkHybridPreIntegrationTable* table)
+{
+  this->UseContext(win);
+  const int n = table->GetSize();
+  if (this->MaxTextureSize > 0 && n > this->MaxTextureSize)
+  {
+    this->Error = "the pre-integration table size " + std::to_string(n) +
+      " exceeds GL_MAX_TEXTURE_SIZE (" + std::to_string(this->MaxTextureSize) + ")";
+    return false;
+  }
+  if (table->GetBuildTime() != this->PreIntegrationTime ||
+    !this->PreIntegrationTexture->GetHandle())
+  {
+    vtkTextureObject* tex = this->PreIntegrationTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    tex->SetMinificationFilter(vtkTextureObject::Linear);
+    tex->SetMagnificationFilter(vtkTextureObject::Linear);
+    if (!tex->Create2DFromRaw(n, n, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())) ||
+      !this->CheckGLErrors("pre-integration table upload"))
+    {
+      this->Error = "could not create the pre-integration texture (" + std::to_string(n) + "x" +
+        std::to_string(n) + " RGBA floats)";
+      return false;
+    }
+    this->PreIntegrationTime = table->GetBuildTime();
+  }
+  this->PreIntegrationScale = table->GetScale();
+  this->PreIntegrationSize = static_cast<float>(n);
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::SetAverageRange(double lo, double hi, const double dataRange[2])
 {
   this->AverageMap[0] = static_cast<float>(dataRange[1] - dataRange[0]);
@@ -195,9 +340,10 @@ void vtkHybridRayCastPasses::SetAverageRange(double lo, double hi, const double 
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::SetShading(
+bool vtkHybridRayCastPasses::SetShading(
   vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p)
 {
+  this->UseContext(win);
   this->Shading = p;
   if (!p.GradientTable.empty() &&
     (p.GradientTable != this->UploadedGradientTable || !this->GradientTableTexture->GetHandle()))
@@ -209,10 +355,15 @@ void vtkHybridRayCastPasses::SetShading(
     tex->SetWrapT(vtkTextureObject::ClampToEdge);
     tex->SetMinificationFilter(vtkTextureObject::Linear);
     tex->SetMagnificationFilter(vtkTextureObject::Linear);
-    tex->Create2DFromRaw(static_cast<unsigned int>(p.GradientTable.size()), 1, 1, VTK_FLOAT,
-      const_cast<float*>(p.GradientTable.data()));
+    if (!tex->Create2DFromRaw(static_cast<unsigned int>(p.GradientTable.size()), 1, 1, VTK_FLOAT,
+          const_cast<float*>(p.GradientTable.data())))
+    {
+      this->Error = "could not create the gradient-opacity texture";
+      return false;
+    }
     this->UploadedGradientTable = p.GradientTable;
   }
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -222,11 +373,10 @@ bool vtkHybridRayCastPasses::ReadyPrograms(vtkOpenGLRenderWindow* win)
   {
     return true;
   }
-  std::string slab, error;
+  std::string slab;
   if (!vtkHybridShaderComposer::FragmentShader(
-        vtkHybridShaderComposer::SLAB, this->Features, slab, error))
+        vtkHybridShaderComposer::SLAB, this->Features, slab, this->Error))
   {
-    this->Error = error;
     return false;
   }
   this->SlabQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, slab.c_str(), ""));
@@ -238,6 +388,7 @@ bool vtkHybridRayCastPasses::ReadyPrograms(vtkOpenGLRenderWindow* win)
     this->SlabQuad.reset();
     return false;
   }
+  this->Sources[SLAB] = slab;
   this->ProgramFeatures = this->Features;
   this->ProgramsReady = true;
   return true;
@@ -257,6 +408,7 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);
   p->SetUniformf("kahanOne", 1.0f);
+  p->SetUniformi("slabSteps", this->SlabSteps);
   if (this->Features.BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND)
   {
     p->SetUniform2f("averageMap", this->AverageMap);
@@ -265,6 +417,13 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   if (this->Features.BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
   {
     return;
+  }
+  if (this->Features.PreIntegration)
+  {
+    this->PreIntegrationTexture->Activate();
+    p->SetUniformi("preintTex", this->PreIntegrationTexture->GetTextureUnit());
+    p->SetUniformf("preintScale", this->PreIntegrationScale);
+    p->SetUniformf("preintSize", this->PreIntegrationSize);
   }
   vtkHybridShadingParameters& sh = this->Shading;
   if (this->Features.GradientOpacity)
@@ -298,8 +457,15 @@ void vtkHybridRayCastPasses::DeactivateIntegrationTextures()
 {
   this->VolumeTexture->Deactivate();
   this->TableTexture->Deactivate();
-  if (this->Features.GradientOpacity &&
-    this->Features.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
+  if (this->Features.BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return;
+  }
+  if (this->Features.PreIntegration)
+  {
+    this->PreIntegrationTexture->Deactivate();
+  }
+  if (this->Features.GradientOpacity)
   {
     this->GradientTableTexture->Deactivate();
   }
@@ -307,10 +473,20 @@ void vtkHybridRayCastPasses::DeactivateIntegrationTextures()
 
 //------------------------------------------------------------------------------
 bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, int height,
-  const vtkHybridShaderFeatures& features, float terminationDepth)
+  const vtkHybridShaderFeatures& features, float terminationDepth, int slabSteps,
+  long long frameId)
 {
+  this->UseContext(win);
   this->Features = features;
   this->TerminationDepth = terminationDepth;
+  this->SlabSteps = slabSteps;
+  if (this->MaxTextureSize > 0 && (width > this->MaxTextureSize || height > this->MaxTextureSize))
+  {
+    this->Error = "the viewport " + std::to_string(width) + "x" + std::to_string(height) +
+      " exceeds GL_MAX_TEXTURE_SIZE (" + std::to_string(this->MaxTextureSize) + ")";
+    return false;
+  }
+  this->Timer->Begin(win, frameId);
   if (!this->ReadyPrograms(win))
   {
     return false;
@@ -319,89 +495,148 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
   this->Height = height;
   if (!AllocateState(this->SlabTexture, win, width, height))
   {
-    this->Error = "could not allocate the per-pixel ray textures";
+    this->Error = "could not allocate the per-pixel ray state (" + std::to_string(width) + "x" +
+      std::to_string(height) + " RGBA floats)";
     return false;
   }
-  return AttachAndClear(this->SlabFramebuffer, this->SlabTexture, win, width, height, this->Error);
+  return AttachAndClear(
+           this->SlabFramebuffer, this->SlabTexture, win, width, height, this->Error) &&
+    this->CheckGLErrors("frame set-up");
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::DrawSlab(
-  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, int tileSize)
+bool vtkHybridRayCastPasses::UploadTile(
+  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot)
 {
-  vtkOpenGLState* state = win->GetState();
-  while (static_cast<int>(this->TileTextures.size()) < 2 * (slot + 1))
+  while (static_cast<int>(this->Slots.size()) <= slot)
   {
-    this->TileTextures.push_back(vtkSmartPointer<vtkTextureObject>::New());
+    this->Slots.emplace_back(new TileSlot);
   }
-  vtkTextureObject* entry = this->TileTextures[2 * slot];
-  vtkTextureObject* direction = this->TileTextures[2 * slot + 1];
-  for (vtkTextureObject* tex : { entry, direction })
+  TileSlot& s = *this->Slots[slot];
+  if (s.Fence)
   {
-    if (!AllocateState(tex, win, tileSize, tileSize))
+    glDeleteSync(s.Fence); // last frame's: done (the frame that used it has been composited)
+    s.Fence = nullptr;
+  }
+  // Ray index: an integer texture the size of the tile.
+  vtkTextureObject* index = s.Index;
+  if (s.Width != tile.Width || s.Height != tile.Height || !index->GetHandle())
+  {
+    index->ReleaseGraphicsResources(win);
+    index->SetContext(win);
+    index->SetInternalFormat(GL_RGBA32I);
+    index->SetFormat(GL_RGBA_INTEGER);
+    index->SetDataType(GL_INT);
+    index->SetMinificationFilter(vtkTextureObject::Nearest);
+    index->SetMagnificationFilter(vtkTextureObject::Nearest);
+    index->SetWrapS(vtkTextureObject::ClampToEdge);
+    index->SetWrapT(vtkTextureObject::ClampToEdge);
+    if (!index->Create2DFromRaw(tile.Width, tile.Height, vtkHybridRayTile::IndexComponents,
+          VTK_INT, const_cast<int32_t*>(tile.Index.data())))
     {
-      this->Error = "could not allocate the tile ray textures";
-      return;
+      this->Error = "could not create a tile's ray index texture";
+      return false;
     }
-    // (Rows of RGBA or RG floats are multiples of 8 bytes: right under any pack/unpack
-    // alignment, so the mapper leaves GL's pixel-store state as VTK set it.)
-    tex->Bind();
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.Width, tile.Height, GL_RGBA, GL_FLOAT,
-      (tex == entry ? tile.Entry : tile.Direction).data());
+    s.Width = tile.Width;
+    s.Height = tile.Height;
   }
-
+  else
   {
-    OffscreenPass pass(state, this->SlabFramebuffer, this->Width, this->Height);
+    index->Bind();
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.Width, tile.Height, GL_RGBA_INTEGER, GL_INT,
+      tile.Index.data());
+  }
+  // Segments: a buffer texture of RGBA floats, two texels a segment.
+  const vtkIdType texels = 2 * std::max<vtkIdType>(tile.GetNumberOfSegments(), 1);
+  if (this->MaxTextureBufferSize > 0 && texels > this->MaxTextureBufferSize)
+  {
+    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSegments()) +
+      " ray segments, more than GL_MAX_TEXTURE_BUFFER_SIZE (" +
+      std::to_string(this->MaxTextureBufferSize) + " texels) holds: lower the TileSize";
+    return false;
+  }
+  static const std::vector<float> none(vtkHybridRayTile::SegmentFloats, 0.0f);
+  if (!s.SegmentBuffer->Upload(tile.Segments.empty() ? none : tile.Segments,
+        vtkOpenGLBufferObject::TextureBuffer))
+  {
+    this->Error = "could not upload a tile's ray segments";
+    return false;
+  }
+  s.Segments->SetContext(win);
+  if (!s.Segments->CreateTextureBuffer(
+        static_cast<unsigned int>(texels), 4, VTK_FLOAT, s.SegmentBuffer))
+  {
+    this->Error = "could not create a tile's segment buffer texture";
+    return false;
+  }
+  return this->CheckGLErrors("tile upload");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::DrawSlab(
+  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot)
+{
+  if (!this->UploadTile(win, tile, slot))
+  {
+    return false;
+  }
+  TileSlot& s = *this->Slots[slot];
+  {
+    OffscreenPass pass(win->GetState(), this->SlabFramebuffer, this->Width, this->Height);
     pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
     win->GetShaderCache()->ReadyShaderProgram(this->SlabQuad->Program);
     vtkShaderProgram* p = this->SlabQuad->Program;
     this->SetIntegrationUniforms(p);
-    entry->Activate();
-    direction->Activate();
-    p->SetUniformi("entryTex", entry->GetTextureUnit());
-    p->SetUniformi("directionTex", direction->GetTextureUnit());
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-    p->SetUniform2f("viewSize", size);
+    s.Index->Activate();
+    s.Segments->Activate();
+    p->SetUniformi("indexTex", s.Index->GetTextureUnit());
+    p->SetUniformi("segmentTex", s.Segments->GetTextureUnit());
     const int origin[2] = { tile.X0, tile.Y0 };
     p->SetUniform2i("tileOrigin", origin);
+    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
+    p->SetUniform2f("viewSize", size);
     this->SlabQuad->Render();
-    entry->Deactivate();
-    direction->Deactivate();
+    s.Index->Deactivate();
+    s.Segments->Deactivate();
     this->DeactivateIntegrationTextures();
   }
+  s.Fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   glFlush(); // let the GPU start on this tile while the CPU goes on
+  return this->CheckGLErrors("slab pass");
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
-  const std::vector<float>& points, const std::vector<float>& segments, bool pixels,
-  const std::vector<int>& rects, int unroll)
+bool vtkHybridRayCastPasses::IsSlabFinished(int slot)
 {
-  if (!AllocateState(this->HoleTexture, win, this->Width, this->Height) ||
-    !AttachAndClear(this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height,
-      this->Error))
+  if (slot < 0 || slot >= static_cast<int>(this->Slots.size()) || !this->Slots[slot]->Fence)
   {
-    return;
+    return true;
   }
-  if (points.empty())
-  {
-    return;
-  }
+  const GLenum r = glClientWaitSync(this->Slots[slot]->Fence, 0, 0);
+  return r == GL_ALREADY_SIGNALED || r == GL_CONDITION_SATISFIED;
+}
+
+//------------------------------------------------------------------------------
+vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
+  vtkOpenGLRenderWindow* win, bool pixels, int unroll)
+{
   vtkHybridShaderFeatures f = this->Features;
-  f.HolePixels = pixels;
   f.Unroll = unroll;
+  f.HolePixels = pixels;
   std::string fs;
   if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::HOLE, f, fs, this->Error))
   {
-    return;
+    return nullptr;
   }
+  this->Sources[HOLE] = fs;
   vtkShaderProgram* p = nullptr;
   if (pixels)
   {
-    if (!this->HoleQuad || this->HoleQuadFeatures != f)
+    if (!this->HoleQuad || this->HoleFeatures != f)
     {
       this->HoleQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
-      this->HoleQuadFeatures = f;
+      this->HoleFeatures = f;
     }
     p = this->HoleQuad->Program;
     if (p)
@@ -416,94 +651,95 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   }
   if (!p)
   {
-    this->Error = "the hole-filling shader failed to compile";
+    this->Error = "the hole-filling shader failed to compile (see the log above)";
     this->HoleQuad.reset();
-    return;
   }
+  return p;
+}
 
-  this->SegmentBuffer->Upload(segments, vtkOpenGLBufferObject::TextureBuffer);
-  this->SegmentTexture->SetContext(win);
-  this->SegmentTexture->CreateTextureBuffer(
-    static_cast<unsigned int>(segments.size() / 4), 4, VTK_FLOAT, this->SegmentBuffer);
-
-  if (pixels)
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
+  const std::vector<vtkHybridHoleDraw>& draws, const std::vector<float>& points, bool pixels,
+  int unroll)
+{
+  if (!AllocateState(this->HoleTexture, win, this->Width, this->Height))
   {
-    // (first segment, count) per pixel of the viewport; zero count: no hole.
-    this->HoleIndex.assign(2 * static_cast<size_t>(this->Width) * this->Height, 0.0f);
-    for (size_t i = 0; i + 3 < points.size(); i += 4)
-    {
-      const size_t pix = static_cast<size_t>(points[i + 1]) * this->Width +
-        static_cast<size_t>(points[i]);
-      this->HoleIndex[2 * pix] = points[i + 2];
-      this->HoleIndex[2 * pix + 1] = points[i + 3];
-    }
-    vtkTextureObject* tex = this->HoleIndexTexture;
-    tex->SetContext(win);
-    if (static_cast<int>(tex->GetWidth()) != this->Width ||
-      static_cast<int>(tex->GetHeight()) != this->Height || !tex->GetHandle())
-    {
-      tex->ReleaseGraphicsResources(win);
-      tex->SetContext(win);
-      tex->SetMinificationFilter(vtkTextureObject::Nearest);
-      tex->SetMagnificationFilter(vtkTextureObject::Nearest);
-      tex->Create2DFromRaw(this->Width, this->Height, 2, VTK_FLOAT, this->HoleIndex.data());
-    }
-    else
-    {
-      tex->Bind();
-      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RG, GL_FLOAT,
-        this->HoleIndex.data());
-    }
+    this->Error = "could not allocate the hole state texture";
+    return false;
   }
-  else
+  if (!AttachAndClear(
+        this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height, this->Error))
   {
-    this->PointBuffer->Upload(points, vtkOpenGLBufferObject::ArrayBuffer);
+    return false;
+  }
+  if (draws.empty())
+  {
+    return true;
+  }
+  vtkShaderProgram* p = this->ReadyHoleProgram(win, pixels, unroll);
+  if (!p)
+  {
+    return false;
+  }
+  if (!pixels)
+  {
+    if (!this->PointBuffer->Upload(points, vtkOpenGLBufferObject::ArrayBuffer))
+    {
+      this->Error = "could not upload the hole points";
+      return false;
+    }
     this->PointArray->Bind();
     if (this->PointArrayProgram != p)
     {
       this->PointArray->ReleaseGraphicsResources();
       this->PointArray->Bind();
       if (!this->PointArray->AddAttributeArray(
-            p, this->PointBuffer, "holeVertex", 0, 4 * sizeof(float), VTK_FLOAT, 4, false))
+            p, this->PointBuffer, "holePixel", 0, 2 * sizeof(float), VTK_FLOAT, 2, false))
       {
         this->Error = "could not bind the hole points";
         this->PointArray->Release();
-        return;
+        return false;
       }
       this->PointArrayProgram = p;
     }
   }
 
-  vtkOpenGLState* state = win->GetState();
   {
-    OffscreenPass pass(state, this->HoleFramebuffer, this->Width, this->Height);
+    OffscreenPass pass(win->GetState(), this->HoleFramebuffer, this->Width, this->Height);
     this->SetIntegrationUniforms(p);
     this->SlabTexture->Activate();
-    this->SegmentTexture->Activate();
     p->SetUniformi("slabTex", this->SlabTexture->GetTextureUnit());
-    p->SetUniformi("segmentTex", this->SegmentTexture->GetTextureUnit());
     const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
     p->SetUniform2f("viewSize", size);
-    if (pixels)
+    for (const vtkHybridHoleDraw& d : draws)
     {
-      this->HoleIndexTexture->Activate();
-      p->SetUniformi("holeIndexTex", this->HoleIndexTexture->GetTextureUnit());
-      for (size_t r = 0; r + 3 < rects.size(); r += 4)
+      TileSlot& s = *this->Slots[d.Slot];
+      s.Index->Activate();
+      s.Segments->Activate();
+      p->SetUniformi("indexTex", s.Index->GetTextureUnit());
+      p->SetUniformi("segmentTex", s.Segments->GetTextureUnit());
+      const int origin[2] = { d.Rect[0], d.Rect[1] };
+      p->SetUniform2i("tileOrigin", origin);
+      if (pixels)
       {
-        pass.Restrict(rects[r], rects[r + 1], rects[r + 2], rects[r + 3]);
+        pass.Restrict(d.Rect[0], d.Rect[1], d.Rect[2], d.Rect[3]);
         this->HoleQuad->Render();
       }
-      this->HoleIndexTexture->Deactivate();
+      else
+      {
+        glDrawArrays(GL_POINTS, d.FirstPoint, d.Points);
+      }
+      s.Index->Deactivate();
+      s.Segments->Deactivate();
     }
-    else
+    if (!pixels)
     {
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(points.size() / 4));
       this->PointArray->Release();
     }
     this->SlabTexture->Deactivate();
-    this->SegmentTexture->Deactivate();
     this->DeactivateIntegrationTextures();
   }
+  return this->CheckGLErrors("hole-filling pass");
 }
 
 //------------------------------------------------------------------------------
@@ -516,8 +752,8 @@ bool vtkHybridRayCastPasses::Composite(
     vtkHybridShaderFeatures f = this->Features;
     f.Holes = holes;
     std::string fs;
-    if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::COMPOSITE, f, fs,
-          this->Error))
+    if (!vtkHybridShaderComposer::FragmentShader(
+          vtkHybridShaderComposer::COMPOSITE, f, fs, this->Error))
     {
       return false;
     }
@@ -528,6 +764,7 @@ bool vtkHybridRayCastPasses::Composite(
       quad.reset();
       return false;
     }
+    this->Sources[COMPOSITE] = fs;
   }
   vtkOpenGLState* state = win->GetState();
   vtkOpenGLState::ScopedglBlendFuncSeparate sbf(state);
@@ -573,7 +810,65 @@ bool vtkHybridRayCastPasses::Composite(
   {
     this->TableTexture->Deactivate();
   }
-  return true;
+  return this->CheckGLErrors("composite pass");
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::EndFrame(vtkOpenGLRenderWindow* win)
+{
+  this->Timer->End(win);
+}
+
+//------------------------------------------------------------------------------
+std::vector<vtkHybridFrameTimer::Measurement> vtkHybridRayCastPasses::PollFrameTimes(
+  vtkOpenGLRenderWindow* win)
+{
+  if (this->Context != win)
+  {
+    return {};
+  }
+  return this->Timer->Poll(win);
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::Finish(vtkOpenGLRenderWindow*)
+{
+  glFinish();
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::Flush(vtkOpenGLRenderWindow*)
+{
+  glFlush();
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::ReadDepth(
+  vtkOpenGLRenderWindow* win, int x0, int y0, int w, int h, std::vector<float>& depth)
+{
+  depth.resize(static_cast<size_t>(w) * h);
+  vtkOpenGLState* state = win->GetState();
+  GLint samples = 0;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  if (samples > 0)
+  {
+    // A multisampled target: VTK's read-back resolves it first.
+    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
+    win->GetZbufferData(x0, y0, x0 + w - 1, y0 + h - 1, depth.data());
+  }
+  else
+  {
+    // Whatever framebuffer the opaque pass drew into (a render pass's, or the window's).
+    GLint drawFbo = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
+    state->PushReadFramebufferBinding();
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo);
+    // One float a pixel: rows need pack alignment 1 (VTK's own value) for any width.
+    state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(x0, y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+    state->PopReadFramebufferBinding();
+  }
+  return this->CheckGLErrors("depth read-back");
 }
 
 //------------------------------------------------------------------------------
@@ -590,35 +885,77 @@ std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* 
 }
 
 //------------------------------------------------------------------------------
+const std::string& vtkHybridRayCastPasses::GetShaderSource(int pass) const
+{
+  static const std::string none;
+  return pass >= SLAB && pass <= COMPOSITE ? this->Sources[pass] : none;
+}
+
+//------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
 {
+  if (this->Context && this->Context != win)
+  {
+    return; // our objects live in another window's context
+  }
+  vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(win);
   this->SlabQuad.reset();
   this->HoleQuad.reset();
-  this->HoleIndexTexture->ReleaseGraphicsResources(win);
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
   this->ProgramsReady = false;
   this->PointArrayProgram = nullptr;
   this->PointArray->ReleaseGraphicsResources();
   this->PointBuffer->ReleaseGraphicsResources();
-  this->SegmentTexture->ReleaseGraphicsResources(win);
-  this->SegmentBuffer->ReleaseGraphicsResources();
+  for (auto& slot : this->Slots)
+  {
+    slot->Release(win);
+  }
+  this->Slots.clear();
   this->SlabFramebuffer->ReleaseGraphicsResources(win);
   this->HoleFramebuffer->ReleaseGraphicsResources(win);
   this->VolumeTexture->ReleaseGraphicsResources(win);
   this->TableTexture->ReleaseGraphicsResources(win);
+  this->PreIntegrationTexture->ReleaseGraphicsResources(win);
   this->GradientTableTexture->ReleaseGraphicsResources(win);
   this->UploadedGradientTable.clear();
-  for (vtkTextureObject* tex : this->TileTextures)
-  {
-    tex->ReleaseGraphicsResources(win);
-  }
-  this->TileTextures.clear();
   this->SlabTexture->ReleaseGraphicsResources(win);
   this->HoleTexture->ReleaseGraphicsResources(win);
+  this->Timer->ReleaseGraphicsResources(context);
   this->VolumeTime = 0;
   this->TableTime = 0;
+  this->PreIntegrationTime = 0;
   this->Width = this->Height = 0;
+  this->Context = nullptr;
+  this->HasResources = false;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::AbandonGraphicsResources()
+{
+  // VTK released the textures, framebuffers and programs with their window; what is left holds
+  // handles of a context that no longer exists.
+  for (auto& slot : this->Slots)
+  {
+    slot->Fence = nullptr;
+    this->AbandonedSlots.push_back(std::move(slot));
+  }
+  this->Slots.clear();
+  this->Abandoned.push_back(this->PointBuffer);
+  this->Abandoned.push_back(this->PointArray);
+  this->PointBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+  this->PointArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
+  this->PointArrayProgram = nullptr;
+  this->SlabQuad.reset();
+  this->HoleQuad.reset();
+  this->CompositeQuad[0].reset();
+  this->CompositeQuad[1].reset();
+  this->ProgramsReady = false;
+  this->Timer->AbandonGraphicsResources();
+  this->VolumeTime = this->TableTime = this->PreIntegrationTime = 0;
+  this->UploadedGradientTable.clear();
+  this->Width = this->Height = 0;
+  this->HasResources = false;
 }
 
 //------------------------------------------------------------------------------
@@ -627,5 +964,8 @@ void vtkHybridRayCastPasses::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Size: " << this->Width << " x " << this->Height << "\n";
   os << indent << "TerminationDepth: " << this->TerminationDepth << "\n";
+  os << indent << "SlabSteps: " << this->SlabSteps << "\n";
   os << indent << "Max3DSize: " << this->Max3DSize << "\n";
+  os << indent << "MaxTextureBufferSize: " << this->MaxTextureBufferSize << "\n";
+  os << indent << "TileSlots: " << this->Slots.size() << "\n";
 }

@@ -1,26 +1,37 @@
 /**
  * @class   vtkHybridRayCastPasses
- * @brief   Steps 2 and 4 of the hybrid frame on the GPU, and the final composite.
+ * @brief   Every OpenGL call of the hybrid mapper: steps 2 and 4 of the frame on the GPU, the
+ *          final composite, the read-backs, fences and the frame timer.
  *
- * Owns every OpenGL resource of the mapper and releases each in ReleaseGraphicsResources:
- * the volume's 3D texture, the transfer-function table, the per-pixel entry and direction
- * textures (updated per tile with sub-image uploads), the slab and hole state textures with
- * their framebuffers, the hole segment buffer texture, the hole points' buffer and the three
- * programs (slab, hole filling, composite). All calls happen on the context's thread.
+ * Owns every OpenGL resource of the mapper and releases each in ReleaseGraphicsResources: the
+ * volume's 3D texture, the transfer-function tables (point and pre-integrated), the gradient
+ * opacity table, the per-tile ray index textures and segment buffer textures (one slot per tile
+ * of a frame, so uploading tile i + 1 never waits for the GPU to finish reading tile i), the
+ * slab and hole state textures with their framebuffers, the hole points' buffer, fences, timer
+ * queries and the programs (slab, hole filling, composite). All calls happen on the context's
+ * thread. The resources belong to one context: rendering in another window releases them in
+ * the old one (when it still exists) and rebuilds them in the new one.
+ *
+ * Errors: every resource creation is checked, GPU limits (3D texture size, texture size,
+ * texture buffer size) are checked before allocating, and GL errors are checked at every pass
+ * boundary; a failure sets GetError() (naming the pass or limit) and the pass returns false.
  */
 #ifndef vtkHybridRayCastPasses_h
 #define vtkHybridRayCastPasses_h
 
 #include "hybridvrRenderingHybridVolumeModule.h" // for export macro
+#include "vtkHybridFrameTimer.h"                 // for vtkHybridFrameTimer::Measurement
 #include "vtkHybridShaderComposer.h"             // for vtkHybridShaderFeatures
 #include "vtkNew.h"                              // for vtkNew
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for vtkSmartPointer
+#include "vtkWeakPointer.h"  // for vtkWeakPointer
 
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
 #include <vector> // for std::vector
 
+class vtkHybridPreIntegrationTable;
 class vtkHybridScalarVolume;
 class vtkHybridTransferFunctionTable;
 class vtkOpenGLBufferObject;
@@ -50,6 +61,15 @@ struct vtkHybridShadingParameters
   float GradientTableMap[2] = { 1, 0 };
 };
 
+/// One hole-filling draw: a tile's slot and rectangle, and its range of hole points.
+struct vtkHybridHoleDraw
+{
+  int Slot = 0;
+  int Rect[4] = { 0, 0, 0, 0 }; ///< x0, y0, x1, y1 in the viewport
+  int FirstPoint = 0;           ///< point mode: first point of this tile in the points buffer
+  int Points = 0;               ///< point mode: its number of points
+};
+
 class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridRayCastPasses : public vtkObject
 {
 public:
@@ -57,35 +77,63 @@ public:
   vtkTypeMacro(vtkHybridRayCastPasses, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /// Pass names for GetShaderSource.
+  enum Pass
+  {
+    SLAB = 0,
+    HOLE = 1,
+    COMPOSITE = 2
+  };
+
   /// Upload the scalars as a float 3D texture (when they changed). False: see GetError().
   bool UploadVolume(vtkOpenGLRenderWindow* win, const vtkHybridScalarVolume* volume, bool linear);
   /// Upload the transfer-function table (when it changed).
   bool UploadTable(vtkOpenGLRenderWindow* win, vtkHybridTransferFunctionTable* table);
+  /// Upload the pre-integrated table (when it changed); used with features.PreIntegration.
+  bool UploadPreIntegrationTable(vtkOpenGLRenderWindow* win, vtkHybridPreIntegrationTable* table);
 
-  /// Size the state textures to the viewport and clear the slab state.
+  /**
+   * Start a frame: programs for `features`, the state textures sized to the viewport and
+   * cleared, the frame timer started. `slabSteps`: N.
+   */
   bool BeginFrame(vtkOpenGLRenderWindow* win, int width, int height,
-    const vtkHybridShaderFeatures& features, float terminationDepth);
+    const vtkHybridShaderFeatures& features, float terminationDepth, int slabSteps,
+    long long frameId);
   /**
-   * Upload one tile's rays and draw its slab pass (scissored to the tile). `slot`: the tile's
-   * number in this frame; every slot has textures of its own, so that uploading tile i + 1
-   * never waits for the GPU to finish reading tile i (what one shared texture would force).
+   * Upload one tile's rays into slot `slot` and draw its slab pass (scissored to the tile),
+   * then flush and fence, so the GPU starts on it while the CPU goes on.
    */
-  void DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, int tileSize);
+  bool DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot);
+  /// True when the GPU has finished the slab of `slot` (never waits).
+  bool IsSlabFinished(int slot);
   /**
-   * Draw the hole filling. `points`: 4 floats a hole (x, y, first segment, count);
-   * `segments`: 8 floats a segment. `pixels`: as viewport passes over `rects` (x0, y0, x1, y1
-   * each: the tiles that have holes) reading a per-pixel hole index texture; else as GL_POINTS.
+   * Draw the hole filling of the given tiles. `pixels`: as viewport passes over each tile;
+   * else as GL_POINTS, `points` holding 2 floats (pixel x, y) a hole. `unroll`: for the
+   * longest hole (see vtkHybridShaderComposer::UnrollFor).
    */
-  void DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<float>& points,
-    const std::vector<float>& segments, bool pixels, const std::vector<int>& rects,
-    int unroll);
+  bool DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<vtkHybridHoleDraw>& draws,
+    const std::vector<float>& points, bool pixels, int unroll);
   /**
    * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
    * viewport; `holes`: add the hole-filling state (the frame had a hole pass).
    */
   bool Composite(
     vtkOpenGLRenderWindow* win, const int viewportOrigin[2], const int rect[4], bool holes);
+  /// The frame's last command has been issued (stops the frame timer).
+  void EndFrame(vtkOpenGLRenderWindow* win);
 
+  /// Frames whose cost (start to GPU completion) is known by now; never waits.
+  std::vector<vtkHybridFrameTimer::Measurement> PollFrameTimes(vtkOpenGLRenderWindow* win);
+  /// Wait for the GPU (SynchronizeStages).
+  void Finish(vtkOpenGLRenderWindow* win);
+  /// Flush queued commands to the GPU.
+  void Flush(vtkOpenGLRenderWindow* win);
+
+  /**
+   * Depth of the opaque geometry drawn so far in the viewport (x0, y0, w, h), row 0 at the
+   * bottom, 0..1; a multisampled target is resolved first.
+   */
+  bool ReadDepth(vtkOpenGLRenderWindow* win, int x0, int y0, int w, int h, std::vector<float>& depth);
   /// Read back the slab state (4 floats a pixel, row 0 at the bottom): for verification.
   std::vector<float> ReadSlabState(vtkOpenGLRenderWindow* win);
 
@@ -95,7 +143,10 @@ public:
   ///@}
 
   /// Shading / gradient-opacity values for this frame (used when those features are on).
-  void SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
+  bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
+
+  /// The fragment shader source of `pass` as last compiled ("" before).
+  const std::string& GetShaderSource(int pass) const;
 
   void ReleaseGraphicsResources(vtkWindow* win);
   const std::string& GetError() const { return this->Error; }
@@ -106,47 +157,66 @@ protected:
   vtkHybridRayCastPasses();
   ~vtkHybridRayCastPasses() override;
 
+  bool UseContext(vtkOpenGLRenderWindow* win);
+  bool CheckGLErrors(const char* where);
   bool ReadyPrograms(vtkOpenGLRenderWindow* win);
+  vtkShaderProgram* ReadyHoleProgram(vtkOpenGLRenderWindow* win, bool pixels, int unroll);
   void SetIntegrationUniforms(vtkShaderProgram* program);
   void DeactivateIntegrationTextures();
+  bool UploadTile(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot);
 
+  struct TileSlot;
+  std::vector<std::unique_ptr<TileSlot>> Slots;
+  // Objects whose context was destroyed without releasing them: their handles are meaningless
+  // in any other context, so they are kept here, never deleted through GL (VTK's buffer
+  // objects delete their handle in the destructor).
+  std::vector<std::unique_ptr<TileSlot>> AbandonedSlots;
+  std::vector<vtkSmartPointer<vtkObject>> Abandoned;
+  bool HasResources = false;
+  void AbandonGraphicsResources();
+
+  vtkWeakPointer<vtkOpenGLRenderWindow> Context;
   vtkNew<vtkTextureObject> VolumeTexture;
   vtkNew<vtkTextureObject> TableTexture;
+  vtkNew<vtkTextureObject> PreIntegrationTexture;
   vtkNew<vtkTextureObject> GradientTableTexture;
-  std::vector<vtkSmartPointer<vtkTextureObject>> TileTextures; // entry, direction per slot
   vtkNew<vtkTextureObject> SlabTexture;
   vtkNew<vtkTextureObject> HoleTexture;
-  vtkNew<vtkTextureObject> SegmentTexture;
-  vtkNew<vtkOpenGLBufferObject> SegmentBuffer;
-  vtkNew<vtkOpenGLBufferObject> PointBuffer;
-  vtkNew<vtkOpenGLVertexArrayObject> PointArray;
+  vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer;
+  vtkSmartPointer<vtkOpenGLVertexArrayObject> PointArray;
   vtkNew<vtkOpenGLFramebufferObject> SlabFramebuffer;
   vtkNew<vtkOpenGLFramebufferObject> HoleFramebuffer;
+  vtkNew<vtkHybridFrameTimer> Timer;
   std::unique_ptr<vtkOpenGLQuadHelper> SlabQuad;
   std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
-  vtkNew<vtkTextureObject> HoleIndexTexture;
-  std::vector<float> HoleIndex;
   std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[2]; // without / with the hole state
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
+  std::string Sources[3];
 
   vtkHybridShaderFeatures Features;
-  vtkHybridShaderFeatures HoleQuadFeatures;
+  vtkHybridShaderFeatures HoleFeatures;
   vtkHybridShadingParameters Shading;
   std::vector<float> UploadedGradientTable;
   bool ProgramsReady = false;
   vtkHybridShaderFeatures ProgramFeatures;
   int Width = 0, Height = 0;
+  int SlabSteps = 32;
   int Dims[3] = { 0, 0, 0 };
   float TableMap[2] = { 1.0f, 0.0f };
   float TableSize = 1.0f;
   float UnitDistance = 1.0f;
+  float PreIntegrationScale = 1.0f;
+  float PreIntegrationSize = 1.0f;
   float TerminationDepth = 6.2146f;
   float AverageMap[2] = { 1.0f, 0.0f };
   float AverageRange[2] = { -1e30f, 1e30f };
   bool VolumeLinear = true;
   vtkMTimeType VolumeTime = 0;
   vtkMTimeType TableTime = 0;
+  vtkMTimeType PreIntegrationTime = 0;
   int Max3DSize = 0;
+  int MaxTextureSize = 0;
+  int MaxTextureBufferSize = 0;
   std::string Error;
 
 private:

@@ -2,6 +2,7 @@
 
 #include "vtkHybridMacroCellGrid.h"
 #include "vtkObjectFactory.h"
+#include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 
 #include <algorithm>
@@ -62,10 +63,25 @@ bool ClipBox(const double o[3], const double d[3], const double* box, double& t0
 
 struct vtkHybridRayGenerator::RowOutput
 {
+  std::vector<float> Segments; // the row's segments (tile-local indices are fixed up later)
   std::vector<vtkHybridHoleRay> Holes;
-  std::vector<float> Segments;
   vtkIdType Rays = 0;
-  double SlabSamples = 0, PlannedSamples = 0, BoxSamples = 0;
+  double SlabSamples = 0, PlannedSamples = 0, BoxSamples = 0, LongestRay = 0, LongestHole = 0;
+  void Clear()
+  {
+    this->Segments.clear();
+    this->Holes.clear();
+    this->Rays = 0;
+    this->SlabSamples = this->PlannedSamples = this->BoxSamples = 0;
+    this->LongestRay = this->LongestHole = 0;
+  }
+};
+
+// Per-thread scratch space of one ray (no allocation per pixel).
+struct vtkHybridRayGenerator::RayScratch
+{
+  std::vector<double> Intervals, Merged, Spans;
+  std::vector<std::pair<double, double>> Pairs;
 };
 
 vtkHybridRayGenerator::vtkHybridRayGenerator()
@@ -87,132 +103,190 @@ void vtkHybridRayGenerator::SetWorldToIndex(const double m[16])
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayGenerator::Generate(vtkHybridRayTile& tile) const
+void vtkHybridRayGenerator::Generate(vtkHybridRayTile& tile)
 {
   const size_t pixels = static_cast<size_t>(tile.Width) * tile.Height;
-  tile.Entry.assign(4 * pixels, 0.0f);
-  tile.Direction.assign(4 * pixels, 0.0f);
+  tile.Index.assign(vtkHybridRayTile::IndexComponents * pixels, 0);
   tile.Holes.clear();
-  tile.Segments.clear();
   tile.PredictedSaturated.clear();
-  std::vector<RowOutput> rows(tile.Height);
+  if (this->Rows.size() < static_cast<size_t>(tile.Height))
+  {
+    this->Rows.resize(tile.Height);
+  }
+  vtkSMPThreadLocal<RayScratch> scratch;
   vtkSMPTools::For(0, tile.Height, [&](vtkIdType b, vtkIdType e) {
+    RayScratch& local = scratch.Local();
     for (vtkIdType r = b; r < e; ++r)
     {
-      this->GenerateRow(tile, static_cast<int>(r), rows[r]);
+      this->Rows[r].Clear();
+      this->GenerateRow(tile, static_cast<int>(r), this->Rows[r], local);
     }
   });
+
+  // Concatenate the rows: segment offsets first, then the copies and index fix-ups in parallel.
+  std::vector<size_t> offset(tile.Height + 1, 0);
   tile.Rays = 0;
   tile.SlabSamples = tile.PlannedSamples = tile.BoxSamples = 0;
-  for (RowOutput& row : rows)
+  tile.LongestRay = tile.LongestHole = 0;
+  size_t holes = 0;
+  for (int r = 0; r < tile.Height; ++r)
   {
-    const int base = static_cast<int>(tile.Segments.size() / 8);
-    for (vtkHybridHoleRay h : row.Holes)
-    {
-      h.FirstSegment += base;
-      tile.Holes.push_back(h);
-    }
-    tile.Segments.insert(tile.Segments.end(), row.Segments.begin(), row.Segments.end());
+    const RowOutput& row = this->Rows[r];
+    offset[r + 1] = offset[r] + row.Segments.size() / vtkHybridRayTile::SegmentFloats;
+    holes += row.Holes.size();
     tile.Rays += row.Rays;
     tile.SlabSamples += row.SlabSamples;
     tile.PlannedSamples += row.PlannedSamples;
     tile.BoxSamples += row.BoxSamples;
+    tile.LongestRay = std::max(tile.LongestRay, row.LongestRay);
+    tile.LongestHole = std::max(tile.LongestHole, row.LongestHole);
+  }
+  tile.Segments.resize(offset[tile.Height] * vtkHybridRayTile::SegmentFloats);
+  vtkSMPTools::For(0, tile.Height, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType r = b; r < e; ++r)
+    {
+      RowOutput& row = this->Rows[r];
+      std::copy(row.Segments.begin(), row.Segments.end(),
+        tile.Segments.begin() + offset[r] * vtkHybridRayTile::SegmentFloats);
+      const int base = static_cast<int>(offset[r]);
+      int32_t* index = &tile.Index[vtkHybridRayTile::IndexComponents * static_cast<size_t>(r) * tile.Width];
+      for (int c = 0; c < tile.Width; ++c)
+      {
+        if (index[vtkHybridRayTile::IndexComponents * c + 1] > 0)
+        {
+          index[vtkHybridRayTile::IndexComponents * c] += base;
+        }
+      }
+      for (vtkHybridHoleRay& h : row.Holes)
+      {
+        h.Segment += base;
+      }
+    }
+  });
+  tile.Holes.reserve(holes);
+  for (int r = 0; r < tile.Height; ++r)
+  {
+    tile.Holes.insert(tile.Holes.end(), this->Rows[r].Holes.begin(), this->Rows[r].Holes.end());
   }
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutput& out) const
+bool vtkHybridRayGenerator::ClipRay(
+  int px, int py, double q0[3], double dq[3], double& tMin, double& tMax) const
+{
+  const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
+  const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
+  const double ndcNear[4] = { nx, ny, -1.0, 1.0 }, ndcFar[4] = { nx, ny, 1.0, 1.0 };
+  double pn[4], pf[4];
+  Transform(this->NDCToWorld, ndcNear, pn);
+  Transform(this->NDCToWorld, ndcFar, pf);
+  if (pn[3] == 0.0 || pf[3] == 0.0)
+  {
+    return false;
+  }
+  double dir[3], len2 = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    pn[a] /= pn[3];
+    pf[a] /= pf[3];
+    dir[a] = pf[a] - pn[a];
+    len2 += dir[a] * dir[a];
+  }
+  const double far = std::sqrt(len2);
+  if (!(far > 0.0) || !std::isfinite(far))
+  {
+    return false;
+  }
+  for (double& c : dir)
+  {
+    c /= far;
+  }
+  tMin = 0.0;
+  tMax = far;
+
+  // Opaque geometry.
+  if (this->Depth)
+  {
+    const float z = this->Depth[static_cast<size_t>(py) * this->Width + px];
+    if (z < 1.0f)
+    {
+      const double ndc[4] = { nx, ny, 2.0 * z - 1.0, 1.0 };
+      double p[4];
+      Transform(this->NDCToWorld, ndc, p);
+      if (p[3] != 0.0)
+      {
+        double t = 0.0;
+        for (int a = 0; a < 3; ++a)
+        {
+          t += (p[a] / p[3] - pn[a]) * dir[a];
+        }
+        tMax = std::min(tMax, t);
+      }
+    }
+  }
+  // Clipping planes (world space).
+  for (size_t p = 0; p + 3 < this->Planes.size(); p += 4)
+  {
+    const double* pl = &this->Planes[p];
+    const double s0 = pl[0] * pn[0] + pl[1] * pn[1] + pl[2] * pn[2] + pl[3];
+    const double ds = pl[0] * dir[0] + pl[1] * dir[1] + pl[2] * dir[2];
+    if (ds == 0.0)
+    {
+      if (s0 < 0.0)
+      {
+        return false;
+      }
+      continue;
+    }
+    const double t = -s0 / ds;
+    if (ds > 0.0)
+    {
+      tMin = std::max(tMin, t);
+    }
+    else
+    {
+      tMax = std::min(tMax, t);
+    }
+    if (!(tMax > tMin))
+    {
+      return false;
+    }
+  }
+  if (!(tMax > tMin))
+  {
+    return false;
+  }
+  // Index space.
+  const double pn1[4] = { pn[0], pn[1], pn[2], 1.0 }, dir0[4] = { dir[0], dir[1], dir[2], 0.0 };
+  double q[4], d[4];
+  Transform(this->WorldToIndex, pn1, q);
+  Transform(this->WorldToIndex, dir0, d);
+  for (int a = 0; a < 3; ++a)
+  {
+    q0[a] = q[a];
+    dq[a] = d[a];
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayGenerator::GenerateRow(
+  vtkHybridRayTile& tile, int row, RowOutput& out, RayScratch& scratch) const
 {
   const int py = tile.Y0 + row;
   const double d = this->SampleDistance;
-  std::vector<double> intervals, merged, segments;
-  std::vector<std::pair<double, double>> pairs;
+  const double slabSteps = this->SlabSteps;
+  std::vector<double>& intervals = scratch.Intervals;
+  std::vector<double>& merged = scratch.Merged;
+  std::vector<double>& spans = scratch.Spans;
   for (int col = 0; col < tile.Width; ++col)
   {
     const int px = tile.X0 + col;
-    const double offset = this->Jitter ? PixelHash(px, py) : 0.5;
-    const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
-    const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
-    double ndcNear[4] = { nx, ny, -1.0, 1.0 }, ndcFar[4] = { nx, ny, 1.0, 1.0 };
-    double pn[4], pf[4];
-    Transform(this->NDCToWorld, ndcNear, pn);
-    Transform(this->NDCToWorld, ndcFar, pf);
-    if (pn[3] == 0.0 || pf[3] == 0.0)
+    double q0[3], dq[3], tMin, tMax;
+    if (!this->ClipRay(px, py, q0, dq, tMin, tMax))
     {
       continue;
     }
-    double dir[3], len2 = 0.0;
-    for (int a = 0; a < 3; ++a)
-    {
-      pn[a] /= pn[3];
-      pf[a] /= pf[3];
-      dir[a] = pf[a] - pn[a];
-      len2 += dir[a] * dir[a];
-    }
-    const double far = std::sqrt(len2);
-    if (!(far > 0.0) || !std::isfinite(far))
-    {
-      continue;
-    }
-    for (double& c : dir)
-    {
-      c /= far;
-    }
-    double tMin = 0.0, tMax = far;
-
-    // Opaque geometry.
-    if (this->Depth)
-    {
-      const float z = this->Depth[static_cast<size_t>(py) * this->Width + px];
-      if (z < 1.0f)
-      {
-        double ndc[4] = { nx, ny, 2.0 * z - 1.0, 1.0 }, p[4];
-        Transform(this->NDCToWorld, ndc, p);
-        if (p[3] != 0.0)
-        {
-          double t = 0.0;
-          for (int a = 0; a < 3; ++a)
-          {
-            t += (p[a] / p[3] - pn[a]) * dir[a];
-          }
-          tMax = std::min(tMax, t);
-        }
-      }
-    }
-    // Clipping planes (world space).
-    bool clipped = false;
-    for (size_t p = 0; p + 3 < this->Planes.size() && !clipped; p += 4)
-    {
-      const double* pl = &this->Planes[p];
-      const double s0 = pl[0] * pn[0] + pl[1] * pn[1] + pl[2] * pn[2] + pl[3];
-      const double ds = pl[0] * dir[0] + pl[1] * dir[1] + pl[2] * dir[2];
-      if (ds == 0.0)
-      {
-        clipped = s0 < 0.0;
-        continue;
-      }
-      const double t = -s0 / ds;
-      if (ds > 0.0)
-      {
-        tMin = std::max(tMin, t);
-      }
-      else
-      {
-        tMax = std::min(tMax, t);
-      }
-      clipped = !(tMax > tMin);
-    }
-    if (clipped || !(tMax > tMin))
-    {
-      continue;
-    }
-
-    // Index space.
-    double q0[4], dq[4];
-    double pn1[4] = { pn[0], pn[1], pn[2], 1.0 }, dir0[4] = { dir[0], dir[1], dir[2], 0.0 };
-    Transform(this->WorldToIndex, pn1, q0);
-    Transform(this->WorldToIndex, dir0, dq);
-
     intervals.clear();
     for (size_t b = 0; b + 5 < this->Boxes.size(); b += 6)
     {
@@ -228,20 +302,17 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
       continue;
     }
     // Union of the box intervals, front to back (one box: nothing to merge).
-    merged.clear();
-    if (intervals.size() == 2)
+    const std::vector<double>* boxSpans = &intervals;
+    if (intervals.size() > 2)
     {
-      merged = intervals;
-    }
-    else
-    {
-      pairs.clear();
+      merged.clear();
+      scratch.Pairs.clear();
       for (size_t i = 0; i < intervals.size(); i += 2)
       {
-        pairs.emplace_back(intervals[i], intervals[i + 1]);
+        scratch.Pairs.emplace_back(intervals[i], intervals[i + 1]);
       }
-      std::sort(pairs.begin(), pairs.end());
-      for (const auto& v : pairs)
+      std::sort(scratch.Pairs.begin(), scratch.Pairs.end());
+      for (const auto& v : scratch.Pairs)
       {
         if (!merged.empty() && v.first <= merged.back())
         {
@@ -253,33 +324,34 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
           merged.push_back(v.second);
         }
       }
+      boxSpans = &merged;
     }
-    segments.clear();
-    for (size_t i = 0; i < merged.size(); i += 2)
+    spans.clear();
+    for (size_t i = 0; i < boxSpans->size(); i += 2)
     {
-      out.BoxSamples += std::ceil((merged[i + 1] - merged[i]) / d);
+      const double a = (*boxSpans)[i], b = (*boxSpans)[i + 1];
+      out.BoxSamples += std::ceil((b - a) / d);
       if (this->Grid)
       {
-        this->Grid->Traverse(q0, dq, merged[i], merged[i + 1], segments);
+        this->Grid->Traverse(q0, dq, a, b, spans);
       }
       else
       {
-        segments.push_back(merged[i]);
-        segments.push_back(merged[i + 1]);
+        spans.push_back(a);
+        spans.push_back(b);
       }
     }
 
-    // Samples of each segment; the first feeds the slab, the rest become hole work.
-    float* entry = &tile.Entry[4 * (static_cast<size_t>(row) * tile.Width + col)];
-    float* direction = &tile.Direction[4 * (static_cast<size_t>(row) * tile.Width + col)];
-    bool first = true;
+    // Steps of each segment; the first SlabSteps of the ray feed the slab, the rest the holes.
+    const double offset = this->PreIntegration ? 0.0 : (this->Jitter ? PixelHash(px, py) : 0.5);
+    const int first = static_cast<int>(out.Segments.size() / vtkHybridRayTile::SegmentFloats);
+    int count = 0;
+    double total = 0.0;
     vtkHybridHoleRay hole;
-    hole.X = px;
-    hole.Y = py;
-    hole.FirstSegment = static_cast<int>(out.Segments.size() / 8);
-    for (size_t i = 0; i < segments.size(); i += 2)
+    bool isHole = false;
+    for (size_t i = 0; i < spans.size(); i += 2)
     {
-      const double L = segments[i + 1] - segments[i];
+      const double L = spans[i + 1] - spans[i];
       if (!(L > 0.0))
       {
         continue;
@@ -290,44 +362,40 @@ void vtkHybridRayGenerator::GenerateRow(vtkHybridRayTile& tile, int row, RowOutp
         continue; // beyond float-exact counts: the caller limits the sample distance
       }
       const double ds = L / n;
-      const double t = segments[i] + offset * ds;
-      double q[3], step[3];
-      for (int a = 0; a < 3; ++a)
+      const double t = spans[i] + offset * ds;
+      out.Segments.insert(out.Segments.end(),
+        { static_cast<float>(q0[0] + t * dq[0]), static_cast<float>(q0[1] + t * dq[1]),
+          static_cast<float>(q0[2] + t * dq[2]), static_cast<float>(n),
+          static_cast<float>(dq[0] * ds), static_cast<float>(dq[1] * ds),
+          static_cast<float>(dq[2] * ds), static_cast<float>(ds) });
+      if (!isHole && total + n > slabSteps)
       {
-        q[a] = q0[a] + t * dq[a];
-        step[a] = dq[a] * ds;
+        isHole = true;
+        hole.Segment = first + count;
+        hole.Skip = static_cast<int>(slabSteps - total);
       }
-      out.PlannedSamples += n;
-      double rest = n, skip = 0;
-      if (first)
-      {
-        first = false;
-        const double slab = std::min<double>(this->SlabSteps, n);
-        for (int a = 0; a < 3; ++a)
-        {
-          entry[a] = static_cast<float>(q[a]);
-          direction[a] = static_cast<float>(step[a]);
-        }
-        entry[3] = static_cast<float>(slab);
-        direction[3] = static_cast<float>(ds);
-        out.SlabSamples += slab;
-        ++out.Rays;
-        rest = n - slab;
-        skip = slab;
-      }
-      if (rest > 0)
-      {
-        out.Segments.insert(out.Segments.end(),
-          { static_cast<float>(q[0] + skip * step[0]), static_cast<float>(q[1] + skip * step[1]),
-            static_cast<float>(q[2] + skip * step[2]), static_cast<float>(rest),
-            static_cast<float>(step[0]), static_cast<float>(step[1]), static_cast<float>(step[2]),
-            static_cast<float>(ds) });
-        ++hole.NumberOfSegments;
-        hole.RemainingSamples += rest;
-      }
+      ++count;
+      total += n;
     }
-    if (hole.NumberOfSegments > 0)
+    if (count == 0)
     {
+      continue;
+    }
+    int32_t* index =
+      &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(row) * tile.Width + col)];
+    index[0] = first; // tile-local after the rows are concatenated
+    index[1] = count;
+    index[2] = static_cast<int32_t>(std::min(total, 2147483647.0));
+    ++out.Rays;
+    out.PlannedSamples += total;
+    out.SlabSamples += std::min(total, slabSteps);
+    out.LongestRay = std::max(out.LongestRay, total);
+    if (isHole)
+    {
+      hole.X = px;
+      hole.Y = py;
+      hole.RemainingSamples = total - slabSteps;
+      out.LongestHole = std::max(out.LongestHole, hole.RemainingSamples);
       out.Holes.push_back(hole);
     }
   }
@@ -342,4 +410,6 @@ void vtkHybridRayGenerator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SlabSteps: " << this->SlabSteps << "\n";
   os << indent << "Boxes: " << this->Boxes.size() / 6 << "\n";
   os << indent << "Planes: " << this->Planes.size() / 4 << "\n";
+  os << indent << "Jitter: " << this->Jitter << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
 }

@@ -2,15 +2,17 @@
  * @class   vtkHybridRayGenerator
  * @brief   Step 1 of the hybrid frame: per-pixel rays, clipped, with empty space skipped.
  *
- * For every pixel of a tile (in parallel, vtkSMPTools) the generator builds the ray from the
- * near plane (so a camera inside the volume works), clips it by the volume box (the box spanned
- * by the voxel centers, or the enabled cropping regions), the clipping planes, the far plane and
- * the opaque geometry's depth, walks the macro-cell grid with a 3D DDA, and writes the entry and
- * direction texels and the remaining segments (hole candidates).
+ * For every pixel of a tile (in parallel over rows, vtkSMPTools) the generator builds the ray
+ * from the near plane (so a camera inside the volume works), clips it by the volume box (the
+ * box spanned by the voxel centers, or the enabled cropping regions), the clipping planes, the
+ * far plane and the opaque geometry's depth, walks the macro-cell grid with a 3D DDA, and
+ * writes the ray's index texel and its non-empty segments. Rays with more steps than the slab
+ * pass takes become holes (their resume point is recorded).
  *
- * Sampling: each non-empty segment of length L gets n = ceil(L / SampleDistance) samples at the
- * midpoints of n equal steps of length L / n <= SampleDistance, so a constant-density segment is
- * integrated exactly and no sample falls outside the segment.
+ * Sampling: each non-empty segment of length L gets n = ceil(L / SampleDistance) equal steps of
+ * length L / n <= SampleDistance, so no step leaves the segment. Point sampling takes one
+ * sample at each step's midpoint (or a fixed per-pixel jitter offset); pre-integration reads
+ * the scalar at both ends of every step (the segment's start is its first front sample).
  */
 #ifndef vtkHybridRayGenerator_h
 #define vtkHybridRayGenerator_h
@@ -70,15 +72,27 @@ public:
   vtkGetMacro(Jitter, bool);
   ///@}
 
-  /// Fill `tile` (its X0, Y0, Width, Height must be set).
-  void Generate(vtkHybridRayTile& tile) const;
+  ///@{
+  /**
+   * Segments start at the segment's front (steps are integrated from both ends: pre-integrated
+   * transfer functions) instead of the first step's midpoint; jitter does not apply. Default
+   * off.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  ///@}
+
+  /// Fill `tile` (its X0, Y0, Width, Height must be set). Not reentrant (row buffers).
+  void Generate(vtkHybridRayTile& tile);
 
 protected:
   vtkHybridRayGenerator();
   ~vtkHybridRayGenerator() override;
 
   struct RowOutput;
-  void GenerateRow(vtkHybridRayTile& tile, int row, RowOutput& out) const;
+  struct RayScratch;
+  void GenerateRow(vtkHybridRayTile& tile, int row, RowOutput& out, RayScratch& scratch) const;
+  bool ClipRay(int px, int py, double q0[3], double dq[3], double& tMin, double& tMax) const;
 
   int Width = 0, Height = 0;
   double NDCToWorld[16];
@@ -90,6 +104,8 @@ protected:
   double SampleDistance = 1.0;
   int SlabSteps = 32;
   bool Jitter = false;
+  bool PreIntegration = false;
+  std::vector<RowOutput> Rows; // per row of the current tile, kept between tiles and frames
 
 private:
   vtkHybridRayGenerator(const vtkHybridRayGenerator&) = delete;

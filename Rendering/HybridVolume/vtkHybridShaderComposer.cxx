@@ -64,6 +64,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
       names.emplace_back("composite");
   }
   names.emplace_back(this->Linear ? "linear" : "nearest");
+  if (this->PreIntegration && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    names.emplace_back("preintegrated");
+  }
   if (this->Unroll > 1)
   {
     names.emplace_back("unrolled_" + std::to_string(this->Unroll));
@@ -112,6 +116,7 @@ bool vtkHybridShaderComposer::FragmentShader(
   }
   if (pass != COMPOSITE)
   {
+    defines += (composite && f.PreIntegration) ? "#define HYBRID_PREINTEGRATED\n" : "";
     defines += shading ? "#define HYBRID_SHADING\n" : "";
     defines += gradientOpacity ? "#define HYBRID_GRADIENT_OPACITY\n" : "";
     defines += (shading || gradientOpacity) ? "#define HYBRID_GRADIENT\n" : "";
@@ -170,8 +175,8 @@ bool vtkHybridShaderComposer::FragmentShader(
   std::string unrolled;
   for (int i = 0; i < unroll && unroll > 1; ++i)
   {
-    unrolled += "    if (hybridSample(q0 + float(k + " + std::to_string(i) +
-      ") * dq, dq, ds, acc, comp)) { return true; }\n";
+    unrolled += "    if (hybridStep(k + " + std::to_string(i) +
+      ", q0, dq, ds, front, acc, comp)) { return true; }\n";
   }
   if (!Replace(integrate, "//HYBRID::IntegrateDec", dec, error) ||
     !Replace(integrate, "//HYBRID::IntegrateImpl", impl, error) ||

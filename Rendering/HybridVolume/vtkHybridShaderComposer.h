@@ -21,13 +21,15 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Holes = false;         ///< the frame has a hole-filling pass
   bool Shading = false;       ///< Blinn-Phong with the renderer's lights (composite only)
   bool GradientOpacity = false; ///< opacity scaled by the gradient-opacity function (composite)
+  bool PreIntegration = false; ///< steps integrated from both ends (composite only)
   bool HolePixels = false;    ///< hole filling as a viewport pass (else GL_POINTS)
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
       this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
-      this->HolePixels == o.HolePixels && this->Unroll == o.Unroll;
+      this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
+      this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

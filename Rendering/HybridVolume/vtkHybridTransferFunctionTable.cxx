@@ -174,7 +174,8 @@ void vtkHybridTransferFunctionTable::BuildQueries()
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridTransferFunctionTable::EntryRange(float snMin, float snMax, int& i0, int& i1) const
+void vtkHybridTransferFunctionTable::EntryRange(
+  float snMin, float snMax, int& i0, int& i1, int widen) const
 {
   float u0 = this->TexelCoordinate(snMin);
   float u1 = this->TexelCoordinate(snMax);
@@ -182,19 +183,19 @@ void vtkHybridTransferFunctionTable::EntryRange(float snMin, float snMax, int& i
   {
     std::swap(u0, u1);
   }
-  i0 = static_cast<int>(std::floor(u0));
-  i1 = std::min(static_cast<int>(std::ceil(u1)), this->Size - 1);
+  i0 = std::max(static_cast<int>(std::floor(u0)) - widen, 0);
+  i1 = std::min(static_cast<int>(std::ceil(u1)) + widen, this->Size - 1);
 }
 
 //------------------------------------------------------------------------------
-float vtkHybridTransferFunctionTable::MinSigma(float snMin, float snMax) const
+float vtkHybridTransferFunctionTable::MinSigma(float snMin, float snMax, int widen) const
 {
   if (this->SparseMin.empty())
   {
     return 0.0f;
   }
   int i0, i1;
-  this->EntryRange(snMin, snMax, i0, i1);
+  this->EntryRange(snMin, snMax, i0, i1, widen);
   const int len = i1 - i0 + 1;
   int k = 0;
   while ((2 << k) <= len)

@@ -88,8 +88,11 @@ public:
     return t[4 * i + 3] + f * (t[4 * j + 3] - t[4 * i + 3]);
   }
 
-  /// The smallest sigma that any filtered look-up of a scalar in [snMin, snMax] can return.
-  float MinSigma(float snMin, float snMax) const;
+  /**
+   * The smallest sigma that any filtered look-up of a scalar in [snMin, snMax] can return; with
+   * `widen` > 0 the interval is widened by that many table texels on each side.
+   */
+  float MinSigma(float snMin, float snMax, int widen = 0) const;
 
   /// True when some scalar in [snMin, snMax] has non-zero opacity.
   bool IsRangeVisible(float snMin, float snMax) const;
@@ -116,7 +119,7 @@ protected:
   ~vtkHybridTransferFunctionTable() override;
 
   void BuildQueries();
-  void EntryRange(float snMin, float snMax, int& i0, int& i1) const;
+  void EntryRange(float snMin, float snMax, int& i0, int& i1, int widen = 0) const;
 
   int Size = 4096;
   std::vector<float> Table;

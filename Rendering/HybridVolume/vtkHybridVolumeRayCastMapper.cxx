@@ -1,14 +1,17 @@
 #include "vtkHybridVolumeRayCastMapper.h"
 
 #include "vtkCamera.h"
-#include "vtkDataArray.h"
+#include "vtkCommand.h"
 #include "vtkHybridHolePredictor.h"
 #include "vtkHybridMacroCellGrid.h"
+#include "vtkHybridPreIntegrationTable.h"
 #include "vtkHybridRayCastPasses.h"
 #include "vtkHybridRayGenerator.h"
 #include "vtkHybridRayTile.h"
 #include "vtkHybridScalarVolume.h"
 #include "vtkHybridShaderComposer.h"
+#include "vtkHybridStageGovernor.h"
+#include "vtkHybridTileScheduler.h"
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkImageData.h"
 #include "vtkLight.h"
@@ -16,9 +19,7 @@
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
-#include "vtkOpenGLRenderTimer.h"
 #include "vtkOpenGLRenderWindow.h"
-#include "vtkOpenGLState.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
@@ -26,11 +27,11 @@
 #include "vtkRenderer.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
-#include "vtk_glew.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <sstream>
 
 vtkStandardNewMacro(vtkHybridVolumeRayCastMapper);
 
@@ -75,13 +76,60 @@ void ToArray(vtkMatrix4x4* m, double out[16])
 }
 }
 
-//------------------------------------------------------------------------------
-vtkHybridVolumeRayCastMapper::vtkHybridVolumeRayCastMapper() = default;
-
-vtkHybridVolumeRayCastMapper::~vtkHybridVolumeRayCastMapper()
+// Everything one frame works with, handed from stage to stage.
+struct vtkHybridVolumeRayCastMapper::Frame
 {
-  delete this->SlabTimer;
-  delete this->HoleTimer;
+  vtkRenderer* Renderer = nullptr;
+  vtkVolume* Volume = nullptr;
+  vtkOpenGLRenderWindow* Window = nullptr;
+  vtkImageData* Input = nullptr;
+  vtkVolumeProperty* Property = nullptr;
+  int Blend = 0;
+  bool Linear = true;
+  int Width = 0, Height = 0, X0 = 0, Y0 = 0;
+  int Rect[4] = { 0, 0, 0, 0 };  // the volume's screen rectangle in the viewport
+  int Drawn[4] = { 0, 0, 0, 0 }; // the drawn tiles' bounding rectangle
+  vtkHybridShaderFeatures Features;
+  double NDCToWorld[16];
+  double WorldToIndex[16];
+  vtkHybridShadingParameters Shading;
+  int Classify = -1;
+  std::vector<float> Depth;
+  std::vector<double> Boxes, Planes;
+  double TauMax = 0.0;
+  bool CanPredict = false, Predict = false;
+  bool CanTile = false, Tile = false;
+  bool Holes = false;
+  bool GPUStarted = false;
+  bool Done = false; // nothing (more) to draw: the frame is complete
+  Clock::time_point Start;
+  vtkHybridFrameStatistics St;
+};
+
+//------------------------------------------------------------------------------
+vtkHybridVolumeRayCastMapper::vtkHybridVolumeRayCastMapper()
+{
+  this->PredictionKnob = this->Governor->AddKnob("hole_prediction", true);
+  this->TilingKnob = this->Governor->AddKnob("tiling", true);
+}
+
+vtkHybridVolumeRayCastMapper::~vtkHybridVolumeRayCastMapper() = default;
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::SetSampleDistance(double distance)
+{
+  if (!(distance > 0.0) || !std::isfinite(distance))
+  {
+    vtkErrorMacro(<< "SampleDistance must be a positive finite number, got " << distance
+                  << "; it stays " << this->SampleDistance);
+    return;
+  }
+  distance = std::min(distance, 1e30);
+  if (distance != this->SampleDistance)
+  {
+    this->SampleDistance = distance;
+    this->Modified();
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -91,12 +139,644 @@ std::string vtkHybridVolumeRayCastMapper::GetFrameStatisticsJSON() const
 }
 
 //------------------------------------------------------------------------------
+std::string vtkHybridVolumeRayCastMapper::GetShaderSource(int pass) const
+{
+  return this->Passes->GetShaderSource(pass);
+}
+
+//------------------------------------------------------------------------------
 void vtkHybridVolumeRayCastMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderStartEvent, nullptr);
+  const Clock::time_point start = Clock::now();
   this->LastError.clear();
-  if (!this->RenderFrame(ren, vol) && !this->LastError.empty())
+  const bool ok = this->RenderFrame(ren, vol);
+  this->TimeToDraw = 1e-3 * Ms(start, Clock::now());
+  this->InvokeEvent(vtkCommand::VolumeMapperRenderEndEvent, nullptr);
+  if (!ok && !this->LastError.empty())
   {
     vtkErrorMacro(<< this->LastError);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
+{
+  Frame f;
+  f.Start = Clock::now();
+  f.Renderer = ren;
+  f.Volume = vol;
+  f.St.FrameId = ++this->FrameCount;
+  f.St.SlabSteps = this->SlabSteps;
+  bool ok = this->ValidateInputs(f) && (f.Done || this->ComputeGeometry(f));
+  if (ok && !f.Done)
+  {
+    this->LimitSamples(f);
+    this->ClassifyEmptySpace(f);
+    ok = this->CaptureDepth(f);
+  }
+  if (ok && !f.Done)
+  {
+    this->ConfigureRays(f);
+    this->ChooseStages(f);
+    ok = this->PrepareGPU(f) && this->CastRays(f) && (f.Done || this->FillHoles(f));
+  }
+  if (ok && !f.Done)
+  {
+    this->VerifyHoles(f);
+    ok = this->CompositeFrame(f);
+  }
+  this->FinishFrame(f);
+  return ok;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
+{
+  f.Window = vtkOpenGLRenderWindow::SafeDownCast(f.Renderer->GetRenderWindow());
+  if (!f.Window)
+  {
+    this->LastError = "vtkHybridVolumeRayCastMapper needs an OpenGL render window";
+    return false;
+  }
+  this->ReportFrameCosts(f.Window);
+  if (this->GetNumberOfInputConnections(0) > 0)
+  {
+    this->GetInputAlgorithm()->Update();
+  }
+  f.Input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
+  f.Property = f.Volume->GetProperty();
+  if (!f.Input || !f.Property)
+  {
+    this->LastError = !f.Input ? "no input image data" : "the volume has no property";
+    return false;
+  }
+  const char* arrayName = (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA &&
+                            this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME)
+    ? this->ArrayName
+    : nullptr;
+  if (this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_DATA ||
+    this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA)
+  {
+    this->LastError = "cell scalars are not supported yet";
+    return false;
+  }
+  if (!this->Volume->Update(f.Input, arrayName))
+  {
+    this->LastError = this->Volume->GetError();
+    return false;
+  }
+  f.Blend = this->GetBlendMode();
+  if (f.Blend != COMPOSITE_BLEND && f.Blend != MAXIMUM_INTENSITY_BLEND &&
+    f.Blend != MINIMUM_INTENSITY_BLEND && f.Blend != AVERAGE_INTENSITY_BLEND &&
+    f.Blend != ADDITIVE_BLEND)
+  {
+    this->LastError = "blend mode " + std::to_string(f.Blend) + " is not supported";
+    return false;
+  }
+  this->Table->Update(f.Property, this->Volume->GetRange());
+  f.Linear = f.Property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
+  f.Renderer->GetTiledSizeAndOrigin(&f.Width, &f.Height, &f.X0, &f.Y0);
+  f.St.Width = f.Width;
+  f.St.Height = f.Height;
+  vtkHybridShaderFeatures& features = f.Features;
+  const bool composite = f.Blend == COMPOSITE_BLEND;
+  features.BlendMode = f.Blend;
+  features.Linear = f.Linear;
+  features.Shading = composite && f.Property->GetShade(0) != 0;
+  features.GradientOpacity = composite && HasEffectiveGradientOpacity(f.Property);
+  features.PreIntegration = composite && this->PreIntegration;
+  features.Unroll = vtkHybridShaderComposer::UnrollFor(this->SlabSteps);
+  f.St.ShaderFeatures = features.Names();
+  // Nothing can be visible: no pass runs.
+  f.Done = f.Width < 1 || f.Height < 1 || (composite && this->Table->IsFullyTransparent());
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::ComputeGeometry(Frame& f)
+{
+  // NDC -> world.
+  vtkNew<vtkMatrix4x4> m;
+  m->DeepCopy(f.Renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+    f.Renderer->GetTiledAspectRatio(), -1, 1));
+  m->Invert();
+  ToArray(m, f.NDCToWorld);
+
+  // Index space counts from the extent's first point: data = origin + D * spacing * (ext0 + ijk).
+  double origin[3], spacing[3];
+  int extent[6];
+  f.Input->GetOrigin(origin);
+  f.Input->GetSpacing(spacing);
+  f.Input->GetExtent(extent);
+  vtkNew<vtkMatrix4x4> indexToData;
+  vtkMatrix3x3* dir = f.Input->GetDirectionMatrix();
+  for (int r = 0; r < 3; ++r)
+  {
+    double t = origin[r];
+    for (int c = 0; c < 3; ++c)
+    {
+      const double e = (dir ? dir->GetElement(r, c) : (r == c)) * spacing[c];
+      indexToData->SetElement(r, c, e);
+      t += e * extent[2 * c];
+    }
+    indexToData->SetElement(r, 3, t);
+  }
+  vtkNew<vtkMatrix4x4> indexToWorld;
+  vtkMatrix4x4::Multiply4x4(f.Volume->GetMatrix(), indexToData, indexToWorld);
+  double scaleMin = 1e300;
+  for (int c = 0; c < 3; ++c)
+  {
+    double n = 0.0;
+    for (int r = 0; r < 3; ++r)
+    {
+      n += indexToWorld->GetElement(r, c) * indexToWorld->GetElement(r, c);
+    }
+    scaleMin = std::min(scaleMin, std::sqrt(n));
+  }
+  if (!(std::fabs(indexToWorld->Determinant()) > 0.0))
+  {
+    this->LastError = "the volume's index-to-world transform is singular (zero spacing or scale)";
+    return false;
+  }
+  if (f.Features.Shading || f.Features.GradientOpacity)
+  {
+    this->ComputeShading(f.Renderer, f.Property, indexToWorld, f.Shading);
+  }
+  indexToWorld->Invert();
+  ToArray(indexToWorld, f.WorldToIndex);
+  f.St.SampleDistance = this->AutoAdjustSampleDistances ? 0.5 * scaleMin : this->SampleDistance;
+  if (!this->ScreenRect(f.Renderer, f.Volume, f.Width, f.Height, f.Rect))
+  {
+    f.Done = true; // the volume is off screen
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::LimitSamples(Frame& f)
+{
+  // Steps per ray are at most the box diagonal over the sample distance; per frame at most that
+  // for every pixel of the volume's screen rectangle.
+  const double* b = f.Volume->GetBounds();
+  const double diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
+    (b[5] - b[4]) * (b[5] - b[4]));
+  if (!std::isfinite(diag) || !(diag > 0.0))
+  {
+    return;
+  }
+  const double pixels =
+    static_cast<double>(f.Rect[2] - f.Rect[0]) * static_cast<double>(f.Rect[3] - f.Rect[1]);
+  const double wanted = f.St.SampleDistance;
+  double sd = wanted;
+  const char* limit = nullptr;
+  if (diag / sd > this->MaximumSamplesPerRay)
+  {
+    sd = diag / this->MaximumSamplesPerRay;
+    limit = "MaximumSamplesPerRay";
+  }
+  if (pixels * (diag / sd) > this->MaximumSamplesPerFrame)
+  {
+    sd = pixels * diag / this->MaximumSamplesPerFrame;
+    limit = "MaximumSamplesPerFrame";
+  }
+  if (!limit)
+  {
+    this->LastLimitWarning.clear();
+    return;
+  }
+  f.St.SampleDistance = sd;
+  std::ostringstream os;
+  os << "sample distance " << wanted << " would exceed " << limit << " ("
+     << (limit[14] == 'R' ? this->MaximumSamplesPerRay : this->MaximumSamplesPerFrame)
+     << " samples); this frame uses " << sd;
+  if (os.str() != this->LastLimitWarning)
+  {
+    this->LastLimitWarning = os.str();
+    vtkWarningMacro(<< this->LastLimitWarning);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::ClassifyEmptySpace(Frame& f)
+{
+  if (this->EmptySpaceSkipping)
+  {
+    if (f.Blend == COMPOSITE_BLEND && this->Table->HasTransparentRange())
+    {
+      f.Classify = vtkHybridMacroCellGrid::OPACITY;
+    }
+    else if (f.Blend == MAXIMUM_INTENSITY_BLEND)
+    {
+      f.Classify = vtkHybridMacroCellGrid::MAXIMUM;
+    }
+    else if (f.Blend == MINIMUM_INTENSITY_BLEND)
+    {
+      f.Classify = vtkHybridMacroCellGrid::MINIMUM;
+    }
+  }
+  if (f.Classify < 0)
+  {
+    return; // nothing to skip: no macro-cell traversal
+  }
+  this->Grid->SetBlockSize(this->MacroCellSize);
+  this->Grid->UpdateRanges(this->Volume);
+  if (this->ClassifiedTableTime != this->Table->GetMTime() ||
+    this->ClassifiedGridTime != this->Grid->GetRangesTime() || this->ClassifiedMode != f.Classify)
+  {
+    this->Grid->Classify(this->Table, f.Classify);
+    this->ClassifiedTableTime = this->Table->GetMTime();
+    this->ClassifiedGridTime = this->Grid->GetRangesTime();
+    this->ClassifiedMode = f.Classify;
+  }
+  f.St.CPUFeatures.emplace_back("empty_space_skipping");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::CaptureDepth(Frame& f)
+{
+  // Opaque geometry clips the rays: read its depth only when there is some.
+  bool opaque = false;
+  vtkPropCollection* props = f.Renderer->GetViewProps();
+  vtkCollectionSimpleIterator it;
+  props->InitTraversal(it);
+  while (vtkProp* p = props->GetNextProp(it))
+  {
+    opaque = opaque || (p != f.Volume && p->GetVisibility() && p->HasOpaqueGeometry());
+  }
+  if (opaque)
+  {
+    if (!this->Passes->ReadDepth(f.Window, f.X0, f.Y0, f.Width, f.Height, f.Depth))
+    {
+      this->LastError = this->Passes->GetError();
+      return false;
+    }
+    f.St.CPUFeatures.emplace_back("opaque_depth");
+  }
+  this->BuildBoxes(f.Input, f.Boxes);
+  this->BuildPlanes(f.Planes);
+  if (this->Cropping)
+  {
+    f.St.CPUFeatures.emplace_back("cropping");
+  }
+  if (!f.Planes.empty())
+  {
+    f.St.CPUFeatures.emplace_back("clipping_planes");
+  }
+  f.Done = f.Boxes.empty(); // every cropping region is off
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
+{
+  const bool preintegrated = f.Features.PreIntegration;
+  vtkHybridRayGenerator* gen = this->Generator;
+  gen->SetViewport(f.Width, f.Height);
+  gen->SetNDCToWorld(f.NDCToWorld);
+  gen->SetWorldToIndex(f.WorldToIndex);
+  gen->SetBoxes(f.Boxes);
+  gen->SetPlanes(f.Planes);
+  gen->SetDepth(f.Depth.empty() ? nullptr : f.Depth.data());
+  gen->SetGrid(f.Classify >= 0 ? this->Grid.Get() : nullptr);
+  gen->SetSampleDistance(f.St.SampleDistance);
+  gen->SetSlabSteps(this->SlabSteps);
+  gen->SetJitter(this->UseJittering && !preintegrated);
+  gen->SetPreIntegration(preintegrated);
+  if (this->UseJittering && !preintegrated)
+  {
+    f.St.CPUFeatures.emplace_back("jittering");
+  }
+  f.TauMax = this->OpacityThreshold >= 1.0
+    ? 1e30
+    : -std::log1p(-std::max(this->OpacityThreshold, 0.0));
+  if (preintegrated)
+  {
+    this->PreIntegrationTable->Update(this->Table);
+  }
+  vtkHybridHolePredictor* predictor = this->Predictor;
+  predictor->SetVolume(this->Volume);
+  predictor->SetTable(this->Table);
+  predictor->SetTerminationDepth(f.TauMax);
+  predictor->SetLinearInterpolation(f.Linear);
+  predictor->SetPreIntegration(preintegrated);
+  predictor->SetTableWidening(preintegrated ? this->PreIntegrationTable->GetWidening() : 0);
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
+{
+  // Hole prediction applies in composite mode when some ray can saturate within the slab (N
+  // steps of the table's largest extinction reach the termination depth); gradient opacity
+  // can only lower the opacity, so a CPU bound would need the gradient: with it on, every
+  // candidate stays a hole and the GPU decides.
+  const bool composite = f.Blend == COMPOSITE_BLEND;
+  const bool canSaturate =
+    static_cast<double>(this->SlabSteps) * f.St.SampleDistance * this->Table->GetMaxSigma() >=
+    f.TauMax;
+  f.CanPredict = this->HolePrediction && composite && !f.Features.GradientOpacity && canSaturate;
+  const int rw = f.Rect[2] - f.Rect[0], rh = f.Rect[3] - f.Rect[1];
+  f.CanTile = this->TileSize < rw || this->TileSize < rh;
+
+  // A scene change that can change what the stages are worth (not the camera).
+  std::ostringstream key;
+  key << this->Table->GetMTime() << " " << this->Volume->GetBuildTime() << " " << this->GetMTime()
+      << " " << f.Width << "x" << f.Height << " " << f.Blend << f.Linear << f.Features.Shading
+      << f.Features.GradientOpacity << " " << this->SlabSteps;
+  if (key.str() != this->SceneKey)
+  {
+    this->SceneKey = key.str();
+    this->Governor->Invalidate();
+  }
+  std::vector<bool> eligible(2, false);
+  eligible[this->PredictionKnob] = f.CanPredict;
+  eligible[this->TilingKnob] = f.CanTile;
+  std::vector<bool> arms = eligible;
+  if (this->AdaptiveStages)
+  {
+    arms = this->Governor->Decide(f.St.FrameId, eligible);
+  }
+  f.Predict = arms[this->PredictionKnob];
+  f.Tile = arms[this->TilingKnob];
+  if (!this->HolePrediction)
+  {
+    f.St.PredictionSkipped = "disabled";
+  }
+  else if (composite && f.Features.GradientOpacity)
+  {
+    f.St.PredictionSkipped = "gradient_opacity";
+  }
+  else if (composite && !canSaturate)
+  {
+    f.St.PredictionSkipped = "cannot_saturate";
+  }
+  else if (f.CanPredict && !f.Predict)
+  {
+    f.St.PredictionSkipped = "costs_more_than_it_saves";
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::PrepareGPU(Frame& f)
+{
+  const Clock::time_point t = Clock::now();
+  vtkHybridRayCastPasses* passes = this->Passes;
+  bool ok = passes->UploadVolume(f.Window, this->Volume, f.Linear) &&
+    passes->UploadTable(f.Window, this->Table) &&
+    (!f.Features.PreIntegration ||
+      passes->UploadPreIntegrationTable(f.Window, this->PreIntegrationTable)) &&
+    ((!f.Features.Shading && !f.Features.GradientOpacity) ||
+      passes->SetShading(f.Window, f.Shading));
+  if (ok && f.Blend == AVERAGE_INTENSITY_BLEND)
+  {
+    passes->SetAverageRange(
+      this->AverageIPScalarRange[0], this->AverageIPScalarRange[1], this->Volume->GetRange());
+  }
+  ok = ok &&
+    passes->BeginFrame(f.Window, f.Width, f.Height, f.Features, static_cast<float>(f.TauMax),
+      this->SlabSteps, f.St.FrameId);
+  f.GPUStarted = ok;
+  f.St.UploadMs += Ms(t, Clock::now());
+  if (!ok)
+  {
+    this->LastError = passes->GetError();
+  }
+  return ok;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
+{
+  // Steps 1-3, tile by tile (the scheduler owns the CPU/GPU overlap).
+  vtkHybridTileScheduler::Result r;
+  const int tileSize = f.Tile ? this->TileSize : 0;
+  f.St.TileSize = tileSize;
+  if (!this->Scheduler->Run(f.Window, this->Generator, this->Predictor, this->Passes, f.Rect,
+        tileSize, f.Predict, this->SynchronizeStages, r))
+  {
+    this->LastError = this->Scheduler->GetError();
+    return false;
+  }
+  f.St.RayDeterminationMs = r.RayDeterminationMs;
+  f.St.SlabMs = r.SlabMs;
+  f.St.HolePredictionMs = r.HolePredictionMs;
+  f.St.SynchronizeMs += r.SynchronizeMs;
+  f.St.Tiles = r.Tiles;
+  f.St.TilesDrawn = r.TilesDrawn;
+  f.St.GPUIdleTiles = r.GPUIdleTiles;
+  f.St.PredictedSaturated = r.PredictedSaturated;
+  f.Drawn[0] = f.Width;
+  f.Drawn[1] = f.Height;
+  f.Drawn[2] = f.Drawn[3] = 0;
+  for (const vtkHybridRayTile& tile : this->Scheduler->GetTiles())
+  {
+    f.St.Rays += tile.Rays;
+    f.St.HoleCandidates += static_cast<long long>(tile.Holes.size());
+    f.St.SlabSamples += tile.SlabSamples;
+    f.St.SkippedSamples += std::max(0.0, tile.BoxSamples - tile.PlannedSamples);
+    f.St.LongestRay = std::max(f.St.LongestRay, tile.LongestRay);
+    if (tile.Rays > 0)
+    {
+      f.Drawn[0] = std::min(f.Drawn[0], tile.X0);
+      f.Drawn[1] = std::min(f.Drawn[1], tile.Y0);
+      f.Drawn[2] = std::max(f.Drawn[2], tile.X0 + tile.Width);
+      f.Drawn[3] = std::max(f.Drawn[3], tile.Y0 + tile.Height);
+    }
+  }
+  f.St.Passes.emplace_back("ray_determination");
+  if (r.TilesDrawn == 0)
+  {
+    f.Done = true; // no ray meets non-empty space
+    return true;
+  }
+  f.St.Passes.emplace_back("slab");
+  if (r.Predicted)
+  {
+    f.St.Passes.emplace_back("hole_prediction");
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
+{
+  // Step 4: the tiles that keep a hole (pixel mode), or one point per hole (point mode).
+  const bool pixels = this->HoleFillMode == HOLE_FILL_PIXELS;
+  std::vector<vtkHybridHoleDraw> draws;
+  std::vector<float> points;
+  double longest = 0.0;
+  const std::vector<vtkHybridRayTile>& tiles = this->Scheduler->GetTiles();
+  const std::vector<int>& slots = this->Scheduler->GetSlots();
+  for (size_t i = 0; i < tiles.size(); ++i)
+  {
+    const vtkHybridRayTile& tile = tiles[i];
+    if (slots[i] < 0)
+    {
+      continue;
+    }
+    vtkHybridHoleDraw d;
+    d.Slot = slots[i];
+    d.Rect[0] = tile.X0;
+    d.Rect[1] = tile.Y0;
+    d.Rect[2] = tile.X0 + tile.Width;
+    d.Rect[3] = tile.Y0 + tile.Height;
+    d.FirstPoint = static_cast<int>(points.size() / 2);
+    const bool known = tile.PredictedSaturated.size() == tile.Holes.size();
+    for (size_t k = 0; k < tile.Holes.size(); ++k)
+    {
+      if (known && tile.PredictedSaturated[k])
+      {
+        continue;
+      }
+      const vtkHybridHoleRay& hole = tile.Holes[k];
+      ++d.Points;
+      f.St.HoleSamples += hole.RemainingSamples;
+      longest = std::max(longest, hole.RemainingSamples);
+      if (!pixels)
+      {
+        points.push_back(static_cast<float>(hole.X));
+        points.push_back(static_cast<float>(hole.Y));
+      }
+    }
+    f.St.HoleRays += d.Points;
+    if (d.Points > 0)
+    {
+      draws.push_back(d);
+    }
+  }
+  f.Holes = f.St.HoleRays > 0;
+  if (!f.Holes)
+  {
+    return true; // no hole-filling pass when no ray is a hole
+  }
+  const Clock::time_point t = Clock::now();
+  const int unroll = vtkHybridShaderComposer::UnrollFor(longest);
+  if (!this->Passes->DrawHoles(f.Window, draws, points, pixels, unroll))
+  {
+    this->LastError = this->Passes->GetError();
+    return false;
+  }
+  if (this->SynchronizeStages)
+  {
+    const Clock::time_point w = Clock::now();
+    this->Passes->Finish(f.Window);
+    f.St.SynchronizeMs += Ms(w, Clock::now());
+  }
+  f.St.HoleFillingMs = Ms(t, Clock::now());
+  f.St.Passes.emplace_back("hole_filling");
+  f.St.ShaderFeatures.emplace_back(pixels ? "hole_pixels" : "hole_points");
+  if (unroll > 1)
+  {
+    f.St.ShaderFeatures.emplace_back("hole_unrolled_" + std::to_string(unroll));
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::VerifyHoles(Frame& f)
+{
+  if (!this->VerifyPrediction || f.Blend != COMPOSITE_BLEND)
+  {
+    return;
+  }
+  // Debugging: the slab's real state against the prediction.
+  const std::vector<float> slab = this->Passes->ReadSlabState(f.Window);
+  f.St.FalseHoles = 0;
+  f.St.MissedHoles = 0;
+  for (const vtkHybridRayTile& tile : this->Scheduler->GetTiles())
+  {
+    for (size_t k = 0; k < tile.Holes.size(); ++k)
+    {
+      const vtkHybridHoleRay& hole = tile.Holes[k];
+      const float tau = slab[4 * (static_cast<size_t>(hole.Y) * f.Width + hole.X) + 3];
+      const bool saturated = tau >= static_cast<float>(f.TauMax);
+      const bool predicted = k < tile.PredictedSaturated.size() && tile.PredictedSaturated[k];
+      f.St.FalseHoles += (!predicted && saturated) ? 1 : 0;
+      f.St.MissedHoles += (predicted && !saturated) ? 1 : 0;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
+{
+  const Clock::time_point t = Clock::now();
+  const int origin[2] = { f.X0, f.Y0 };
+  if (!this->Passes->Composite(f.Window, origin, f.Drawn, f.Holes))
+  {
+    this->LastError = this->Passes->GetError();
+    return false;
+  }
+  if (this->SynchronizeStages)
+  {
+    const Clock::time_point w = Clock::now();
+    this->Passes->Finish(f.Window);
+    f.St.SynchronizeMs += Ms(w, Clock::now());
+  }
+  f.St.CompositeMs = Ms(t, Clock::now());
+  f.St.Passes.emplace_back("composite");
+  if (f.Holes)
+  {
+    f.St.ShaderFeatures.emplace_back("hole_state");
+  }
+  if (f.Blend == COMPOSITE_BLEND)
+  {
+    f.St.ShaderFeatures.emplace_back("early_termination");
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
+{
+  if (f.GPUStarted)
+  {
+    this->Passes->EndFrame(f.Window);
+  }
+  vtkHybridFrameStatistics& st = f.St;
+  const bool adaptive = this->AdaptiveStages;
+  auto stage = [&](const char* name, int knob, bool eligible, bool ran, double cost) {
+    vtkHybridFrameStatistics::Stage s;
+    s.Name = name;
+    s.Eligible = eligible;
+    s.Ran = ran;
+    s.CostMs = cost;
+    s.Exploring = adaptive && this->Governor->IsExploring(knob);
+    s.GainMs = this->Governor->GetMeasuredGain(knob);
+    s.Explorations = this->Governor->GetNumberOfExplorations(knob);
+    s.Reason = !eligible ? "does_not_apply"
+      : !adaptive        ? (ran ? "always_on" : "off")
+      : s.Exploring      ? "measuring"
+      : ran              ? "pays_off"
+                         : "costs_more_than_it_saves";
+    st.Stages.push_back(s);
+  };
+  stage("hole_prediction", this->PredictionKnob, f.CanPredict, f.Predict,
+    f.Predict ? st.HolePredictionMs : 0.0);
+  stage("tiling", this->TilingKnob, f.CanTile, f.Tile, -1.0);
+  st.GPUFrameMs = this->Statistics.MeasuredFrame >= 0 && st.MeasuredFrame < 0
+    ? this->Statistics.GPUFrameMs
+    : st.GPUFrameMs;
+  if (st.MeasuredFrame < 0)
+  {
+    st.MeasuredFrame = this->Statistics.MeasuredFrame;
+  }
+  st.FrameMs = Ms(f.Start, Clock::now());
+  this->Statistics = st;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::ReportFrameCosts(vtkOpenGLRenderWindow* win)
+{
+  for (const vtkHybridFrameTimer::Measurement& m : this->Passes->PollFrameTimes(win))
+  {
+    this->Governor->Report(m.Frame, m.Milliseconds);
+    this->Statistics.GPUFrameMs = m.Milliseconds;
+    this->Statistics.MeasuredFrame = m.Frame;
+    if (this->AutoBalance)
+    {
+      this->Balance(m.Frame, m.Milliseconds);
+    }
   }
 }
 
@@ -212,533 +892,6 @@ bool vtkHybridVolumeRayCastMapper::ScreenRect(
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
-{
-  const Clock::time_point start = Clock::now();
-  vtkHybridFrameStatistics st;
-  st.SlabSteps = this->SlabSteps;
-
-  vtkOpenGLRenderWindow* win = vtkOpenGLRenderWindow::SafeDownCast(ren->GetRenderWindow());
-  if (!win)
-  {
-    this->LastError = "vtkHybridVolumeRayCastMapper needs an OpenGL render window";
-    return false;
-  }
-  if (this->GetNumberOfInputConnections(0) > 0)
-  {
-    this->GetInputAlgorithm()->Update();
-  }
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
-  vtkVolumeProperty* property = vol->GetProperty();
-  if (!input || !property)
-  {
-    this->LastError = !input ? "no input image data" : "the volume has no property";
-    return false;
-  }
-  const char* arrayName = (this->ScalarMode == VTK_SCALAR_MODE_USE_POINT_FIELD_DATA &&
-                            this->ArrayAccessMode == VTK_GET_ARRAY_BY_NAME)
-    ? this->ArrayName
-    : nullptr;
-  if (this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_DATA ||
-    this->ScalarMode == VTK_SCALAR_MODE_USE_CELL_FIELD_DATA)
-  {
-    this->LastError = "cell scalars are not supported yet";
-    return false;
-  }
-  if (!this->Volume->Update(input, arrayName))
-  {
-    this->LastError = this->Volume->GetError();
-    return false;
-  }
-  const int blend = this->GetBlendMode();
-  if (blend != COMPOSITE_BLEND && blend != MAXIMUM_INTENSITY_BLEND &&
-    blend != MINIMUM_INTENSITY_BLEND && blend != AVERAGE_INTENSITY_BLEND && blend != ADDITIVE_BLEND)
-  {
-    this->LastError = "blend mode " + std::to_string(blend) + " is not supported";
-    return false;
-  }
-  this->Table->Update(property, this->Volume->GetRange());
-  const bool linear = property->GetInterpolationType() == VTK_LINEAR_INTERPOLATION;
-
-  int w, h, x0, y0;
-  ren->GetTiledSizeAndOrigin(&w, &h, &x0, &y0);
-  st.Width = w;
-  st.Height = h;
-  vtkHybridShaderFeatures features;
-  features.BlendMode = blend;
-  features.Linear = linear;
-  features.Shading = blend == COMPOSITE_BLEND && property->GetShade(0) != 0;
-  features.GradientOpacity = blend == COMPOSITE_BLEND && HasEffectiveGradientOpacity(property);
-  features.Unroll = vtkHybridShaderComposer::UnrollFor(this->SlabSteps);
-  st.ShaderFeatures = features.Names();
-  if (w < 1 || h < 1 || (blend == COMPOSITE_BLEND && this->Table->IsFullyTransparent()))
-  {
-    st.FrameMs = Ms(start, Clock::now());
-    this->Statistics = st; // nothing can be visible: no pass runs
-    return true;
-  }
-
-  // Geometry: NDC -> world, world -> index space.
-  double ndcToWorld[16], worldToIndex[16];
-  vtkHybridShadingParameters shading;
-  {
-    vtkNew<vtkMatrix4x4> m;
-    m->DeepCopy(ren->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
-      ren->GetTiledAspectRatio(), -1, 1));
-    m->Invert();
-    ToArray(m, ndcToWorld);
-
-    // Index space counts from the extent's first point: data = origin + D * spacing * (ext0 + ijk).
-    double origin[3], spacing[3];
-    int extent[6];
-    input->GetOrigin(origin);
-    input->GetSpacing(spacing);
-    input->GetExtent(extent);
-    vtkNew<vtkMatrix4x4> indexToData;
-    vtkMatrix3x3* dir = input->GetDirectionMatrix();
-    for (int r = 0; r < 3; ++r)
-    {
-      double t = origin[r];
-      for (int c = 0; c < 3; ++c)
-      {
-        const double e = (dir ? dir->GetElement(r, c) : (r == c)) * spacing[c];
-        indexToData->SetElement(r, c, e);
-        t += e * extent[2 * c];
-      }
-      indexToData->SetElement(r, 3, t);
-    }
-    vtkNew<vtkMatrix4x4> indexToWorld;
-    vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), indexToData, indexToWorld);
-    double scaleMin = 1e300;
-    for (int c = 0; c < 3; ++c)
-    {
-      double n = 0.0;
-      for (int r = 0; r < 3; ++r)
-      {
-        n += indexToWorld->GetElement(r, c) * indexToWorld->GetElement(r, c);
-      }
-      scaleMin = std::min(scaleMin, std::sqrt(n));
-    }
-    if (!(std::fabs(indexToWorld->Determinant()) > 0.0))
-    {
-      this->LastError = "the volume's index-to-world transform is singular (zero spacing or scale)";
-      return false;
-    }
-    if (features.Shading || features.GradientOpacity)
-    {
-      this->ComputeShading(ren, property, indexToWorld, shading);
-    }
-    indexToWorld->Invert();
-    ToArray(indexToWorld, worldToIndex);
-    st.SampleDistance = this->AutoAdjustSampleDistances ? 0.5 * scaleMin : this->SampleDistance;
-  }
-  // Keep per-segment sample counts exact in float (2^24) along the box diagonal.
-  {
-    const double* b = vol->GetBounds();
-    const double diag =
-      std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
-        (b[5] - b[4]) * (b[5] - b[4]));
-    if (std::isfinite(diag) && diag / st.SampleDistance > 16777000.0)
-    {
-      st.SampleDistance = diag / 16777000.0;
-      vtkWarningMacro(<< "sample distance raised to " << st.SampleDistance
-                      << " (more than 2^24 samples per ray)");
-    }
-  }
-
-  // Empty-space skipping.
-  int classify = -1;
-  if (this->EmptySpaceSkipping)
-  {
-    if (blend == COMPOSITE_BLEND && this->Table->HasTransparentRange())
-    {
-      classify = vtkHybridMacroCellGrid::OPACITY;
-    }
-    else if (blend == MAXIMUM_INTENSITY_BLEND)
-    {
-      classify = vtkHybridMacroCellGrid::MAXIMUM;
-    }
-    else if (blend == MINIMUM_INTENSITY_BLEND)
-    {
-      classify = vtkHybridMacroCellGrid::MINIMUM;
-    }
-  }
-  if (classify >= 0)
-  {
-    this->Grid->SetBlockSize(this->MacroCellSize);
-    this->Grid->UpdateRanges(this->Volume);
-    if (this->ClassifiedTableTime != this->Table->GetMTime() ||
-      this->ClassifiedGridTime != this->Grid->GetRangesTime() || this->ClassifiedMode != classify)
-    {
-      this->Grid->Classify(this->Table, classify);
-      this->ClassifiedTableTime = this->Table->GetMTime();
-      this->ClassifiedGridTime = this->Grid->GetRangesTime();
-      this->ClassifiedMode = classify;
-    }
-    st.CPUFeatures.emplace_back("empty_space_skipping");
-  }
-
-  // Opaque geometry: its depth clips the rays.
-  std::vector<float> depth;
-  {
-    bool opaque = false;
-    vtkPropCollection* props = ren->GetViewProps();
-    vtkCollectionSimpleIterator it;
-    props->InitTraversal(it);
-    while (vtkProp* p = props->GetNextProp(it))
-    {
-      opaque = opaque || (p != vol && p->GetVisibility() && p->HasOpaqueGeometry());
-    }
-    if (opaque)
-    {
-      depth.resize(static_cast<size_t>(w) * h);
-      vtkOpenGLState* state = win->GetState();
-      GLint samples = 0;
-      glGetIntegerv(GL_SAMPLES, &samples);
-      if (samples > 0)
-      {
-        // A multisampled target: VTK's read-back resolves it first.
-        vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
-        win->GetZbufferData(x0, y0, x0 + w - 1, y0 + h - 1, depth.data());
-      }
-      else
-      {
-        // Whatever framebuffer the opaque pass drew into (a render pass's, or the window's).
-        GLint drawFbo = 0;
-        glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
-        state->PushReadFramebufferBinding();
-        glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo);
-        // One float a pixel: rows need pack alignment 1 (VTK's own value) for any width.
-        state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1);
-        glReadPixels(x0, y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-        state->PopReadFramebufferBinding();
-      }
-      st.CPUFeatures.emplace_back("opaque_depth");
-    }
-  }
-
-  std::vector<double> boxes, planes;
-  this->BuildBoxes(input, boxes);
-  this->BuildPlanes(planes);
-  if (this->Cropping)
-  {
-    st.CPUFeatures.emplace_back("cropping");
-  }
-  if (!planes.empty())
-  {
-    st.CPUFeatures.emplace_back("clipping_planes");
-  }
-  if (boxes.empty())
-  {
-    st.FrameMs = Ms(start, Clock::now());
-    this->Statistics = st;
-    return true;
-  }
-
-  vtkHybridRayGenerator* gen = this->Generator;
-  gen->SetViewport(w, h);
-  gen->SetNDCToWorld(ndcToWorld);
-  gen->SetWorldToIndex(worldToIndex);
-  gen->SetBoxes(boxes);
-  gen->SetPlanes(planes);
-  gen->SetDepth(depth.empty() ? nullptr : depth.data());
-  gen->SetGrid(classify >= 0 ? this->Grid.Get() : nullptr);
-  gen->SetSampleDistance(st.SampleDistance);
-  gen->SetSlabSteps(this->SlabSteps);
-  gen->SetJitter(this->UseJittering);
-  if (this->UseJittering)
-  {
-    st.CPUFeatures.emplace_back("jittering");
-  }
-
-  const double tauMax = this->OpacityThreshold >= 1.0
-    ? 1e30
-    : -std::log1p(-std::max(this->OpacityThreshold, 0.0));
-  // Gradient opacity can only lower the opacity, so the CPU bound would need the gradient:
-  // with it on, every candidate stays a hole and the GPU decides.
-  // And no prediction when no ray can saturate within the slab: N steps of at most the
-  // table's largest extinction stay below the termination depth; nor when the last frame of
-  // the very same scene (camera, volume, property, data, mapper settings) proved almost no ray
-  // saturated: the GPU checks every hole anyway.
-  vtkMTimeType sceneTime = std::max(ren->GetActiveCamera()->GetMTime(), vol->GetMTime());
-  sceneTime = std::max(sceneTime, property->GetMTime());
-  sceneTime = std::max(sceneTime, this->Table->GetMTime());
-  sceneTime = std::max(sceneTime, this->Volume->GetBuildTime());
-  sceneTime = std::max(sceneTime, this->GetMTime());
-  const bool provedUseless = !this->PredictionPaysOff && sceneTime == this->PredictionSceneTime;
-  const bool canSaturate =
-    static_cast<double>(this->SlabSteps) * st.SampleDistance * this->Table->GetMaxSigma() >=
-    tauMax;
-  const bool predict = this->HolePrediction && blend == COMPOSITE_BLEND &&
-    !features.GradientOpacity && canSaturate && !provedUseless;
-  if (this->HolePrediction && blend == COMPOSITE_BLEND && !features.GradientOpacity && !predict)
-  {
-    st.PredictionSkipped = !canSaturate ? "cannot_saturate" : "spared_nothing_last_frame";
-  }
-  this->Predictor->SetVolume(this->Volume);
-  this->Predictor->SetTable(this->Table);
-  this->Predictor->SetTerminationDepth(tauMax);
-  this->Predictor->SetLinearInterpolation(linear);
-
-  // GPU resources.
-  Clock::time_point t = Clock::now();
-  if (!this->Passes->UploadVolume(win, this->Volume, linear) ||
-    !this->Passes->UploadTable(win, this->Table) ||
-    !this->Passes->BeginFrame(win, w, h, features, static_cast<float>(tauMax)))
-  {
-    this->LastError = this->Passes->GetError();
-    return false;
-  }
-  if (features.Shading || features.GradientOpacity)
-  {
-    this->Passes->SetShading(win, shading);
-  }
-  if (blend == AVERAGE_INTENSITY_BLEND)
-  {
-    this->Passes->SetAverageRange(
-      this->AverageIPScalarRange[0], this->AverageIPScalarRange[1], this->Volume->GetRange());
-  }
-  st.UploadMs += Ms(t, Clock::now());
-
-  // GPU timers of the previous frame.
-  if (vtkOpenGLRenderTimer::IsSupported())
-  {
-    if (!this->SlabTimer)
-    {
-      this->SlabTimer = new vtkOpenGLRenderTimer;
-      this->HoleTimer = new vtkOpenGLRenderTimer;
-    }
-    st.GPUSlabMs = 1000.0 * this->SlabTimer->GetReusableElapsedSeconds();
-    st.GPUHoleMs = 1000.0 * this->HoleTimer->GetReusableElapsedSeconds();
-  }
-
-  // Steps 1-3, tile by tile: rays of tile i, its slab on the GPU, then the prediction of the
-  // previous tile while the GPU works.
-  int rect[4];
-  if (!this->ScreenRect(ren, vol, w, h, rect))
-  {
-    st.FrameMs = Ms(start, Clock::now());
-    this->Statistics = st;
-    return true;
-  }
-  const int ts = this->TileSize;
-  std::vector<vtkHybridRayTile> tiles;
-  for (int ty = rect[1]; ty < rect[3]; ty += ts)
-  {
-    for (int tx = rect[0]; tx < rect[2]; tx += ts)
-    {
-      vtkHybridRayTile tile;
-      tile.X0 = tx;
-      tile.Y0 = ty;
-      tile.Width = std::min(ts, rect[2] - tx);
-      tile.Height = std::min(ts, rect[3] - ty);
-      tiles.push_back(std::move(tile));
-    }
-  }
-  st.Tiles = static_cast<int>(tiles.size());
-  if (this->SlabTimer)
-  {
-    this->SlabTimer->ReusableStart();
-  }
-  int drawn[4] = { w, h, 0, 0 };
-  int pending = -1;
-  bool predicted = false;
-  auto predictTile = [&](int i) {
-    const Clock::time_point p0 = Clock::now();
-    vtkHybridRayTile& tile = tiles[i];
-    if (predict && !tile.Holes.empty())
-    {
-      st.PredictedSaturated += this->Predictor->Predict(tile);
-      predicted = true;
-    }
-    else
-    {
-      tile.PredictedSaturated.assign(tile.Holes.size(), 0);
-    }
-    st.HolePredictionMs += Ms(p0, Clock::now());
-  };
-  for (size_t i = 0; i < tiles.size(); ++i)
-  {
-    vtkHybridRayTile& tile = tiles[i];
-    t = Clock::now();
-    gen->Generate(tile);
-    st.RayDeterminationMs += Ms(t, Clock::now());
-    st.Rays += tile.Rays;
-    st.HoleCandidates += static_cast<long long>(tile.Holes.size());
-    st.SlabSamples += tile.SlabSamples;
-    st.SkippedSamples += std::max(0.0, tile.BoxSamples - tile.PlannedSamples);
-    if (tile.Rays == 0)
-    {
-      continue; // no GPU draw for a tile that no ray enters
-    }
-    t = Clock::now();
-    this->Passes->DrawSlab(win, tile, st.TilesDrawn, ts);
-    if (!this->Passes->GetError().empty())
-    {
-      this->LastError = this->Passes->GetError();
-      return false;
-    }
-    if (this->SynchronizeStages)
-    {
-      glFinish();
-    }
-    st.SlabMs += Ms(t, Clock::now());
-    ++st.TilesDrawn;
-    drawn[0] = std::min(drawn[0], tile.X0);
-    drawn[1] = std::min(drawn[1], tile.Y0);
-    drawn[2] = std::max(drawn[2], tile.X0 + tile.Width);
-    drawn[3] = std::max(drawn[3], tile.Y0 + tile.Height);
-    if (pending >= 0)
-    {
-      predictTile(pending);
-    }
-    pending = static_cast<int>(i);
-  }
-  if (pending >= 0)
-  {
-    predictTile(pending);
-  }
-  if (this->SlabTimer)
-  {
-    this->SlabTimer->ReusableStop();
-  }
-  st.Passes.emplace_back("ray_determination");
-  if (st.TilesDrawn == 0)
-  {
-    st.FrameMs = Ms(start, Clock::now());
-    this->Statistics = st;
-    return true;
-  }
-  st.Passes.emplace_back("slab");
-  if (predicted)
-  {
-    st.Passes.emplace_back("hole_prediction");
-  }
-  if (predict)
-  {
-    // Worth it again next frame only if it spared a noticeable share of the holes.
-    this->PredictionPaysOff = st.PredictedSaturated * 100 >= st.HoleCandidates;
-    this->PredictionSceneTime = sceneTime;
-  }
-  else if (!provedUseless)
-  {
-    this->PredictionPaysOff = true;
-  }
-
-  // Step 4: one point per hole ray, its remaining segments in a buffer texture.
-  std::vector<float> points, segments;
-  std::vector<int> holeTiles; // x0, y0, x1, y1 of each tile that keeps a hole
-  double longestHole = 0.0;
-  for (const vtkHybridRayTile& tile : tiles)
-  {
-    const size_t before = points.size();
-    for (size_t k = 0; k < tile.Holes.size(); ++k)
-    {
-      if (tile.PredictedSaturated.size() == tile.Holes.size() && tile.PredictedSaturated[k])
-      {
-        continue;
-      }
-      const vtkHybridHoleRay& hole = tile.Holes[k];
-      points.insert(points.end(),
-        { static_cast<float>(hole.X), static_cast<float>(hole.Y),
-          static_cast<float>(segments.size() / 8), static_cast<float>(hole.NumberOfSegments) });
-      segments.insert(segments.end(), tile.Segments.begin() + 8 * hole.FirstSegment,
-        tile.Segments.begin() + 8 * (hole.FirstSegment + hole.NumberOfSegments));
-      st.HoleSamples += hole.RemainingSamples;
-      longestHole = std::max(longestHole, hole.RemainingSamples);
-    }
-    if (points.size() > before)
-    {
-      holeTiles.insert(holeTiles.end(),
-        { tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height });
-    }
-  }
-  st.HoleRays = static_cast<long long>(points.size() / 4);
-  const bool holes = st.HoleRays > 0;
-  if (holes)
-  {
-    t = Clock::now();
-    if (this->HoleTimer)
-    {
-      this->HoleTimer->ReusableStart();
-    }
-    this->Passes->DrawHoles(
-      win, points, segments, this->HoleFillMode == HOLE_FILL_PIXELS, holeTiles,
-      vtkHybridShaderComposer::UnrollFor(longestHole));
-    if (this->HoleTimer)
-    {
-      this->HoleTimer->ReusableStop();
-    }
-    if (this->SynchronizeStages)
-    {
-      glFinish();
-    }
-    st.HoleFillingMs = Ms(t, Clock::now());
-    if (!this->Passes->GetError().empty())
-    {
-      this->LastError = this->Passes->GetError();
-      return false;
-    }
-    st.Passes.emplace_back("hole_filling");
-    st.ShaderFeatures.emplace_back(
-      this->HoleFillMode == HOLE_FILL_PIXELS ? "hole_pixels" : "hole_points");
-    const int unroll = vtkHybridShaderComposer::UnrollFor(longestHole);
-    if (unroll > 1)
-    {
-      st.ShaderFeatures.emplace_back("hole_unrolled_" + std::to_string(unroll));
-    }
-  }
-
-  if (this->VerifyPrediction && blend == COMPOSITE_BLEND)
-  {
-    const std::vector<float> slab = this->Passes->ReadSlabState(win);
-    st.FalseHoles = 0;
-    st.MissedHoles = 0;
-    for (const vtkHybridRayTile& tile : tiles)
-    {
-      for (size_t k = 0; k < tile.Holes.size(); ++k)
-      {
-        const vtkHybridHoleRay& hole = tile.Holes[k];
-        const float tau = slab[4 * (static_cast<size_t>(hole.Y) * w + hole.X) + 3];
-        const bool saturated = tau >= static_cast<float>(tauMax);
-        const bool predicted = k < tile.PredictedSaturated.size() && tile.PredictedSaturated[k];
-        st.FalseHoles += (!predicted && saturated) ? 1 : 0;
-        st.MissedHoles += (predicted && !saturated) ? 1 : 0;
-      }
-    }
-  }
-
-  t = Clock::now();
-  const int origin[2] = { x0, y0 };
-  if (!this->Passes->Composite(win, origin, drawn, holes))
-  {
-    this->LastError = this->Passes->GetError();
-    return false;
-  }
-  if (this->SynchronizeStages)
-  {
-    glFinish();
-  }
-  st.CompositeMs = Ms(t, Clock::now());
-  st.Passes.emplace_back("composite");
-  if (holes)
-  {
-    st.ShaderFeatures.emplace_back("hole_state");
-  }
-  if (blend == COMPOSITE_BLEND)
-  {
-    st.ShaderFeatures.emplace_back("early_termination");
-  }
-  st.FrameMs = Ms(start, Clock::now());
-  this->Statistics = st;
-  if (this->AutoBalance)
-  {
-    this->Balance();
-  }
-  return true;
-}
-
-//------------------------------------------------------------------------------
 void vtkHybridVolumeRayCastMapper::ComputeShading(vtkRenderer* ren, vtkVolumeProperty* property,
   vtkMatrix4x4* indexToWorld, vtkHybridShadingParameters& sh) const
 {
@@ -851,12 +1004,16 @@ void vtkHybridVolumeRayCastMapper::ComputeShading(vtkRenderer* ren, vtkVolumePro
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridVolumeRayCastMapper::Balance()
+void vtkHybridVolumeRayCastMapper::Balance(long long frame, double ms)
 {
-  // Hill climbing on the frame time: keep stepping N the same way while frames get faster;
-  // on a slower frame turn back with a smaller step. Once the step is below 5 % N stays, until
-  // the frame time drifts by more than 25 % from the settled one (a new view, new data).
-  const double ms = this->Statistics.FrameMs;
+  // Hill climbing on the frame cost: keep stepping N the same way while frames get cheaper; on
+  // a dearer frame turn back with a smaller step. Once the step is below 5 % N stays, until the
+  // cost drifts by more than 25 % from the settled one (a new view, new data). Only frames
+  // rendered with the current N count (costs arrive frames later).
+  if (frame < this->BalanceFirstFrame)
+  {
+    return;
+  }
   const double magnitude = std::fabs(std::log(this->BalanceFactor));
   if (magnitude < std::log(1.05))
   {
@@ -874,17 +1031,13 @@ void vtkHybridVolumeRayCastMapper::Balance()
   this->BalanceLastMs = ms;
   const int next = static_cast<int>(std::lround(this->SlabSteps * this->BalanceFactor));
   this->SlabSteps = std::min(4096, std::max(1, next));
+  this->BalanceFirstFrame = this->FrameCount + 1;
 }
 
 //------------------------------------------------------------------------------
 void vtkHybridVolumeRayCastMapper::ReleaseGraphicsResources(vtkWindow* win)
 {
   this->Passes->ReleaseGraphicsResources(win);
-  if (this->SlabTimer)
-  {
-    this->SlabTimer->ReleaseGraphicsResources();
-    this->HoleTimer->ReleaseGraphicsResources();
-  }
   this->Superclass::ReleaseGraphicsResources(win);
 }
 
@@ -894,6 +1047,8 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "SlabSteps: " << this->SlabSteps << "\n";
   os << indent << "TileSize: " << this->TileSize << "\n";
+  os << indent << "AdaptiveStages: " << this->AdaptiveStages << "\n";
+  os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "AutoBalance: " << this->AutoBalance << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
@@ -904,6 +1059,8 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "HolePrediction: " << this->HolePrediction << "\n";
   os << indent << "VerifyPrediction: " << this->VerifyPrediction << "\n";
   os << indent << "SynchronizeStages: " << this->SynchronizeStages << "\n";
+  os << indent << "MaximumSamplesPerRay: " << this->MaximumSamplesPerRay << "\n";
+  os << indent << "MaximumSamplesPerFrame: " << this->MaximumSamplesPerFrame << "\n";
   os << indent << "HoleFillMode: "
      << (this->HoleFillMode == HOLE_FILL_PIXELS ? "pixels" : "points") << "\n";
 }

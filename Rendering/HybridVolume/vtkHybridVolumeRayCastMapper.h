@@ -6,15 +6,24 @@
  * Each frame is split into four steps:
  * 1. ray determination on the CPU (vtkHybridRayGenerator): per-pixel rays clipped by the
  *    volume box, cropping, clipping planes, the near plane and opaque geometry, with empty space
- *    skipped over a macro-cell grid (vtkHybridMacroCellGrid);
- * 2. the slab pass on the GPU: every ray advances SlabSteps samples from its entry point;
+ *    skipped over a macro-cell grid (vtkHybridMacroCellGrid): each ray becomes a list of
+ *    non-empty segments;
+ * 2. the slab pass on the GPU: every ray takes its first SlabSteps steps over its segments
+ *    (crossing the empty gaps between them for free);
  * 3. hole prediction on the CPU while the GPU renders the slabs (vtkHybridHolePredictor):
  *    conservative, so it can never cost accuracy;
- * 4. hole filling on the GPU: GL_POINTS at the hole pixels resume the rays over their remaining
- *    non-empty segments, with the same integration code as the slab pass.
- * The image is cut into tiles of TileSize pixels: as soon as a tile's rays exist they are
- * uploaded and its slab drawn, while the CPU goes on with the next tile and predicts the
- * previous tile's holes. All OpenGL work lives in vtkHybridRayCastPasses.
+ * 4. hole filling on the GPU: the rays with steps left resume where the slab stopped, with the
+ *    same integration code, as a viewport pass over the tiles with holes or as GL_POINTS.
+ * The image is cut into tiles of TileSize pixels (vtkHybridTileScheduler): as soon as a tile's
+ * rays exist they are uploaded and its slab drawn, while the CPU goes on with the next tile and
+ * predicts the previous tile's holes. All OpenGL work lives in vtkHybridRayCastPasses.
+ *
+ * Stages that pay only on some machines and scenes (hole prediction; tiling) are chosen per
+ * frame by measurement (AdaptiveStages, vtkHybridStageGovernor): each frame's real cost, CPU
+ * and GPU together, is read back from GPU timer queries without waiting, and the cheaper
+ * choice is kept, re-checked now and then. Steps are integrated with pre-integrated transfer
+ * functions (PreIntegration, vtkHybridPreIntegrationTable), so coarse steps keep their
+ * accuracy.
  *
  * Usage is that of vtkGPUVolumeRayCastMapper: input vtkImageData (one-component point scalars
  * of any type), a vtkVolume with a vtkVolumeProperty. Blend modes: composite, MIP, MinIP,
@@ -32,14 +41,18 @@
 #include "vtkVolumeMapper.h"
 
 #include <string> // for std::string
+#include <vector> // for std::vector
 
 class vtkHybridHolePredictor;
 class vtkHybridMacroCellGrid;
+class vtkHybridPreIntegrationTable;
 class vtkHybridRayCastPasses;
 class vtkHybridRayGenerator;
 class vtkHybridScalarVolume;
+class vtkHybridStageGovernor;
+class vtkHybridTileScheduler;
 class vtkHybridTransferFunctionTable;
-class vtkOpenGLRenderTimer;
+class vtkOpenGLRenderWindow;
 class vtkMatrix4x4;
 class vtkVolumeProperty;
 struct vtkHybridShadingParameters;
@@ -53,7 +66,7 @@ public:
 
   ///@{
   /**
-   * N: samples every ray takes in the slab pass before hole filling takes over. Default 32.
+   * N: steps every ray takes in the slab pass before hole filling takes over. Default 128.
    * With AutoBalance on, the mapper adapts it from frame to frame.
    */
   vtkSetClampMacro(SlabSteps, int, 1, 1 << 20);
@@ -61,15 +74,56 @@ public:
   ///@}
 
   ///@{
-  /// Edge of the square image tiles, in pixels. Default 64.
+  /**
+   * Edge of the square image tiles, in pixels. Default 64. With AdaptiveStages on, the mapper
+   * may render the volume's screen rectangle as one tile instead, when tiling measurably does
+   * not pay (no CPU/GPU overlap to win, as on a software rasterizer).
+   */
   vtkSetClampMacro(TileSize, int, 8, 4096);
   vtkGetMacro(TileSize, int);
   ///@}
 
   ///@{
   /**
-   * Adapt SlabSteps between frames (hill-climbing on the measured frame time, within
-   * [1, 4096]). Default off.
+   * Decide per frame, from measured frame costs, whether hole prediction and tiling run (see
+   * vtkHybridStageGovernor): each is kept only while it makes frames cheaper. Off: both run
+   * whenever they apply (HolePrediction, TileSize). Default on.
+   */
+  vtkSetMacro(AdaptiveStages, bool);
+  vtkGetMacro(AdaptiveStages, bool);
+  vtkBooleanMacro(AdaptiveStages, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Integrate composite steps with pre-integrated transfer functions: each step reads the
+   * scalar at both of its ends and takes the extinction and color averaged over the scalars in
+   * between (vtkHybridPreIntegrationTable), instead of one point sample. Far more accurate per
+   * step, so coarser steps reach the same error. Jittering does not apply while it is on.
+   * Other blend modes sample points. Default on.
+   */
+  vtkSetMacro(PreIntegration, bool);
+  vtkGetMacro(PreIntegration, bool);
+  vtkBooleanMacro(PreIntegration, bool);
+  ///@}
+
+  ///@{
+  /**
+   * Safety limits on the work of one frame: steps of one ray (at most 2^24, where float
+   * counts stay exact) and steps of all rays together. When a frame would exceed one, its
+   * sample distance is raised for that frame with a warning (a tiny SampleDistance must not
+   * hang the application). Defaults 2^24 and 2^32.
+   */
+  vtkSetClampMacro(MaximumSamplesPerRay, double, 1.0, 16777216.0);
+  vtkGetMacro(MaximumSamplesPerRay, double);
+  vtkSetClampMacro(MaximumSamplesPerFrame, double, 1.0, 1e15);
+  vtkGetMacro(MaximumSamplesPerFrame, double);
+  ///@}
+
+  ///@{
+  /**
+   * Adapt SlabSteps between frames (hill-climbing on the measured frame cost, GPU included,
+   * within [1, 4096]). Default off.
    */
   vtkSetMacro(AutoBalance, bool);
   vtkGetMacro(AutoBalance, bool);
@@ -77,8 +131,12 @@ public:
   ///@}
 
   ///@{
-  /// Distance between samples along a ray, in world units. Default 1.0.
-  vtkSetClampMacro(SampleDistance, double, 1e-30, 1e30);
+  /**
+   * Distance between samples along a ray, in world units. Default 1.0. A value that is not a
+   * positive finite number is refused with an error (the distance stays as it was); values
+   * above 1e30 are clamped.
+   */
+  void SetSampleDistance(double distance);
   vtkGetMacro(SampleDistance, double);
   ///@}
 
@@ -131,9 +189,8 @@ public:
    * so that they get no hole work: no point (HOLE_FILL_POINTS), and no hole draw for a tile
    * whose rays all saturate, no hole pass at all when every ray does (HOLE_FILL_PIXELS).
    * Off: every ray with samples left is a hole and the GPU checks. Default on. Even when on,
-   * the mapper leaves it out when no ray can saturate within SlabSteps samples, and for a
-   * frame of an unchanged scene (camera, volume, property, data) whose last prediction spared
-   * under 1 % of the holes.
+   * the mapper leaves it out when no ray can saturate within SlabSteps samples, with gradient
+   * opacity, and (AdaptiveStages) while it measurably costs more than it saves.
    */
   vtkSetMacro(HolePrediction, bool);
   vtkGetMacro(HolePrediction, bool);
@@ -180,8 +237,21 @@ public:
   vtkBooleanMacro(SynchronizeStages, bool);
   ///@}
 
-  /// Statistics of the last frame as one JSON object (DESIGN.md section 4 keys).
+  /// Statistics of the last frame as one JSON object (see vtkHybridFrameStatistics).
   std::string GetFrameStatisticsJSON() const;
+
+  /// Pass names for GetShaderSource.
+  enum ShaderPasses
+  {
+    SLAB_PASS = 0,
+    HOLE_PASS = 1,
+    COMPOSITE_PASS = 2
+  };
+  /**
+   * The fragment shader source of a pass as the mapper last compiled it ("" before): what a
+   * scene leaves out is absent from this text.
+   */
+  std::string GetShaderSource(int pass) const;
   /// Error of the last frame that failed ("" when it rendered).
   std::string GetLastError() const { return this->LastError; }
 
@@ -209,16 +279,37 @@ protected:
   vtkHybridVolumeRayCastMapper();
   ~vtkHybridVolumeRayCastMapper() override;
 
+  struct Frame;
   bool RenderFrame(vtkRenderer* ren, vtkVolume* vol);
+  // The frame's stages, in order.
+  bool ValidateInputs(Frame& f);
+  bool ComputeGeometry(Frame& f);
+  void LimitSamples(Frame& f);
+  void ClassifyEmptySpace(Frame& f);
+  bool CaptureDepth(Frame& f);
+  void ConfigureRays(Frame& f);
+  void ChooseStages(Frame& f);
+  bool PrepareGPU(Frame& f);
+  bool CastRays(Frame& f);
+  bool FillHoles(Frame& f);
+  void VerifyHoles(Frame& f);
+  bool CompositeFrame(Frame& f);
+  void FinishFrame(Frame& f);
+
   void BuildBoxes(vtkImageData* input, std::vector<double>& boxes) const;
   void BuildPlanes(std::vector<double>& planes) const;
   bool ScreenRect(vtkRenderer* ren, vtkVolume* vol, int w, int h, int rect[4]) const;
-  void Balance();
+  void ReportFrameCosts(vtkOpenGLRenderWindow* win);
+  void Balance(long long frame, double ms);
   void ComputeShading(vtkRenderer* ren, vtkVolumeProperty* property, vtkMatrix4x4* indexToWorld,
     vtkHybridShadingParameters& shading) const;
 
-  int SlabSteps = 32;
+  int SlabSteps = 128;
   int TileSize = 64;
+  bool AdaptiveStages = true;
+  bool PreIntegration = true;
+  double MaximumSamplesPerRay = 16777216.0;
+  double MaximumSamplesPerFrame = 4294967296.0;
   bool AutoBalance = false;
   double SampleDistance = 1.0;
   bool AutoAdjustSampleDistances = false;
@@ -237,22 +328,26 @@ protected:
   vtkNew<vtkHybridRayGenerator> Generator;
   vtkNew<vtkHybridHolePredictor> Predictor;
   vtkNew<vtkHybridRayCastPasses> Passes;
-  vtkOpenGLRenderTimer* SlabTimer = nullptr;
-  vtkOpenGLRenderTimer* HoleTimer = nullptr;
+  vtkNew<vtkHybridPreIntegrationTable> PreIntegrationTable;
+  vtkNew<vtkHybridTileScheduler> Scheduler;
+  vtkNew<vtkHybridStageGovernor> Governor;
+  int PredictionKnob = -1;
+  int TilingKnob = -1;
 
   vtkHybridFrameStatistics Statistics;
   std::string LastError;
   vtkMTimeType ClassifiedTableTime = 0;
   vtkMTimeType ClassifiedGridTime = 0;
   int ClassifiedMode = -1;
+  long long FrameCount = 0;
+  std::string SceneKey; // what, when it changes, makes the governor explore again
+  std::string LastLimitWarning;
 
-  // Hole prediction that found (almost) nothing is not repeated for an unchanged scene.
-  bool PredictionPaysOff = true;
-  vtkMTimeType PredictionSceneTime = 0;
-
-  // AutoBalance state.
+  // AutoBalance state: the hill climb steps on the measured cost of frames rendered with the
+  // current N (costs arrive frames later).
   double BalanceLastMs = -1.0;
   double BalanceFactor = 1.5;
+  long long BalanceFirstFrame = 0; // first frame rendered with the current SlabSteps
 
 private:
   vtkHybridVolumeRayCastMapper(const vtkHybridVolumeRayCastMapper&) = delete;

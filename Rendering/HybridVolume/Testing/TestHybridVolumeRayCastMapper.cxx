@@ -75,6 +75,8 @@ struct Case
     this->Gpu->SetSampleDistance(this->SampleDistance);
     this->Hybrid->SetSampleDistance(this->SampleDistance);
     this->Hybrid->SetVerifyPrediction(true);
+    // Deterministic stages: every applicable stage runs (the governor has its own test).
+    this->Hybrid->AdaptiveStagesOff();
     this->S.LookFrom(30, -110, 40);
     return true;
   }
@@ -106,6 +108,7 @@ int Composite(bool nearest, bool points = false)
     c.Hybrid->SetHoleFillModeToPoints();
   if (nearest)
     c.S.Property->SetInterpolationTypeToNearest();
+  c.Hybrid->SetSlabSteps(8); // rays longer than the slab: holes
   c.Compare(0.01, nearest ? "composite nearest" : (points ? "composite, hole points" : "composite linear"));
   const std::string j = c.Hybrid->GetFrameStatisticsJSON();
   Check(j.find(points ? "\"hole_points\"" : "\"hole_pixels\"") != std::string::npos,
@@ -117,20 +120,16 @@ int Composite(bool nearest, bool points = false)
   Check(j.find("empty_space_skipping") != std::string::npos, "empty-space skipping ran");
   Check(c.Hybrid->GetNumberOfSkippedSamples() > 0, "samples were skipped");
   Check(RanPass(j, "slab"), "slab pass ran");
-  // Prediction runs on a frame of a changed scene; when it spared no hole, the next frame of
-  // the same scene leaves it out (the GPU checks every hole anyway).
-  c.S.Renderer->GetActiveCamera()->Azimuth(1.0);
-  c.S.Render(c.Hybrid);
-  const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
-  Check(RanPass(c.Hybrid->GetFrameStatisticsJSON(), "hole_prediction"),
-    "prediction ran after the camera moved");
-  const bool spared = st.PredictedSaturated * 100 >= st.HoleCandidates;
-  c.S.Render(c.Hybrid);
+  Check(RanPass(j, "hole_filling"), "hole pass ran");
+  // Opacity 0.4 per unit: 8 steps of 0.5 cannot saturate a ray, so no prediction runs.
+  Check(!RanPass(j, "hole_prediction") && j.find("\"cannot_saturate\"") != std::string::npos,
+    "no prediction when no ray can saturate within the slab");
+  // The slab covers every ray: neither holes nor their pass.
+  c.Hybrid->SetSlabSteps(100000);
+  c.Compare(0.01, "composite, one pass");
   const std::string j2 = c.Hybrid->GetFrameStatisticsJSON();
-  Check(spared == RanPass(j2, "hole_prediction") &&
-      (spared || j2.find("spared_nothing_last_frame") != std::string::npos),
-    "prediction repeated only if it spared holes (" + std::to_string(st.PredictedSaturated) + " of " +
-      std::to_string(st.HoleCandidates) + ")");
+  Check(!RanPass(j2, "hole_filling") && c.Hybrid->GetNumberOfHoleRays() == 0,
+    "no hole pass when the slab covers every ray");
   return 0;
 }
 
@@ -409,16 +408,18 @@ int Balance()
   c.Hybrid->SetSlabSteps(16);
   std::vector<int> steps;
   std::vector<float> b;
-  for (int f = 0; f < 6; ++f)
+  for (int f = 0; f < 12; ++f) // frame costs arrive frames later
   {
     b = c.S.Render(c.Hybrid);
     steps.push_back(c.Hybrid->GetSlabSteps());
     Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
         std::to_string(steps.back()) + ") matches");
   }
-  Check(steps.front() != 16, "AutoBalance changes SlabSteps");
-  // Jittering: noise instead of banding, same image on average, finite, named.
+  Check(steps.back() != 16, "AutoBalance changes SlabSteps");
+  // Jittering (point sampling only): noise instead of banding, same image on average, finite,
+  // named.
   c.Hybrid->AutoBalanceOff();
+  c.Hybrid->PreIntegrationOff();
   c.Hybrid->UseJitteringOn();
   std::vector<float> jittered = c.S.Render(c.Hybrid);
   c.Hybrid->UseJitteringOff();

@@ -78,7 +78,7 @@ def test_drop_in_replacement_and_statistics():
 
 def test_settings_and_defaults():
     m = hybridvr.vtkHybridVolumeRayCastMapper()
-    assert m.GetSlabSteps() == 32 and m.GetTileSize() == 64
+    assert m.GetSlabSteps() == 128 and m.GetTileSize() == 64
     assert m.GetHoleFillMode() == m.HOLE_FILL_PIXELS
     m.SetSlabSteps(0)
     assert m.GetSlabSteps() == 1  # clamped

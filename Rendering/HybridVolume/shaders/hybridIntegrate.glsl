@@ -1,16 +1,24 @@
-// hybridvr: the one integration function of the slab and hole-filling passes.
+// hybridvr: the one integration code of the slab and hole-filling passes.
 // Inserted at //HYBRID::Integrate after the feature #defines (//HYBRID::Features).
 // Positions are in volume index space (voxel centers at integers); a sample at q reads the
 // texture at (q + 0.5) / volumeDims. The transfer-function table holds rgb and the extinction
-// sigma per world unit; a step of world length ds has optical depth sigma * ds.
+// sigma per world unit; a step of world length ds has optical depth sigma * ds. With
+// HYBRID_PREINTEGRATED a step reads the scalar at both of its ends and the pre-integrated
+// table gives the extinction and color averaged over the scalars in between.
 
 uniform sampler3D volumeTex;
 uniform sampler2D tableTex;
+uniform samplerBuffer segmentTex; // per segment: (start.xyz, steps), (step.xyz, step length)
 uniform vec3 volumeDims;
 uniform vec2 tableMap;   // texel coordinate u = s * tableMap.x + tableMap.y
 uniform float tableSize;
 uniform float terminationDepth;
 uniform float kahanOne;  // 1.0 (see the compensated sums below)
+#ifdef HYBRID_PREINTEGRATED
+uniform sampler2D preintTex; // (color, sigma) averaged over the scalars from u_front to u_back
+uniform float preintScale;   // pre-integration grid coordinate per table texel
+uniform float preintSize;
+#endif
 //HYBRID::IntegrateDec
 
 float hybridScalar(vec3 q)
@@ -18,11 +26,23 @@ float hybridScalar(vec3 q)
   return texture(volumeTex, (q + vec3(0.5)) / volumeDims).r;
 }
 
+float hybridTexel(float s)
+{
+  return clamp(s * tableMap.x + tableMap.y, 0.0, tableSize - 1.0);
+}
+
 vec4 hybridTable(float s)
 {
-  float u = clamp(s * tableMap.x + tableMap.y, 0.0, tableSize - 1.0);
-  return texture(tableTex, vec2((u + 0.5) / tableSize, 0.5));
+  return texture(tableTex, vec2((hybridTexel(s) + 0.5) / tableSize, 0.5));
 }
+
+#ifdef HYBRID_PREINTEGRATED
+vec4 hybridPreintegrated(float sFront, float sBack)
+{
+  vec2 g = vec2(hybridTexel(sFront), hybridTexel(sBack)) * preintScale + vec2(0.5);
+  return texture(preintTex, g / preintSize);
+}
+#endif
 
 // 1 - exp(-x) without cancellation for small x.
 float hybridAlpha(float x)
@@ -32,13 +52,11 @@ float hybridAlpha(float x)
 
 //HYBRID::IntegrateImpl
 
-// One sample at q. Returns true when the ray is saturated (composite) and nothing further can
-// change it.
-bool hybridSample(vec3 q, vec3 dq, float ds, inout vec4 acc, inout vec4 comp)
-{
-  float s = hybridScalar(q);
 #if defined(HYBRID_COMPOSITE)
-  vec4 tf = hybridTable(s);
+// Composite one step of transfer-function value tf (rgb, sigma) at q. Returns true when the ray
+// is saturated and nothing further can change it.
+bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout vec4 comp)
+{
   if (tf.a > 0.0)
   {
 #ifdef HYBRID_GRADIENT
@@ -70,6 +88,26 @@ bool hybridSample(vec3 q, vec3 dq, float ds, inout vec4 acc, inout vec4 comp)
       return true;
     }
   }
+  return false;
+}
+#endif
+
+// Step k of a segment from q0 (step dq, world length ds). `front` carries the scalar at the
+// step's front from one step to the next (pre-integration). Returns true when saturated.
+bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4 acc,
+  inout vec4 comp)
+{
+#if defined(HYBRID_COMPOSITE) && defined(HYBRID_PREINTEGRATED)
+  vec3 q = q0 + float(k + 1) * dq;
+  float s = hybridScalar(q);
+  vec4 tf = hybridPreintegrated(front, s);
+  front = s;
+  return hybridComposite(tf, q, dq, ds, acc, comp);
+#else
+  vec3 q = q0 + float(k) * dq;
+  float s = hybridScalar(q);
+#if defined(HYBRID_COMPOSITE)
+  return hybridComposite(hybridTable(s), q, dq, ds, acc, comp);
 #elif defined(HYBRID_MIP)
   acc.x = acc.y > 0.0 ? max(acc.x, s) : s;
   acc.y += 1.0;
@@ -90,14 +128,19 @@ bool hybridSample(vec3 q, vec3 dq, float ds, inout vec4 acc, inout vec4 comp)
   }
 #endif
   return false;
+#endif
 }
 
-// Integrate n samples q0 + k * dq (world step ds) into acc; comp carries Kahan compensations.
-// Returns true when the ray is saturated. When some ray of the pass has more samples than one
+// Integrate n steps q0 + k * dq (world step ds) into acc; comp carries Kahan compensations.
+// Returns true when the ray is saturated. When some ray of the pass has more steps than one
 // shader invocation may loop over (Mesa's llvmpipe ends an invocation's loops after 65535
-// iterations in all), the program is composed with HYBRID_UNROLL: samples in unrolled blocks.
+// iterations in all), the program is composed with HYBRID_UNROLL: steps in unrolled blocks.
 bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout vec4 comp)
 {
+  float front = 0.0;
+#if defined(HYBRID_COMPOSITE) && defined(HYBRID_PREINTEGRATED)
+  front = hybridScalar(q0);
+#endif
   int k = 0;
 #ifdef HYBRID_UNROLL
   for (; k + HYBRID_UNROLL <= n; k += HYBRID_UNROLL)
@@ -107,10 +150,36 @@ bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout ve
 #endif
   for (; k < n; ++k)
   {
-    if (hybridSample(q0 + float(k) * dq, dq, ds, acc, comp))
+    if (hybridStep(k, q0, dq, ds, front, acc, comp))
     {
       return true;
     }
+  }
+  return false;
+}
+
+// Integrate the ray's segments [first, first + count) from its step `skip` (counted across the
+// segments) for at most `budget` steps. Returns true when the ray is saturated.
+bool hybridIntegrateSegments(int first, int count, int skip, int budget, inout vec4 acc,
+  inout vec4 comp)
+{
+  for (int i = 0; i < count && budget > 0; ++i)
+  {
+    vec4 start = texelFetch(segmentTex, 2 * (first + i));
+    int n = int(start.w);
+    if (skip >= n)
+    {
+      skip -= n;
+      continue;
+    }
+    vec4 step = texelFetch(segmentTex, 2 * (first + i) + 1);
+    int m = min(n - skip, budget);
+    if (hybridIntegrate(start.xyz + float(skip) * step.xyz, step.xyz, step.w, m, acc, comp))
+    {
+      return true;
+    }
+    budget -= m;
+    skip = 0;
   }
   return false;
 }

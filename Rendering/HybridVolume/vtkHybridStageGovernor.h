@@ -1,0 +1,122 @@
+/**
+ * @class   vtkHybridStageGovernor
+ * @brief   Decides, frame by frame, whether an optional stage of the hybrid frame runs, from what
+ *          it measurably saved and cost in recent frames.
+ *
+ * Some stages only pay on some machines and scenes: hole prediction saves hole-filling work
+ * but costs CPU time that a real GPU hides and a software rasterizer (sharing the CPU) does
+ * not; tiling overlaps CPU and GPU work but costs a draw, an upload and, on a tile-binning
+ * rasterizer, parallelism. Each such stage is a knob with two arms, on and off. The governor
+ * keeps the arm that is cheaper by measurement and re-checks it now and then:
+ *
+ * - Exploring a knob renders 2 * ExplorationPairs frames with the arms in ABBA order (the other
+ *   knobs hold still), so a steady change of the view (a turning camera) shifts both arms
+ *   alike; the arm with the lower median frame cost wins, and the other arm must beat the
+ *   current one by Margin to take over.
+ * - Between explorations the chosen arm runs for ExploitationFrames frames; then the next
+ *   eligible knob is explored again. Camera motion does not reset anything; a scene change
+ *   that can change a knob's worth (transfer function, data, viewport size, mapper settings)
+ *   calls Invalidate(), which schedules a new exploration of every knob at once.
+ * - A knob that does not apply to a frame (Eligible false) is off for that frame and is not
+ *   explored.
+ *
+ * Frame costs arrive late (GPU timer queries are read frames afterwards): Report() takes the
+ * frame's id, and the governor remembers which arms every recent frame used.
+ */
+#ifndef vtkHybridStageGovernor_h
+#define vtkHybridStageGovernor_h
+
+#include "hybridvrRenderingHybridVolumeModule.h" // for export macro
+#include "vtkObject.h"
+
+#include <deque>  // for std::deque
+#include <string> // for std::string
+#include <vector> // for std::vector
+
+class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridStageGovernor : public vtkObject
+{
+public:
+  static vtkHybridStageGovernor* New();
+  vtkTypeMacro(vtkHybridStageGovernor, vtkObject);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// Add a knob; returns its index. `initial`: the arm it starts with before measurement.
+  int AddKnob(const char* name, bool initial);
+  int GetNumberOfKnobs() const { return static_cast<int>(this->Knobs.size()); }
+
+  ///@{
+  /// Frames of each arm per exploration (ABBA order). Default 3.
+  vtkSetClampMacro(ExplorationPairs, int, 1, 100);
+  vtkGetMacro(ExplorationPairs, int);
+  ///@}
+  ///@{
+  /// Frames between explorations. Default 60.
+  vtkSetClampMacro(ExploitationFrames, int, 1, 1000000);
+  vtkGetMacro(ExploitationFrames, int);
+  ///@}
+  ///@{
+  /// Relative advantage the other arm needs to take over. Default 0.03.
+  vtkSetClampMacro(Margin, double, 0.0, 1.0);
+  vtkGetMacro(Margin, double);
+  ///@}
+
+  /**
+   * The arms of frame `id`. `eligible[k]`: knob k applies to this frame. Returns one flag per
+   * knob (on / off).
+   */
+  std::vector<bool> Decide(long long id, const std::vector<bool>& eligible);
+
+  /// The measured cost of frame `id` (milliseconds).
+  void Report(long long id, double milliseconds);
+
+  /// Something changed that can change what the knobs are worth: explore them all again.
+  void Invalidate();
+
+  ///@{
+  /// For the statistics of a frame.
+  bool IsExploring(int knob) const;
+  /// Median cost with the knob on minus off at its last exploration (ms; NaN: not measured).
+  double GetMeasuredGain(int knob) const;
+  const std::string& GetKnobName(int knob) const { return this->Knobs[knob].Name; }
+  bool GetChoice(int knob) const { return this->Knobs[knob].Choice; }
+  int GetNumberOfExplorations(int knob) const { return this->Knobs[knob].Explorations; }
+  ///@}
+
+protected:
+  vtkHybridStageGovernor();
+  ~vtkHybridStageGovernor() override;
+
+  struct Knob
+  {
+    std::string Name;
+    bool Choice = true;
+    bool NeedsExploration = true;
+    long long ExploitUntil = 0;
+    int Explorations = 0;
+    double Gain = 0.0; // median(on) - median(off) of the last exploration
+    bool HasGain = false;
+  };
+  struct FrameRecord
+  {
+    long long Id = -1;
+    int Explored = -1; // knob being explored, -1: none
+    bool Arm = false;  // that knob's arm in this frame
+  };
+  void FinishExploration();
+
+  std::vector<Knob> Knobs;
+  std::deque<FrameRecord> Recent;
+  int Exploring = -1;          // knob under exploration
+  int ExplorationStep = 0;     // frames of it issued
+  std::vector<double> Costs[2]; // measured costs of its off / on frames
+  int NextKnob = 0;
+  int ExplorationPairs = 3;
+  int ExploitationFrames = 60;
+  double Margin = 0.03;
+
+private:
+  vtkHybridStageGovernor(const vtkHybridStageGovernor&) = delete;
+  void operator=(const vtkHybridStageGovernor&) = delete;
+};
+
+#endif
