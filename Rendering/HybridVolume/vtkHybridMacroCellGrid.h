@@ -52,6 +52,8 @@ public:
   vtkIdType Classify(vtkHybridTransferFunctionTable* table, int mode);
 
   const int* GetGridDimensions() const { return this->GridDims; }
+  /// BlockSize as a length in index space.
+  double GetBlockLength() const { return this->BlockSize; }
   vtkIdType GetNumberOfBlocks() const { return this->Empty.size(); }
   vtkIdType GetNumberOfNonEmptyBlocks() const { return this->NonEmpty; }
   bool IsEmpty(int i, int j, int k) const
@@ -67,19 +69,51 @@ public:
   void Traverse(const double q0[3], const double dq[3], double tIn, double tOut,
     std::vector<double>& segments) const;
 
+  /**
+   * Like Traverse, over the grid dilated by one block (a block counts as non-empty when it or
+   * one of its 26 neighbours is): the segments cover the non-empty parts of every ray q'(t)
+   * that stays within BlockSize (in each index-space axis) of q(t) at every t. One traversal
+   * then serves a whole packet of neighbouring rays.
+   */
+  void TraverseDilated(const double q0[3], const double dq[3], double tIn, double tOut,
+    std::vector<double>& segments) const;
+
+  /**
+   * Walk the exact blocks from t toward tEnd (either direction) for at most maxBlocks blocks
+   * and return where the first non-empty block begins (tEnd when every block up to it is
+   * empty; where the walk stopped when it ran out of blocks). Trims the ends of a segment found
+   * on the dilated grid back to the ray's own non-empty blocks. invDq: 1 / dq per axis (any
+   * value where dq is 0).
+   */
+  double SkipEmpty(const double q0[3], const double dq[3], const double invDq[3], double t,
+    double tEnd, int maxBlocks) const;
+
 protected:
   vtkHybridMacroCellGrid();
   void ComputeDistances();
-  void ChamferDistance(bool toEmpty, std::vector<uint8_t>& distance) const;
   ~vtkHybridMacroCellGrid() override;
+
+  // A block grid with its jump distances: the exact one, and the dilated one (one block of
+  // empty ring around the volume, then dilated).
+  struct Layer
+  {
+    int Dims[3] = { 0, 0, 0 };
+    int Offset = 0; // index of the volume's block 0 in this layer, negated
+    std::vector<uint8_t> Empty;
+    std::vector<uint8_t> ToNonEmpty; // empty blocks: to the nearest non-empty (Chebyshev, <= 255)
+    std::vector<uint8_t> ToEmpty;    // non-empty blocks: to the nearest empty
+    void ComputeDistances();
+  };
+  void TraverseLayer(const Layer& layer, const double q0[3], const double dq[3], double tIn,
+    double tOut, std::vector<double>& segments) const;
+  Layer Exact;
+  Layer Dilated;
 
   int BlockSize = 8;
   int GridDims[3] = { 0, 0, 0 };
   int VolumeDims[3] = { 0, 0, 0 };
   std::vector<float> Min, Max;
   std::vector<uint8_t> Empty;
-  std::vector<uint8_t> Distance;     // empty blocks: to the nearest non-empty one (Chebyshev, <= 255)
-  std::vector<uint8_t> FullDistance; // non-empty blocks: to the nearest empty one (<= 255)
   vtkIdType NonEmpty = 0;
   vtkMTimeType RangesTime = 0;
   vtkMTimeType SourceTime = 0;

@@ -22,16 +22,23 @@ bool IsOpaque(float sigma)
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridPreIntegrationTable::Update(vtkHybridTransferFunctionTable* table)
+bool vtkHybridPreIntegrationTable::Update(vtkHybridTransferFunctionTable* table, double stepLength)
 {
   const int n = table->GetSize();
+  if (!(stepLength > 0.0) || !std::isfinite(stepLength))
+  {
+    stepLength = 1.0;
+  }
   if (table->GetMTime() == this->SourceTime && this->SourceSize == this->Size &&
+    std::fabs(stepLength - this->SourceStep) <= 1e-9 * stepLength &&
     static_cast<int>(this->Points.size()) == 4 * n && !this->Table.empty())
   {
     return false;
   }
   this->SourceTime = table->GetMTime();
   this->SourceSize = this->Size;
+  this->SourceStep = stepLength;
+  this->StepLength = stepLength;
   this->Points.assign(table->GetTable(), table->GetTable() + 4 * n);
   const float* p = this->Points.data();
 
@@ -172,32 +179,61 @@ void vtkHybridPreIntegrationTable::Average(double uFront, double uBack, double v
     this->PointAt(uFront, v); // the limit of the average: the value at the scalar
     return;
   }
-  const Prefix a = this->PrefixAt(lo), b = this->PrefixAt(hi);
-  const double dS = b.S - a.S, dO = b.O - a.O;
   const double limit = vtkHybridTransferFunctionTable::SigmaLimit;
+  const Prefix a = this->PrefixAt(lo), b = this->PrefixAt(hi);
+  const double dO = b.O - a.O;
+  // The part of the step before it meets opacity 1 (all of it when it never does).
+  const double end = dO > 0.0 ? this->OpaqueEntry(uFront, uBack) : uBack;
+  const Prefix e = this->PrefixAt(end);
+  const Prefix& f0 = uFront < uBack ? a : b;
+  const double tauFinite = this->StepLength * std::fabs(e.S - f0.S) / du;
+  v[3] = dO > 0.0 ? std::min(limit, (b.S - a.S + limit * dO) / du) : std::max(0.0, (b.S - a.S) / du);
+
+  // Front to back over sub-intervals of [uFront, end], each with its exact optical depth (for
+  // the nominal step length) and extinction-weighted color: what the step emits.
+  const int parts = std::max(1, std::min(16, static_cast<int>(std::ceil(4.0 * tauFinite))));
+  double rgb[3] = { 0.0, 0.0, 0.0 };
+  double transmitted = 1.0;
+  Prefix p = f0;
+  for (int k = 1; k <= parts; ++k)
+  {
+    const Prefix q = this->PrefixAt(uFront + (end - uFront) * k / parts);
+    const double dS = std::fabs(q.S - p.S);
+    const double tau = this->StepLength * dS / du;
+    if (dS > 0.0)
+    {
+      const double alpha = -std::expm1(-tau);
+      for (int c = 0; c < 3; ++c)
+      {
+        rgb[c] += transmitted * alpha * std::fabs(q.K[c] - p.K[c]) / dS;
+      }
+      transmitted *= std::exp(-tau);
+    }
+    p = q;
+  }
+  double opacity = -std::expm1(-tauFinite);
   if (dO > 0.0)
   {
-    // Part of the interval has opacity 1: the step saturates there; its color is the
-    // color where the ray meets that part.
-    this->PointAt(this->OpaqueEntry(uFront, uBack), v);
-    v[3] = std::min(limit, (dS + limit * dO) / du);
+    double entry[4];
+    this->PointAt(end, entry);
+    for (int c = 0; c < 3; ++c)
+    {
+      rgb[c] += transmitted * entry[c]; // what is left of the ray ends in the opaque material
+    }
+    opacity = 1.0;
+  }
+  if (opacity > 1e-300)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      v[c] = rgb[c] / opacity;
+    }
   }
   else
   {
-    v[3] = std::max(0.0, dS / du);
-    if (dS > 0.0)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        v[c] = (b.K[c] - a.K[c]) / dS;
-      }
-    }
-    else
-    {
-      double mid[4];
-      this->PointAt(0.5 * (lo + hi), mid);
-      std::copy(mid, mid + 3, v);
-    }
+    double mid[4];
+    this->PointAt(0.5 * (lo + hi), mid);
+    std::copy(mid, mid + 3, v);
   }
   for (int c = 0; c < 3; ++c)
   {
@@ -212,4 +248,5 @@ void vtkHybridPreIntegrationTable::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Size: " << this->Size << "\n";
   os << indent << "Scale: " << this->Scale << "\n";
   os << indent << "Widening: " << this->Widening << "\n";
+  os << indent << "StepLength: " << this->StepLength << "\n";
 }

@@ -5,11 +5,15 @@
  *
  * A step whose scalar runs linearly from s_f to s_b has optical depth ds * sigma_avg with
  * sigma_avg = (1 / (u_b - u_f)) * integral of sigma(u) du over [u_f, u_b] (u: the point table's
- * texel coordinate), exactly, whatever the step length; its color is the extinction-weighted
- * average color over the same interval (the ordering of attenuation inside one step is the
- * one approximation). Point sampling instead takes sigma at one scalar per step and misses
- * whatever the transfer function does between samples: pre-integration keeps thin features
- * and sharp transfer functions at coarse steps, so the same error costs fewer samples.
+ * texel coordinate), exactly, whatever the step length ds. Its color is what the step emits,
+ * front to back with the attenuation inside the step, divided by its opacity: integrated over
+ * sub-intervals of the scalar range (each with its exact optical depth and
+ * extinction-weighted color) for the nominal step length StepLength, so a step that enters an
+ * opaque material shows the material it crossed first. Point sampling instead takes sigma at
+ * one scalar per step and misses whatever the transfer function does between samples:
+ * pre-integration keeps thin features and sharp transfer functions at coarse steps, so the
+ * same error costs fewer samples. Steps whose two scalars are within one table cell read the
+ * point table at their midpoint instead (the shaders decide; see GetScale()).
  *
  * The table is built from vtkHybridTransferFunctionTable's point table (the values the point
  * sampling shaders read, linearly interpolated), in double precision and without prefix-sum
@@ -37,13 +41,16 @@ public:
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
   ///@{
-  /// Entries per axis. Default 1024 (16 MB of floats).
+  /// Entries per axis. Default 512 (4 MB of floats).
   vtkSetClampMacro(Size, int, 2, 4096);
   vtkGetMacro(Size, int);
   ///@}
 
-  /// Rebuild from the point table when it (or Size) changed. Returns true when rebuilt.
-  bool Update(vtkHybridTransferFunctionTable* table);
+  /**
+   * Rebuild from the point table when it, Size or the nominal step length (world units: the
+   * frame's sample distance) changed. Returns true when rebuilt.
+   */
+  bool Update(vtkHybridTransferFunctionTable* table, double stepLength);
 
   /// Size * Size RGBA floats (r, g, b, sigma_avg), row-major, row = back scalar.
   const float* GetTable() const { return this->Table.data(); }
@@ -61,8 +68,9 @@ public:
   vtkMTimeType GetBuildTime() const { return this->BuildTime; }
 
   /**
-   * sigma_avg and color over the point-table texel interval [uFront, uBack] (either order), as
-   * the table stores them at grid points. For tests and CPU checks.
+   * The step from point-table texel coordinate uFront to uBack (either order) as the table
+   * stores it at grid points: r, g, b (emitted color over opacity) and sigma_avg. For tests and
+   * CPU checks.
    */
   void Average(double uFront, double uBack, double rgbSigma[4]) const;
 
@@ -78,7 +86,8 @@ protected:
   void PointAt(double u, double rgbSigma[4]) const;
   double OpaqueEntry(double uFront, double uBack) const;
 
-  int Size = 1024;
+  int Size = 512;
+  double StepLength = 1.0;
   std::vector<float> Table;
   std::vector<float> Points;       // copy of the point table (r, g, b, sigma)
   std::vector<uint8_t> Opaque;     // per interval [k, k + 1]: touches an opacity-1 entry
@@ -89,6 +98,7 @@ protected:
   int Widening = 1;
   vtkMTimeType SourceTime = 0;
   int SourceSize = 0;
+  double SourceStep = 0.0;
   vtkMTimeType BuildTime = 0;
 
 private:

@@ -619,11 +619,12 @@ bool vtkHybridRayCastPasses::IsSlabFinished(int slot)
 
 //------------------------------------------------------------------------------
 vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
-  vtkOpenGLRenderWindow* win, bool pixels, int unroll)
+  vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated)
 {
   vtkHybridShaderFeatures f = this->Features;
   f.Unroll = unroll;
   f.HolePixels = pixels;
+  f.Compensated = compensated;
   std::string fs;
   if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::HOLE, f, fs, this->Error))
   {
@@ -660,7 +661,7 @@ vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
 //------------------------------------------------------------------------------
 bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   const std::vector<vtkHybridHoleDraw>& draws, const std::vector<float>& points, bool pixels,
-  int unroll)
+  int unroll, bool compensated)
 {
   if (!AllocateState(this->HoleTexture, win, this->Width, this->Height))
   {
@@ -676,7 +677,7 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   {
     return true;
   }
-  vtkShaderProgram* p = this->ReadyHoleProgram(win, pixels, unroll);
+  vtkShaderProgram* p = this->ReadyHoleProgram(win, pixels, unroll, compensated);
   if (!p)
   {
     return false;

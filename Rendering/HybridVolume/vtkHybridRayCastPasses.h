@@ -109,10 +109,11 @@ public:
   /**
    * Draw the hole filling of the given tiles. `pixels`: as viewport passes over each tile;
    * else as GL_POINTS, `points` holding 2 floats (pixel x, y) a hole. `unroll`: for the
-   * longest hole (see vtkHybridShaderComposer::UnrollFor).
+   * longest hole (see vtkHybridShaderComposer::UnrollFor); `compensated`: some ray is longer
+   * than vtkHybridShaderComposer::CompactSteps.
    */
   bool DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<vtkHybridHoleDraw>& draws,
-    const std::vector<float>& points, bool pixels, int unroll);
+    const std::vector<float>& points, bool pixels, int unroll, bool compensated);
   /**
    * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
    * viewport; `holes`: add the hole-filling state (the frame had a hole pass).
@@ -160,7 +161,8 @@ protected:
   bool UseContext(vtkOpenGLRenderWindow* win);
   bool CheckGLErrors(const char* where);
   bool ReadyPrograms(vtkOpenGLRenderWindow* win);
-  vtkShaderProgram* ReadyHoleProgram(vtkOpenGLRenderWindow* win, bool pixels, int unroll);
+  vtkShaderProgram* ReadyHoleProgram(
+    vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated);
   void SetIntegrationUniforms(vtkShaderProgram* program);
   void DeactivateIntegrationTextures();
   bool UploadTile(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot);

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <atomic>
 #include <limits>
 
 vtkStandardNewMacro(vtkHybridRayGenerator);
@@ -77,11 +78,23 @@ struct vtkHybridRayGenerator::RowOutput
   }
 };
 
-// Per-thread scratch space of one ray (no allocation per pixel).
+// One ray of a packet, clipped: index-space origin and direction per world unit, the world
+// length of the near-far segment, and its non-empty box intervals (pairs of t, front to back).
+struct vtkHybridRayGenerator::PacketRay
+{
+  bool Valid = false;
+  double Q0[3], DQ[3], Far = 1.0;
+  double Box[16]; // up to 8 intervals after merging; more fall back to per-ray traversal
+  int Intervals = 0;
+  bool Overflow = false;
+};
+
+// Per-thread scratch space (no allocation per pixel).
 struct vtkHybridRayGenerator::RayScratch
 {
-  std::vector<double> Intervals, Merged, Spans;
+  std::vector<double> Intervals, Merged, Spans, PacketSpans;
   std::vector<std::pair<double, double>> Pairs;
+  std::vector<PacketRay> Rays;
 };
 
 vtkHybridRayGenerator::vtkHybridRayGenerator()
@@ -113,15 +126,36 @@ void vtkHybridRayGenerator::Generate(vtkHybridRayTile& tile)
   {
     this->Rows.resize(tile.Height);
   }
+  const int p = this->Grid ? std::max(1, this->PacketSize) : 1;
+  const int packetRows = (tile.Height + p - 1) / p;
   vtkSMPThreadLocal<RayScratch> scratch;
-  vtkSMPTools::For(0, tile.Height, [&](vtkIdType b, vtkIdType e) {
+  this->PacketsTraversed = 0;
+  this->PacketsRefused = 0;
+  std::atomic<long long> traversed(0), refused(0);
+  vtkSMPTools::For(0, packetRows, [&](vtkIdType b, vtkIdType e) {
     RayScratch& local = scratch.Local();
-    for (vtkIdType r = b; r < e; ++r)
+    long long t = 0, r = 0;
+    for (vtkIdType pr = b; pr < e; ++pr)
     {
-      this->Rows[r].Clear();
-      this->GenerateRow(tile, static_cast<int>(r), this->Rows[r], local);
+      const int row0 = static_cast<int>(pr) * p;
+      const int rows = std::min(p, tile.Height - row0);
+      for (int k = 0; k < rows; ++k)
+      {
+        this->Rows[row0 + k].Clear();
+      }
+      for (int col0 = 0; col0 < tile.Width; col0 += p)
+      {
+        const int cols = std::min(p, tile.Width - col0);
+        const int how = this->GeneratePacket(tile, row0, rows, col0, cols, local);
+        t += how == 1 ? 1 : 0;
+        r += how == 2 ? 1 : 0;
+      }
     }
+    traversed += t;
+    refused += r;
   });
+  this->PacketsTraversed = traversed;
+  this->PacketsRefused = refused;
 
   // Concatenate the rows: segment offsets first, then the copies and index fix-ups in parallel.
   std::vector<size_t> offset(tile.Height + 1, 0);
@@ -171,35 +205,61 @@ void vtkHybridRayGenerator::Generate(vtkHybridRayTile& tile)
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayGenerator::ClipRay(
-  int px, int py, double q0[3], double dq[3], double& tMin, double& tMax) const
+bool vtkHybridRayGenerator::RayThrough(
+  double px, double py, double pn[3], double dir[3], double& far) const
 {
   const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
   const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
   const double ndcNear[4] = { nx, ny, -1.0, 1.0 }, ndcFar[4] = { nx, ny, 1.0, 1.0 };
-  double pn[4], pf[4];
-  Transform(this->NDCToWorld, ndcNear, pn);
-  Transform(this->NDCToWorld, ndcFar, pf);
-  if (pn[3] == 0.0 || pf[3] == 0.0)
+  double hn[4], hf[4];
+  Transform(this->NDCToWorld, ndcNear, hn);
+  Transform(this->NDCToWorld, ndcFar, hf);
+  if (hn[3] == 0.0 || hf[3] == 0.0)
   {
     return false;
   }
-  double dir[3], len2 = 0.0;
+  double len2 = 0.0;
   for (int a = 0; a < 3; ++a)
   {
-    pn[a] /= pn[3];
-    pf[a] /= pf[3];
-    dir[a] = pf[a] - pn[a];
+    pn[a] = hn[a] / hn[3];
+    dir[a] = hf[a] / hf[3] - pn[a];
     len2 += dir[a] * dir[a];
   }
-  const double far = std::sqrt(len2);
+  far = std::sqrt(len2);
   if (!(far > 0.0) || !std::isfinite(far))
   {
     return false;
   }
-  for (double& c : dir)
+  for (int a = 0; a < 3; ++a)
   {
-    c /= far;
+    dir[a] /= far;
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayGenerator::ToIndex(const double pn[3], const double dir[3], double q0[3],
+  double dq[3]) const
+{
+  const double pn1[4] = { pn[0], pn[1], pn[2], 1.0 }, dir0[4] = { dir[0], dir[1], dir[2], 0.0 };
+  double q[4], d[4];
+  Transform(this->WorldToIndex, pn1, q);
+  Transform(this->WorldToIndex, dir0, d);
+  for (int a = 0; a < 3; ++a)
+  {
+    q0[a] = q[a];
+    dq[a] = d[a];
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayGenerator::ClipRay(int px, int py, double q0[3], double dq[3], double& tMin,
+  double& tMax, double& far) const
+{
+  double pn[3], dir[3];
+  if (!this->RayThrough(px, py, pn, dir, far))
+  {
+    return false;
   }
   tMin = 0.0;
   tMax = far;
@@ -210,6 +270,8 @@ bool vtkHybridRayGenerator::ClipRay(
     const float z = this->Depth[static_cast<size_t>(py) * this->Width + px];
     if (z < 1.0f)
     {
+      const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
+      const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
       const double ndc[4] = { nx, ny, 2.0 * z - 1.0, 1.0 };
       double p[4];
       Transform(this->NDCToWorld, ndc, p);
@@ -256,148 +318,256 @@ bool vtkHybridRayGenerator::ClipRay(
   {
     return false;
   }
-  // Index space.
-  const double pn1[4] = { pn[0], pn[1], pn[2], 1.0 }, dir0[4] = { dir[0], dir[1], dir[2], 0.0 };
-  double q[4], d[4];
-  Transform(this->WorldToIndex, pn1, q);
-  Transform(this->WorldToIndex, dir0, d);
-  for (int a = 0; a < 3; ++a)
+  this->ToIndex(pn, dir, q0, dq);
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayGenerator::BoxIntervals(const double q0[3], const double dq[3], double tMin,
+  double tMax, RayScratch& scratch, std::vector<double>& out) const
+{
+  std::vector<double>& intervals = scratch.Intervals;
+  intervals.clear();
+  for (size_t b = 0; b + 5 < this->Boxes.size(); b += 6)
   {
-    q0[a] = q[a];
-    dq[a] = d[a];
+    double t0 = tMin, t1 = tMax;
+    if (ClipBox(q0, dq, &this->Boxes[b], t0, t1))
+    {
+      intervals.push_back(t0);
+      intervals.push_back(t1);
+    }
+  }
+  out.clear();
+  if (intervals.size() <= 2)
+  {
+    out = intervals;
+    return !out.empty();
+  }
+  // Union of the box intervals (cropping regions), front to back.
+  scratch.Pairs.clear();
+  for (size_t i = 0; i < intervals.size(); i += 2)
+  {
+    scratch.Pairs.emplace_back(intervals[i], intervals[i + 1]);
+  }
+  std::sort(scratch.Pairs.begin(), scratch.Pairs.end());
+  for (const auto& v : scratch.Pairs)
+  {
+    if (!out.empty() && v.first <= out.back())
+    {
+      out.back() = std::max(out.back(), v.second);
+    }
+    else
+    {
+      out.push_back(v.first);
+      out.push_back(v.second);
+    }
   }
   return true;
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayGenerator::GenerateRow(
-  vtkHybridRayTile& tile, int row, RowOutput& out, RayScratch& scratch) const
+int vtkHybridRayGenerator::GeneratePacket(
+  vtkHybridRayTile& tile, int row0, int rows, int col0, int cols, RayScratch& scratch)
 {
-  const int py = tile.Y0 + row;
-  const double d = this->SampleDistance;
-  const double slabSteps = this->SlabSteps;
-  std::vector<double>& intervals = scratch.Intervals;
-  std::vector<double>& merged = scratch.Merged;
-  std::vector<double>& spans = scratch.Spans;
-  for (int col = 0; col < tile.Width; ++col)
+  // Clip every ray of the packet.
+  std::vector<PacketRay>& rays = scratch.Rays;
+  rays.resize(static_cast<size_t>(rows) * cols);
+  double lambdaLo = std::numeric_limits<double>::infinity(), lambdaHi = 0.0;
+  bool any = false, overflow = false;
+  for (int r = 0; r < rows; ++r)
   {
-    const int px = tile.X0 + col;
-    double q0[3], dq[3], tMin, tMax;
-    if (!this->ClipRay(px, py, q0, dq, tMin, tMax))
+    for (int c = 0; c < cols; ++c)
     {
-      continue;
-    }
-    intervals.clear();
-    for (size_t b = 0; b + 5 < this->Boxes.size(); b += 6)
-    {
-      double t0 = tMin, t1 = tMax;
-      if (ClipBox(q0, dq, &this->Boxes[b], t0, t1))
-      {
-        intervals.push_back(t0);
-        intervals.push_back(t1);
-      }
-    }
-    if (intervals.empty())
-    {
-      continue;
-    }
-    // Union of the box intervals, front to back (one box: nothing to merge).
-    const std::vector<double>* boxSpans = &intervals;
-    if (intervals.size() > 2)
-    {
-      merged.clear();
-      scratch.Pairs.clear();
-      for (size_t i = 0; i < intervals.size(); i += 2)
-      {
-        scratch.Pairs.emplace_back(intervals[i], intervals[i + 1]);
-      }
-      std::sort(scratch.Pairs.begin(), scratch.Pairs.end());
-      for (const auto& v : scratch.Pairs)
-      {
-        if (!merged.empty() && v.first <= merged.back())
-        {
-          merged.back() = std::max(merged.back(), v.second);
-        }
-        else
-        {
-          merged.push_back(v.first);
-          merged.push_back(v.second);
-        }
-      }
-      boxSpans = &merged;
-    }
-    spans.clear();
-    for (size_t i = 0; i < boxSpans->size(); i += 2)
-    {
-      const double a = (*boxSpans)[i], b = (*boxSpans)[i + 1];
-      out.BoxSamples += std::ceil((b - a) / d);
-      if (this->Grid)
-      {
-        this->Grid->Traverse(q0, dq, a, b, spans);
-      }
-      else
-      {
-        spans.push_back(a);
-        spans.push_back(b);
-      }
-    }
-
-    // Steps of each segment; the first SlabSteps of the ray feed the slab, the rest the holes.
-    const double offset = this->PreIntegration ? 0.0 : (this->Jitter ? PixelHash(px, py) : 0.5);
-    const int first = static_cast<int>(out.Segments.size() / vtkHybridRayTile::SegmentFloats);
-    int count = 0;
-    double total = 0.0;
-    vtkHybridHoleRay hole;
-    bool isHole = false;
-    for (size_t i = 0; i < spans.size(); i += 2)
-    {
-      const double L = spans[i + 1] - spans[i];
-      if (!(L > 0.0))
+      PacketRay& ray = rays[static_cast<size_t>(r) * cols + c];
+      ray.Valid = false;
+      ray.Overflow = false;
+      double tMin, tMax;
+      if (!this->ClipRay(tile.X0 + col0 + c, tile.Y0 + row0 + r, ray.Q0, ray.DQ, tMin, tMax,
+            ray.Far) ||
+        !this->BoxIntervals(ray.Q0, ray.DQ, tMin, tMax, scratch, scratch.Merged))
       {
         continue;
       }
-      const double n = std::max(1.0, std::ceil(L / d - 1e-9));
-      if (n > 16777216.0)
+      ray.Valid = true;
+      any = true;
+      ray.Intervals = static_cast<int>(scratch.Merged.size() / 2);
+      ray.Overflow = ray.Intervals > 8;
+      overflow = overflow || ray.Overflow;
+      for (int k = 0; k < std::min(ray.Intervals, 8) * 2; ++k)
       {
-        continue; // beyond float-exact counts: the caller limits the sample distance
+        ray.Box[k] = scratch.Merged[k];
       }
-      const double ds = L / n;
-      const double t = spans[i] + offset * ds;
-      out.Segments.insert(out.Segments.end(),
-        { static_cast<float>(q0[0] + t * dq[0]), static_cast<float>(q0[1] + t * dq[1]),
-          static_cast<float>(q0[2] + t * dq[2]), static_cast<float>(n),
-          static_cast<float>(dq[0] * ds), static_cast<float>(dq[1] * ds),
-          static_cast<float>(dq[2] * ds), static_cast<float>(ds) });
-      if (!isHole && total + n > slabSteps)
-      {
-        isHole = true;
-        hole.Segment = first + count;
-        hole.Skip = static_cast<int>(slabSteps - total);
-      }
-      ++count;
-      total += n;
+      lambdaLo = std::min(lambdaLo, scratch.Merged.front() / ray.Far);
+      lambdaHi = std::max(lambdaHi, scratch.Merged.back() / ray.Far);
     }
-    if (count == 0)
+  }
+  if (!any)
+  {
+    return 0;
+  }
+
+  // One traversal for the packet: the ray through its center, on the dilated grid, in the
+  // near-far parameter lambda (every ray's point at lambda is affine in its pixel position, so
+  // the corner rays bound how far any ray of the packet strays from the center ray).
+  bool shared = false;
+  const bool packet = this->Grid && (rows > 1 || cols > 1) && !overflow;
+  if (packet)
+  {
+    double pn[3], dir[3], far, qc[3], dc[3];
+    if (this->RayThrough(tile.X0 + col0 + 0.5 * (cols - 1), tile.Y0 + row0 + 0.5 * (rows - 1),
+          pn, dir, far))
+    {
+      this->ToIndex(pn, dir, qc, dc);
+      double dC[3] = { dc[0] * far, dc[1] * far, dc[2] * far };
+      double spread0 = 0.0, spread1 = 0.0;
+      for (int corner = 0; corner < 4; ++corner)
+      {
+        const int cx = corner & 1 ? cols - 1 : 0, cy = corner & 2 ? rows - 1 : 0;
+        double cpn[3], cdir[3], cfar, cq[3], cd[3];
+        if (!this->RayThrough(tile.X0 + col0 + cx, tile.Y0 + row0 + cy, cpn, cdir, cfar))
+        {
+          spread0 = std::numeric_limits<double>::infinity();
+          break;
+        }
+        this->ToIndex(cpn, cdir, cq, cd);
+        for (int a = 0; a < 3; ++a)
+        {
+          spread0 = std::max(spread0, std::fabs(cq[a] - qc[a]));
+          spread1 = std::max(spread1, std::fabs(cd[a] * cfar - dC[a]));
+        }
+      }
+      // Affine in the pixel position: the corners bound every ray; a small margin covers the
+      // rounding of the transforms.
+      const double spread = (spread0 + lambdaHi * spread1) * (1.0 + 1e-6) + 1e-9;
+      if (spread <= this->Grid->GetBlockLength())
+      {
+        scratch.PacketSpans.clear();
+        this->Grid->TraverseDilated(qc, dC, lambdaLo, lambdaHi, scratch.PacketSpans);
+        shared = true;
+      }
+    }
+  }
+
+  // Every ray: its segments (the packet's spans intersected with its box intervals, or its own
+  // traversal), then its steps.
+  std::vector<double>& spans = scratch.Spans;
+  for (int r = 0; r < rows; ++r)
+  {
+    for (int c = 0; c < cols; ++c)
+    {
+      const PacketRay& ray = rays[static_cast<size_t>(r) * cols + c];
+      if (!ray.Valid)
+      {
+        continue;
+      }
+      RowOutput& out = this->Rows[row0 + r];
+      spans.clear();
+      const double invDq[3] = { ray.DQ[0] != 0.0 ? 1.0 / ray.DQ[0] : 0.0,
+        ray.DQ[1] != 0.0 ? 1.0 / ray.DQ[1] : 0.0, ray.DQ[2] != 0.0 ? 1.0 / ray.DQ[2] : 0.0 };
+      for (int k = 0; k < std::min(ray.Intervals, 8); ++k)
+      {
+        const double a = ray.Box[2 * k], b = ray.Box[2 * k + 1];
+        out.BoxSamples += std::ceil((b - a) / this->SampleDistance);
+        if (shared)
+        {
+          const std::vector<double>& ps = scratch.PacketSpans;
+          for (size_t s = 0; s < ps.size(); s += 2)
+          {
+            double lo = std::max(a, ps[s] * ray.Far), hi = std::min(b, ps[s + 1] * ray.Far);
+            if (hi > lo)
+            {
+              // The dilated grid adds up to a block at each end: trim to this ray's blocks.
+              lo = this->Grid->SkipEmpty(ray.Q0, ray.DQ, invDq, lo, hi, 3);
+              if (hi > lo)
+              {
+                hi = this->Grid->SkipEmpty(ray.Q0, ray.DQ, invDq, hi, lo, 3);
+              }
+            }
+            if (hi > lo)
+            {
+              spans.push_back(lo);
+              spans.push_back(hi);
+            }
+          }
+        }
+        else if (this->Grid)
+        {
+          this->Grid->Traverse(ray.Q0, ray.DQ, a, b, spans);
+        }
+        else
+        {
+          spans.push_back(a);
+          spans.push_back(b);
+        }
+      }
+      this->EmitRay(tile, row0 + r, col0 + c, ray.Q0, ray.DQ, spans, out);
+    }
+  }
+  return shared ? 1 : (packet ? 2 : 0);
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayGenerator::EmitRay(vtkHybridRayTile& tile, int row, int col, const double q0[3],
+  const double dq[3], const std::vector<double>& spans, RowOutput& out) const
+{
+  // Steps of each segment; the first SlabSteps of the ray feed the slab, the rest the holes.
+  const int px = tile.X0 + col, py = tile.Y0 + row;
+  const double d = this->SampleDistance;
+  const double slabSteps = this->SlabSteps;
+  const double offset = this->PreIntegration ? 0.0 : (this->Jitter ? PixelHash(px, py) : 0.5);
+  const int first = static_cast<int>(out.Segments.size() / vtkHybridRayTile::SegmentFloats);
+  int count = 0;
+  double total = 0.0;
+  vtkHybridHoleRay hole;
+  bool isHole = false;
+  for (size_t i = 0; i < spans.size(); i += 2)
+  {
+    const double L = spans[i + 1] - spans[i];
+    if (!(L > 0.0))
     {
       continue;
     }
-    int32_t* index =
-      &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(row) * tile.Width + col)];
-    index[0] = first; // tile-local after the rows are concatenated
-    index[1] = count;
-    index[2] = static_cast<int32_t>(std::min(total, 2147483647.0));
-    ++out.Rays;
-    out.PlannedSamples += total;
-    out.SlabSamples += std::min(total, slabSteps);
-    out.LongestRay = std::max(out.LongestRay, total);
-    if (isHole)
+    const double n = std::max(1.0, std::ceil(L / d - 1e-9));
+    if (n > 16777216.0)
     {
-      hole.X = px;
-      hole.Y = py;
-      hole.RemainingSamples = total - slabSteps;
-      out.LongestHole = std::max(out.LongestHole, hole.RemainingSamples);
-      out.Holes.push_back(hole);
+      continue; // beyond float-exact counts: the caller limits the sample distance
     }
+    const double ds = L / n;
+    const double t = spans[i] + offset * ds;
+    out.Segments.insert(out.Segments.end(),
+      { static_cast<float>(q0[0] + t * dq[0]), static_cast<float>(q0[1] + t * dq[1]),
+        static_cast<float>(q0[2] + t * dq[2]), static_cast<float>(n),
+        static_cast<float>(dq[0] * ds), static_cast<float>(dq[1] * ds),
+        static_cast<float>(dq[2] * ds), static_cast<float>(ds) });
+    if (!isHole && total + n > slabSteps)
+    {
+      isHole = true;
+      hole.Segment = first + count;
+      hole.Skip = static_cast<int>(slabSteps - total);
+    }
+    ++count;
+    total += n;
+  }
+  if (count == 0)
+  {
+    return;
+  }
+  int32_t* index =
+    &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(row) * tile.Width + col)];
+  index[0] = first; // row-local until the rows are concatenated
+  index[1] = count;
+  index[2] = static_cast<int32_t>(std::min(total, 2147483647.0));
+  ++out.Rays;
+  out.PlannedSamples += total;
+  out.SlabSamples += std::min(total, slabSteps);
+  out.LongestRay = std::max(out.LongestRay, total);
+  if (isHole)
+  {
+    hole.X = px;
+    hole.Y = py;
+    hole.RemainingSamples = total - slabSteps;
+    out.LongestHole = std::max(out.LongestHole, hole.RemainingSamples);
+    out.Holes.push_back(hole);
   }
 }
 
@@ -412,4 +582,5 @@ void vtkHybridRayGenerator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Planes: " << this->Planes.size() / 4 << "\n";
   os << indent << "Jitter: " << this->Jitter << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
+  os << indent << "PacketSize: " << this->PacketSize << "\n";
 }

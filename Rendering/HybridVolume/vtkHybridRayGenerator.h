@@ -82,8 +82,28 @@ public:
   vtkGetMacro(PreIntegration, bool);
   ///@}
 
+  ///@{
+  /**
+   * Edge, in pixels, of the packets of rays that share one macro-cell traversal: the ray
+   * through the packet's center walks the grid dilated by one block
+   * (vtkHybridMacroCellGrid::TraverseDilated), which covers every ray of the packet as long as
+   * they stay within one block of it; the generator checks that bound per packet (from its
+   * corner rays, over the depth the packet spans) and falls back to one traversal per ray
+   * where it fails. Trades a little empty space (up to one block at each end of a segment) for
+   * PacketSize^2 fewer traversals. 1: one traversal per ray. Default 4.
+   */
+  vtkSetClampMacro(PacketSize, int, 1, 16);
+  vtkGetMacro(PacketSize, int);
+  ///@}
+
   /// Fill `tile` (its X0, Y0, Width, Height must be set). Not reentrant (row buffers).
   void Generate(vtkHybridRayTile& tile);
+
+  ///@{
+  /// Packets of the last Generate that shared one traversal / that the bound refused.
+  long long GetPacketsTraversed() const { return this->PacketsTraversed; }
+  long long GetPacketsRefused() const { return this->PacketsRefused; }
+  ///@}
 
 protected:
   vtkHybridRayGenerator();
@@ -91,8 +111,18 @@ protected:
 
   struct RowOutput;
   struct RayScratch;
-  void GenerateRow(vtkHybridRayTile& tile, int row, RowOutput& out, RayScratch& scratch) const;
-  bool ClipRay(int px, int py, double q0[3], double dq[3], double& tMin, double& tMax) const;
+  struct PacketRay;
+  int GeneratePacket(
+    vtkHybridRayTile& tile, int row0, int rows, int col0, int cols, RayScratch& scratch);
+  bool RayThrough(double px, double py, double pn[3], double dir[3], double& far) const;
+  void ToIndex(const double pn[3], const double dir[3], double q0[3], double dq[3]) const;
+  bool ClipRay(int px, int py, double q0[3], double dq[3], double& tMin, double& tMax,
+    double& far) const;
+  bool BoxIntervals(const double q0[3], const double dq[3], double tMin, double tMax,
+    RayScratch& scratch, std::vector<double>& out) const;
+  void EmitRay(vtkHybridRayTile& tile, int row, int col, const double q0[3], const double dq[3],
+    const std::vector<double>& spans, RowOutput& out) const;
+
 
   int Width = 0, Height = 0;
   double NDCToWorld[16];
@@ -105,6 +135,9 @@ protected:
   int SlabSteps = 32;
   bool Jitter = false;
   bool PreIntegration = false;
+  int PacketSize = 4;
+  long long PacketsTraversed = 0;
+  long long PacketsRefused = 0;
   std::vector<RowOutput> Rows; // per row of the current tile, kept between tiles and frames
 
 private:

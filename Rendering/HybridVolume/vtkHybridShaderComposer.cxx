@@ -72,6 +72,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("unrolled_" + std::to_string(this->Unroll));
   }
+  if (this->Compensated)
+  {
+    names.emplace_back("compensated_sums");
+  }
   if (this->GradientOpacity)
   {
     names.emplace_back("gradient_opacity");
@@ -117,6 +121,7 @@ bool vtkHybridShaderComposer::FragmentShader(
   if (pass != COMPOSITE)
   {
     defines += (composite && f.PreIntegration) ? "#define HYBRID_PREINTEGRATED\n" : "";
+    defines += f.Compensated ? "#define HYBRID_COMPENSATED\n" : "";
     defines += shading ? "#define HYBRID_SHADING\n" : "";
     defines += gradientOpacity ? "#define HYBRID_GRADIENT_OPACITY\n" : "";
     defines += (shading || gradientOpacity) ? "#define HYBRID_GRADIENT\n" : "";

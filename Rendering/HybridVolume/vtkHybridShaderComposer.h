@@ -23,13 +23,14 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool GradientOpacity = false; ///< opacity scaled by the gradient-opacity function (composite)
   bool PreIntegration = false; ///< steps integrated from both ends (composite only)
   bool HolePixels = false;    ///< hole filling as a viewport pass (else GL_POINTS)
+  bool Compensated = false;   ///< compensated (Kahan) sums: rays of more than CompactSteps steps
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
       this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
       this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
-      this->Unroll == o.Unroll;
+      this->Compensated == o.Compensated && this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).
@@ -58,6 +59,12 @@ public:
    * have no such cap, and unrolling only costs compile time there.
    */
   static int UnrollFor(double samples);
+
+  /**
+   * Steps a ray may take with plain float sums (relative rounding under ~3e-4, far below an
+   * 8-bit pixel); longer rays get compensated sums.
+   */
+  static constexpr double CompactSteps = 4096.0;
 };
 
 #endif

@@ -245,8 +245,11 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   features.Linear = f.Linear;
   features.Shading = composite && f.Property->GetShade(0) != 0;
   features.GradientOpacity = composite && HasEffectiveGradientOpacity(f.Property);
-  features.PreIntegration = composite && this->PreIntegration;
+  // Pre-integration assumes the scalar varies linearly within a step: not with nearest
+  // interpolation, where it jumps.
+  features.PreIntegration = composite && this->PreIntegration && f.Linear;
   features.Unroll = vtkHybridShaderComposer::UnrollFor(this->SlabSteps);
+  features.Compensated = this->SlabSteps > vtkHybridShaderComposer::CompactSteps;
   f.St.ShaderFeatures = features.Names();
   // Nothing can be visible: no pass runs.
   f.Done = f.Width < 1 || f.Height < 1 || (composite && this->Table->IsFullyTransparent());
@@ -452,7 +455,7 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
     : -std::log1p(-std::max(this->OpacityThreshold, 0.0));
   if (preintegrated)
   {
-    this->PreIntegrationTable->Update(this->Table);
+    this->PreIntegrationTable->Update(this->Table, f.St.SampleDistance);
   }
   vtkHybridHolePredictor* predictor = this->Predictor;
   predictor->SetVolume(this->Volume);
@@ -651,7 +654,8 @@ bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
   }
   const Clock::time_point t = Clock::now();
   const int unroll = vtkHybridShaderComposer::UnrollFor(longest);
-  if (!this->Passes->DrawHoles(f.Window, draws, points, pixels, unroll))
+  const bool compensated = f.St.LongestRay > vtkHybridShaderComposer::CompactSteps;
+  if (!this->Passes->DrawHoles(f.Window, draws, points, pixels, unroll, compensated))
   {
     this->LastError = this->Passes->GetError();
     return false;
@@ -668,6 +672,10 @@ bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
   if (unroll > 1)
   {
     f.St.ShaderFeatures.emplace_back("hole_unrolled_" + std::to_string(unroll));
+  }
+  if (compensated && !f.Features.Compensated)
+  {
+    f.St.ShaderFeatures.emplace_back("hole_compensated_sums");
   }
   return true;
 }

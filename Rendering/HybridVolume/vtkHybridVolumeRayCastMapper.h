@@ -21,9 +21,9 @@
  * Stages that pay only on some machines and scenes (hole prediction; tiling) are chosen per
  * frame by measurement (AdaptiveStages, vtkHybridStageGovernor): each frame's real cost, CPU
  * and GPU together, is read back from GPU timer queries without waiting, and the cheaper
- * choice is kept, re-checked now and then. Steps are integrated with pre-integrated transfer
- * functions (PreIntegration, vtkHybridPreIntegrationTable), so coarse steps keep their
- * accuracy.
+ * choice is kept, re-checked now and then. Steps can be integrated with pre-integrated
+ * transfer functions (PreIntegration, vtkHybridPreIntegrationTable), which keeps sharp transfer
+ * functions accurate at coarse steps.
  *
  * Usage is that of vtkGPUVolumeRayCastMapper: input vtkImageData (one-component point scalars
  * of any type), a vtkVolume with a vtkVolumeProperty. Blend modes: composite, MIP, MinIP,
@@ -98,9 +98,12 @@ public:
   /**
    * Integrate composite steps with pre-integrated transfer functions: each step reads the
    * scalar at both of its ends and takes the extinction and color averaged over the scalars in
-   * between (vtkHybridPreIntegrationTable), instead of one point sample. Far more accurate per
-   * step, so coarser steps reach the same error. Jittering does not apply while it is on.
-   * Other blend modes sample points. Default on.
+   * between (vtkHybridPreIntegrationTable), instead of one point sample. Exact for a scalar
+   * that varies linearly within a step, so sharp transfer functions (opaque iso-surfaces) keep
+   * their accuracy at coarse steps; on detailed data sampled coarser than its voxels it
+   * smooths what lies between two samples (peaks come out fainter), where point sampling stays
+   * unbiased. Jittering does not apply while it is on; nearest interpolation and blend modes
+   * other than composite always sample points. Default off.
    */
   vtkSetMacro(PreIntegration, bool);
   vtkGetMacro(PreIntegration, bool);
@@ -307,7 +310,7 @@ protected:
   int SlabSteps = 128;
   int TileSize = 64;
   bool AdaptiveStages = true;
-  bool PreIntegration = true;
+  bool PreIntegration = false;
   double MaximumSamplesPerRay = 16777216.0;
   double MaximumSamplesPerFrame = 4294967296.0;
   bool AutoBalance = false;

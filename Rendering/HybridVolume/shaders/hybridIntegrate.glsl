@@ -37,10 +37,13 @@ vec4 hybridTable(float s)
 }
 
 #ifdef HYBRID_PREINTEGRATED
+// The step from scalar sFront to sBack: (color, sigma averaged over the scalars in between).
+// (One fetch, no branch: the table's diagonal holds the point values, so short steps are
+// covered too.)
 vec4 hybridPreintegrated(float sFront, float sBack)
 {
-  vec2 g = vec2(hybridTexel(sFront), hybridTexel(sBack)) * preintScale + vec2(0.5);
-  return texture(preintTex, g / preintSize);
+  vec2 u = vec2(hybridTexel(sFront), hybridTexel(sBack));
+  return texture(preintTex, (u * preintScale + vec2(0.5)) / preintSize);
 }
 #endif
 
@@ -71,6 +74,7 @@ bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout v
 #ifdef HYBRID_SHADING
     color = hybridShade(g, dq, color);
 #endif
+#ifdef HYBRID_COMPENSATED
     // Front to back: C += T * alpha * c, tau += sigma ds (compensated sums: a million tiny
     // steps must not round away).
     // (kahanOne is 1.0 from a uniform: it keeps the compiler from simplifying (t - acc) - y to 0,
@@ -83,6 +87,14 @@ bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout v
     float tw = acc.w + yw;
     comp.w = (tw - acc.w * kahanOne) - yw;
     acc.w = tw;
+#else
+    // Rays of at most a few thousand steps: plain sums, the transmittance T = exp(-tau) carried
+    // along in comp.x (set by hybridIntegrate), one exponential a step.
+    float alpha = hybridAlpha(x);
+    acc.rgb += comp.x * alpha * color;
+    comp.x *= 1.0 - alpha;
+    acc.w += x;
+#endif
     if (acc.w >= terminationDepth)
     {
       return true;
@@ -140,6 +152,9 @@ bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout ve
   float front = 0.0;
 #if defined(HYBRID_COMPOSITE) && defined(HYBRID_PREINTEGRATED)
   front = hybridScalar(q0);
+#endif
+#if defined(HYBRID_COMPOSITE) && !defined(HYBRID_COMPENSATED)
+  comp.x = exp(-acc.w); // the transmittance so far
 #endif
   int k = 0;
 #ifdef HYBRID_UNROLL
