@@ -30,6 +30,7 @@ set(shader_files
   shaders/hybridHoleFS.glsl
   shaders/hybridHoleVS.glsl
   shaders/hybridIntegrate.glsl
+  shaders/hybridRay.glsl
   shaders/hybridSlabFS.glsl)
 
 set(shader_sources)

@@ -49,7 +49,8 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"hole_samples\": " << Number(this->HoleSamples)
     << ", \"skipped_samples\": " << Number(this->SkippedSamples) << ", \"tiles\": " << this->Tiles
     << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"tile_size\": " << this->TileSize
-    << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles
+    << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles << ", \"packets\": " << this->Packets
+    << ", \"refused_packets\": " << this->RefusedPackets
     << ", \"longest_ray\": " << Number(this->LongestRay) << ", \"slab_steps\": " << this->SlabSteps
     << ", \"sample_distance\": " << Number(this->SampleDistance)
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height

@@ -50,6 +50,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   int TilesDrawn = 0;
   int TileSize = 0;      ///< tile edge used (0: one tile for the volume's screen rectangle)
   int GPUIdleTiles = 0;  ///< tiles whose predecessor the GPU had finished before they came
+  long long Packets = 0;        ///< ray packets with non-empty space (one traversal each)
+  long long RefusedPackets = 0; ///< packets too wide for one traversal (not skipped)
   double LongestRay = 0; ///< most steps of any ray
   int SlabSteps = 0;
   double SampleDistance = 0.0;

@@ -3,11 +3,12 @@
  * @brief   Step 3 of the hybrid frame: which rays are still unsaturated after the slab pass.
  *
  * Runs on the CPU while the GPU renders the slabs, and errs in one direction only. For each
- * hole candidate it walks the same sample positions as the slab shader (segment start + k *
- * step, in float, across the ray's segments up to where the slab stops) and adds, per step, the
- * smallest extinction that any interpolation of the voxels around the sample can give
- * (vtkHybridScalarVolume::ValueBounds, then vtkHybridTransferFunctionTable::MinSigma; with
- * pre-integration over the scalar bounds of both ends of the step, widened by the
+ * hole candidate it builds the ray as the slab shader does (vtkHybridRayGenerator::PixelSegments,
+ * in double precision) and walks its first SlabSteps steps, adding per step the smallest
+ * extinction that any interpolation of the voxels near the sample can give
+ * (vtkHybridScalarVolume::ValueBounds over every cell within PositionTolerance of the sample,
+ * so the GPU's float positions are covered, then vtkHybridTransferFunctionTable::MinSigma;
+ * with pre-integration over the scalar bounds of both ends of the step, widened by the
  * pre-integration table's cell): a lower bound of the optical depth the GPU accumulates,
  * whatever its filtering precision. A ray is predicted saturated only when that
  * bound reaches the termination depth; every other candidate stays a hole, and the hole-filling
@@ -22,6 +23,7 @@
 #include "vtkHybridRayTile.h"                    // for vtkHybridRayTile
 #include "vtkObject.h"
 
+class vtkHybridRayGenerator;
 class vtkHybridScalarVolume;
 class vtkHybridTransferFunctionTable;
 
@@ -34,6 +36,19 @@ public:
 
   void SetVolume(const vtkHybridScalarVolume* v) { this->Volume = v; }
   void SetTable(const vtkHybridTransferFunctionTable* t) { this->Table = t; }
+  /// The generator that built the rays (their positions and steps).
+  void SetGenerator(const vtkHybridRayGenerator* g) { this->Generator = g; }
+
+  ///@{
+  /// Steps of the slab pass (N). Default 128.
+  vtkSetMacro(SlabSteps, int);
+  vtkGetMacro(SlabSteps, int);
+  ///@}
+  ///@{
+  /// Index-space distance within which the GPU's sample positions lie. Default 1e-3.
+  vtkSetMacro(PositionTolerance, float);
+  vtkGetMacro(PositionTolerance, float);
+  ///@}
 
   ///@{
   /// Optical depth at which a ray counts as saturated (the shaders' termination depth).
@@ -70,6 +85,9 @@ protected:
 
   const vtkHybridScalarVolume* Volume = nullptr;
   const vtkHybridTransferFunctionTable* Table = nullptr;
+  const vtkHybridRayGenerator* Generator = nullptr;
+  int SlabSteps = 128;
+  float PositionTolerance = 1e-3f;
   double TerminationDepth = 6.2146080984221914; // -ln(1 - 0.998)
   bool LinearInterpolation = true;
   bool PreIntegration = false;

@@ -22,7 +22,7 @@
 
 vtkStandardNewMacro(vtkHybridRayCastPasses);
 
-// The GL objects of one tile of a frame: its ray index (integer texture), its segments (a
+// The GL objects of one tile of a frame: its packet index (integer texture), its spans (a
 // buffer texture) and the fence after its slab pass.
 struct vtkHybridRayCastPasses::TileSlot
 {
@@ -31,6 +31,7 @@ struct vtkHybridRayCastPasses::TileSlot
   vtkNew<vtkTextureObject> Segments;
   GLsync Fence = nullptr;
   int Width = 0, Height = 0;
+  int PacketSize = 1;
 
   void Release(vtkWindow* win)
   {
@@ -518,9 +519,9 @@ bool vtkHybridRayCastPasses::UploadTile(
     glDeleteSync(s.Fence); // last frame's: done (the frame that used it has been composited)
     s.Fence = nullptr;
   }
-  // Ray index: an integer texture the size of the tile.
+  // Packet index: an integer texture of one texel a packet.
   vtkTextureObject* index = s.Index;
-  if (s.Width != tile.Width || s.Height != tile.Height || !index->GetHandle())
+  if (s.Width != tile.PacketsX || s.Height != tile.PacketsY || !index->GetHandle())
   {
     index->ReleaseGraphicsResources(win);
     index->SetContext(win);
@@ -531,46 +532,115 @@ bool vtkHybridRayCastPasses::UploadTile(
     index->SetMagnificationFilter(vtkTextureObject::Nearest);
     index->SetWrapS(vtkTextureObject::ClampToEdge);
     index->SetWrapT(vtkTextureObject::ClampToEdge);
-    if (!index->Create2DFromRaw(tile.Width, tile.Height, vtkHybridRayTile::IndexComponents,
+    if (!index->Create2DFromRaw(tile.PacketsX, tile.PacketsY, vtkHybridRayTile::IndexComponents,
           VTK_INT, const_cast<int32_t*>(tile.Index.data())))
     {
-      this->Error = "could not create a tile's ray index texture";
+      this->Error = "could not create a tile's packet index texture";
       return false;
     }
-    s.Width = tile.Width;
-    s.Height = tile.Height;
+    s.Width = tile.PacketsX;
+    s.Height = tile.PacketsY;
   }
   else
   {
     index->Bind();
     win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.Width, tile.Height, GL_RGBA_INTEGER, GL_INT,
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.PacketsX, tile.PacketsY, GL_RGBA_INTEGER, GL_INT,
       tile.Index.data());
   }
-  // Segments: a buffer texture of RGBA floats, two texels a segment.
-  const vtkIdType texels = 2 * std::max<vtkIdType>(tile.GetNumberOfSegments(), 1);
+  s.PacketSize = tile.PacketSize;
+  // Spans: a buffer texture of (lambda0, lambda1) floats.
+  const vtkIdType texels = std::max<vtkIdType>(tile.GetNumberOfSpans(), 1);
   if (this->MaxTextureBufferSize > 0 && texels > this->MaxTextureBufferSize)
   {
-    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSegments()) +
-      " ray segments, more than GL_MAX_TEXTURE_BUFFER_SIZE (" +
+    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSpans()) +
+      " ray spans, more than GL_MAX_TEXTURE_BUFFER_SIZE (" +
       std::to_string(this->MaxTextureBufferSize) + " texels) holds: lower the TileSize";
     return false;
   }
-  static const std::vector<float> none(vtkHybridRayTile::SegmentFloats, 0.0f);
-  if (!s.SegmentBuffer->Upload(tile.Segments.empty() ? none : tile.Segments,
+  static const std::vector<float> none(2, 0.0f);
+  if (!s.SegmentBuffer->Upload(tile.Spans.empty() ? none : tile.Spans,
         vtkOpenGLBufferObject::TextureBuffer))
   {
-    this->Error = "could not upload a tile's ray segments";
+    this->Error = "could not upload a tile's ray spans";
     return false;
   }
   s.Segments->SetContext(win);
   if (!s.Segments->CreateTextureBuffer(
-        static_cast<unsigned int>(texels), 4, VTK_FLOAT, s.SegmentBuffer))
+        static_cast<unsigned int>(texels), 2, VTK_FLOAT, s.SegmentBuffer))
   {
-    this->Error = "could not create a tile's segment buffer texture";
+    this->Error = "could not create a tile's span buffer texture";
     return false;
   }
   return this->CheckGLErrors("tile upload");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::SetRays(vtkOpenGLRenderWindow* win, const vtkHybridRayParameters& rays)
+{
+  this->Rays = rays;
+  this->Rays.Depth = nullptr;
+  if (!rays.Depth)
+  {
+    return true;
+  }
+  vtkTextureObject* tex = this->DepthTexture;
+  tex->SetContext(win);
+  if (static_cast<int>(tex->GetWidth()) != this->Width ||
+    static_cast<int>(tex->GetHeight()) != this->Height || !tex->GetHandle())
+  {
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetMinificationFilter(vtkTextureObject::Nearest);
+    tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    if (!tex->Create2DFromRaw(this->Width, this->Height, 1, VTK_FLOAT, const_cast<float*>(rays.Depth)))
+    {
+      this->Error = "could not create the opaque depth texture";
+      return false;
+    }
+  }
+  else
+  {
+    tex->Bind();
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RED, GL_FLOAT, rays.Depth);
+  }
+  return this->CheckGLErrors("depth upload");
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::SetRayUniforms(
+  vtkShaderProgram* p, const vtkHybridRayTile* tile, int slot)
+{
+  const vtkHybridRayParameters& r = this->Rays;
+  TileSlot& s = *this->Slots[slot];
+  p->SetUniformMatrix4x4("ndcToWorld", const_cast<float*>(r.NDCToWorld));
+  p->SetUniformMatrix4x4("worldToIndex", const_cast<float*>(r.WorldToIndex));
+  const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
+  p->SetUniform2f("viewSize", size);
+  p->SetUniformf("sampleDistance", r.SampleDistance);
+  p->SetUniform3f("boxMin", r.BoxMin);
+  p->SetUniform3f("boxMax", r.BoxMax);
+  p->SetUniformi("packetSize", s.PacketSize);
+  (void)tile;
+  if (this->Features.Planes > 0)
+  {
+    p->SetUniform4fv("clipPlanes", this->Features.Planes,
+      reinterpret_cast<const float(*)[4]>(r.Planes.data()));
+  }
+  if (this->Features.Depth)
+  {
+    this->DepthTexture->Activate();
+    p->SetUniformi("depthTex", this->DepthTexture->GetTextureUnit());
+  }
+  if (this->Features.Cropping)
+  {
+    p->SetUniform3f("cropLo", r.CropLo);
+    p->SetUniform3f("cropHi", r.CropHi);
+    p->SetUniformi("cropRegions", r.CropRegions);
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -588,17 +658,20 @@ bool vtkHybridRayCastPasses::DrawSlab(
     win->GetShaderCache()->ReadyShaderProgram(this->SlabQuad->Program);
     vtkShaderProgram* p = this->SlabQuad->Program;
     this->SetIntegrationUniforms(p);
+    this->SetRayUniforms(p, &tile, slot);
     s.Index->Activate();
     s.Segments->Activate();
-    p->SetUniformi("indexTex", s.Index->GetTextureUnit());
-    p->SetUniformi("segmentTex", s.Segments->GetTextureUnit());
+    p->SetUniformi("packetTex", s.Index->GetTextureUnit());
+    p->SetUniformi("spanTex", s.Segments->GetTextureUnit());
     const int origin[2] = { tile.X0, tile.Y0 };
     p->SetUniform2i("tileOrigin", origin);
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-    p->SetUniform2f("viewSize", size);
     this->SlabQuad->Render();
     s.Index->Deactivate();
     s.Segments->Deactivate();
+    if (this->Features.Depth)
+    {
+      this->DepthTexture->Deactivate();
+    }
     this->DeactivateIntegrationTextures();
   }
   s.Fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
@@ -710,15 +783,14 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     this->SetIntegrationUniforms(p);
     this->SlabTexture->Activate();
     p->SetUniformi("slabTex", this->SlabTexture->GetTextureUnit());
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-    p->SetUniform2f("viewSize", size);
     for (const vtkHybridHoleDraw& d : draws)
     {
       TileSlot& s = *this->Slots[d.Slot];
+      this->SetRayUniforms(p, nullptr, d.Slot);
       s.Index->Activate();
       s.Segments->Activate();
-      p->SetUniformi("indexTex", s.Index->GetTextureUnit());
-      p->SetUniformi("segmentTex", s.Segments->GetTextureUnit());
+      p->SetUniformi("packetTex", s.Index->GetTextureUnit());
+      p->SetUniformi("spanTex", s.Segments->GetTextureUnit());
       const int origin[2] = { d.Rect[0], d.Rect[1] };
       p->SetUniform2i("tileOrigin", origin);
       if (pixels)
@@ -736,6 +808,10 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     if (!pixels)
     {
       this->PointArray->Release();
+    }
+    if (this->Features.Depth)
+    {
+      this->DepthTexture->Deactivate();
     }
     this->SlabTexture->Deactivate();
     this->DeactivateIntegrationTextures();
@@ -919,6 +995,7 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   this->TableTexture->ReleaseGraphicsResources(win);
   this->PreIntegrationTexture->ReleaseGraphicsResources(win);
   this->GradientTableTexture->ReleaseGraphicsResources(win);
+  this->DepthTexture->ReleaseGraphicsResources(win);
   this->UploadedGradientTable.clear();
   this->SlabTexture->ReleaseGraphicsResources(win);
   this->HoleTexture->ReleaseGraphicsResources(win);

@@ -61,6 +61,21 @@ struct vtkHybridShadingParameters
   float GradientTableMap[2] = { 1, 0 };
 };
 
+/// What the GPU needs to build each pixel's ray (see hybridRay.glsl).
+struct vtkHybridRayParameters
+{
+  float NDCToWorld[16] = {};   ///< column-major
+  float WorldToIndex[16] = {}; ///< column-major
+  float BoxMin[3] = { 0, 0, 0 };
+  float BoxMax[3] = { 0, 0, 0 };
+  float SampleDistance = 1.0f;
+  std::vector<float> Planes;   ///< 4 floats a plane (world: n.x + d >= 0 kept)
+  float CropLo[3] = { 0, 0, 0 };
+  float CropHi[3] = { 0, 0, 0 };
+  int CropRegions = 0;
+  const float* Depth = nullptr; ///< viewport-sized window depth, or nullptr
+};
+
 /// One hole-filling draw: a tile's slot and rectangle, and its range of hole points.
 struct vtkHybridHoleDraw
 {
@@ -143,6 +158,9 @@ public:
   void SetAverageRange(double lo, double hi, const double dataRange[2]);
   ///@}
 
+  /// The rays of this frame (after BeginFrame; uploads the depth texture when given).
+  bool SetRays(vtkOpenGLRenderWindow* win, const vtkHybridRayParameters& rays);
+
   /// Shading / gradient-opacity values for this frame (used when those features are on).
   bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
 
@@ -164,6 +182,7 @@ protected:
   vtkShaderProgram* ReadyHoleProgram(
     vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated);
   void SetIntegrationUniforms(vtkShaderProgram* program);
+  void SetRayUniforms(vtkShaderProgram* program, const vtkHybridRayTile* tile, int slot);
   void DeactivateIntegrationTextures();
   bool UploadTile(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot);
 
@@ -182,6 +201,8 @@ protected:
   vtkNew<vtkTextureObject> TableTexture;
   vtkNew<vtkTextureObject> PreIntegrationTexture;
   vtkNew<vtkTextureObject> GradientTableTexture;
+  vtkNew<vtkTextureObject> DepthTexture;
+  vtkHybridRayParameters Rays;
   vtkNew<vtkTextureObject> SlabTexture;
   vtkNew<vtkTextureObject> HoleTexture;
   vtkSmartPointer<vtkOpenGLBufferObject> PointBuffer;

@@ -62,39 +62,11 @@ bool ClipBox(const double o[3], const double d[3], const double* box, double& t0
 }
 }
 
-struct vtkHybridRayGenerator::RowOutput
+// Per-thread scratch of Generate and ListHoles (no allocation per packet).
+struct vtkHybridRayGenerator::Scratch
 {
-  std::vector<float> Segments; // the row's segments (tile-local indices are fixed up later)
-  std::vector<vtkHybridHoleRay> Holes;
-  vtkIdType Rays = 0;
-  double SlabSamples = 0, PlannedSamples = 0, BoxSamples = 0, LongestRay = 0, LongestHole = 0;
-  void Clear()
-  {
-    this->Segments.clear();
-    this->Holes.clear();
-    this->Rays = 0;
-    this->SlabSamples = this->PlannedSamples = this->BoxSamples = 0;
-    this->LongestRay = this->LongestHole = 0;
-  }
-};
-
-// One ray of a packet, clipped: index-space origin and direction per world unit, the world
-// length of the near-far segment, and its non-empty box intervals (pairs of t, front to back).
-struct vtkHybridRayGenerator::PacketRay
-{
-  bool Valid = false;
-  double Q0[3], DQ[3], Far = 1.0;
-  double Box[16]; // up to 8 intervals after merging; more fall back to per-ray traversal
-  int Intervals = 0;
-  bool Overflow = false;
-};
-
-// Per-thread scratch space (no allocation per pixel).
-struct vtkHybridRayGenerator::RayScratch
-{
-  std::vector<double> Intervals, Merged, Spans, PacketSpans;
-  std::vector<std::pair<double, double>> Pairs;
-  std::vector<PacketRay> Rays;
+  std::vector<double> Spans;
+  std::vector<float> Segments;
 };
 
 vtkHybridRayGenerator::vtkHybridRayGenerator()
@@ -114,94 +86,35 @@ void vtkHybridRayGenerator::SetWorldToIndex(const double m[16])
 {
   std::copy(m, m + 16, this->WorldToIndex);
 }
+void vtkHybridRayGenerator::SetVolumeBox(const double box[6])
+{
+  std::copy(box, box + 6, this->VolumeBox);
+}
+void vtkHybridRayGenerator::SetCropping(bool enabled, const double planes[6], int regions)
+{
+  this->CroppingEnabled = enabled;
+  for (int a = 0; a < 3; ++a)
+  {
+    this->CroppingPlanes[2 * a] = std::min(planes[2 * a], planes[2 * a + 1]);
+    this->CroppingPlanes[2 * a + 1] = std::max(planes[2 * a], planes[2 * a + 1]);
+  }
+  this->CroppingRegions = regions;
+}
 
 //------------------------------------------------------------------------------
-void vtkHybridRayGenerator::Generate(vtkHybridRayTile& tile)
+bool vtkHybridRayGenerator::InsideCropping(const float q[3]) const
 {
-  const size_t pixels = static_cast<size_t>(tile.Width) * tile.Height;
-  tile.Index.assign(vtkHybridRayTile::IndexComponents * pixels, 0);
-  tile.Holes.clear();
-  tile.PredictedSaturated.clear();
-  if (this->Rows.size() < static_cast<size_t>(tile.Height))
+  if (!this->CroppingEnabled)
   {
-    this->Rows.resize(tile.Height);
+    return true;
   }
-  const int p = this->Grid ? std::max(1, this->PacketSize) : 1;
-  const int packetRows = (tile.Height + p - 1) / p;
-  vtkSMPThreadLocal<RayScratch> scratch;
-  this->PacketsTraversed = 0;
-  this->PacketsRefused = 0;
-  std::atomic<long long> traversed(0), refused(0);
-  vtkSMPTools::For(0, packetRows, [&](vtkIdType b, vtkIdType e) {
-    RayScratch& local = scratch.Local();
-    long long t = 0, r = 0;
-    for (vtkIdType pr = b; pr < e; ++pr)
-    {
-      const int row0 = static_cast<int>(pr) * p;
-      const int rows = std::min(p, tile.Height - row0);
-      for (int k = 0; k < rows; ++k)
-      {
-        this->Rows[row0 + k].Clear();
-      }
-      for (int col0 = 0; col0 < tile.Width; col0 += p)
-      {
-        const int cols = std::min(p, tile.Width - col0);
-        const int how = this->GeneratePacket(tile, row0, rows, col0, cols, local);
-        t += how == 1 ? 1 : 0;
-        r += how == 2 ? 1 : 0;
-      }
-    }
-    traversed += t;
-    refused += r;
-  });
-  this->PacketsTraversed = traversed;
-  this->PacketsRefused = refused;
-
-  // Concatenate the rows: segment offsets first, then the copies and index fix-ups in parallel.
-  std::vector<size_t> offset(tile.Height + 1, 0);
-  tile.Rays = 0;
-  tile.SlabSamples = tile.PlannedSamples = tile.BoxSamples = 0;
-  tile.LongestRay = tile.LongestHole = 0;
-  size_t holes = 0;
-  for (int r = 0; r < tile.Height; ++r)
+  int region = 0;
+  for (int a = 2; a >= 0; --a)
   {
-    const RowOutput& row = this->Rows[r];
-    offset[r + 1] = offset[r] + row.Segments.size() / vtkHybridRayTile::SegmentFloats;
-    holes += row.Holes.size();
-    tile.Rays += row.Rays;
-    tile.SlabSamples += row.SlabSamples;
-    tile.PlannedSamples += row.PlannedSamples;
-    tile.BoxSamples += row.BoxSamples;
-    tile.LongestRay = std::max(tile.LongestRay, row.LongestRay);
-    tile.LongestHole = std::max(tile.LongestHole, row.LongestHole);
+    const int r = q[a] < this->CroppingPlanes[2 * a] ? 0 : (q[a] > this->CroppingPlanes[2 * a + 1] ? 2 : 1);
+    region = 3 * region + r;
   }
-  tile.Segments.resize(offset[tile.Height] * vtkHybridRayTile::SegmentFloats);
-  vtkSMPTools::For(0, tile.Height, [&](vtkIdType b, vtkIdType e) {
-    for (vtkIdType r = b; r < e; ++r)
-    {
-      RowOutput& row = this->Rows[r];
-      std::copy(row.Segments.begin(), row.Segments.end(),
-        tile.Segments.begin() + offset[r] * vtkHybridRayTile::SegmentFloats);
-      const int base = static_cast<int>(offset[r]);
-      int32_t* index = &tile.Index[vtkHybridRayTile::IndexComponents * static_cast<size_t>(r) * tile.Width];
-      for (int c = 0; c < tile.Width; ++c)
-      {
-        if (index[vtkHybridRayTile::IndexComponents * c + 1] > 0)
-        {
-          index[vtkHybridRayTile::IndexComponents * c] += base;
-        }
-      }
-      for (vtkHybridHoleRay& h : row.Holes)
-      {
-        h.Segment += base;
-      }
-    }
-  });
-  tile.Holes.reserve(holes);
-  for (int r = 0; r < tile.Height; ++r)
-  {
-    tile.Holes.insert(tile.Holes.end(), this->Rows[r].Holes.begin(), this->Rows[r].Holes.end());
-  }
+  return (this->CroppingRegions >> region) & 1;
 }
 
 //------------------------------------------------------------------------------
@@ -238,60 +151,352 @@ bool vtkHybridRayGenerator::RayThrough(
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayGenerator::ToIndex(const double pn[3], const double dir[3], double q0[3],
-  double dq[3]) const
+void vtkHybridRayGenerator::ToIndex(
+  const double pn[3], const double dir[3], double far, double qn[3], double dq[3]) const
 {
-  const double pn1[4] = { pn[0], pn[1], pn[2], 1.0 }, dir0[4] = { dir[0], dir[1], dir[2], 0.0 };
+  // qn: the near point in index space; dq: the index-space change per unit of lambda.
+  const double pn1[4] = { pn[0], pn[1], pn[2], 1.0 };
+  const double d0[4] = { dir[0] * far, dir[1] * far, dir[2] * far, 0.0 };
   double q[4], d[4];
   Transform(this->WorldToIndex, pn1, q);
-  Transform(this->WorldToIndex, dir0, d);
+  Transform(this->WorldToIndex, d0, d);
   for (int a = 0; a < 3; ++a)
   {
-    q0[a] = q[a];
+    qn[a] = q[a];
     dq[a] = d[a];
   }
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayGenerator::ClipRay(int px, int py, double q0[3], double dq[3], double& tMin,
-  double& tMax, double& far) const
+int vtkHybridRayGenerator::ChoosePacketSize(const int rect[4]) const
 {
+  if (!this->Grid)
+  {
+    return 8; // nothing to traverse: any size serves
+  }
+  const double bs = this->Grid->GetBlockLength();
+  // The deepest lambda any ray reaches inside the box, from the box's corners seen along the
+  // ray through the rectangle's center.
+  double pn[3], dir[3], far;
+  if (!this->RayThrough(0.5 * (rect[0] + rect[2]), 0.5 * (rect[1] + rect[3]), pn, dir, far))
+  {
+    return 1;
+  }
+  // Index -> world for the box corners.
+  double lambdaMax = 0.0;
+  {
+    // Invert the affine world -> index map on the fly for 8 points (3x3 solve).
+    const double* m = this->WorldToIndex;
+    const double a[9] = { m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10] };
+    const double det = a[0] * (a[4] * a[8] - a[5] * a[7]) - a[1] * (a[3] * a[8] - a[5] * a[6]) +
+      a[2] * (a[3] * a[7] - a[4] * a[6]);
+    if (!(std::fabs(det) > 0.0))
+    {
+      return 1;
+    }
+    for (int c = 0; c < 8; ++c)
+    {
+      const double q[3] = { this->VolumeBox[c & 1 ? 1 : 0] - m[3],
+        this->VolumeBox[c & 2 ? 3 : 2] - m[7], this->VolumeBox[c & 4 ? 5 : 4] - m[11] };
+      // Cramer's rule.
+      double w[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        double b[9];
+        std::copy(a, a + 9, b);
+        for (int r = 0; r < 3; ++r)
+        {
+          b[3 * r + k] = q[r];
+        }
+        w[k] = (b[0] * (b[4] * b[8] - b[5] * b[7]) - b[1] * (b[3] * b[8] - b[5] * b[6]) +
+                 b[2] * (b[3] * b[7] - b[4] * b[6])) /
+          det;
+      }
+      const double t = ((w[0] - pn[0]) * dir[0] + (w[1] - pn[1]) * dir[1] + (w[2] - pn[2]) * dir[2]) / far;
+      lambdaMax = std::max(lambdaMax, std::min(1.0, t));
+    }
+  }
+  // The spread of a P x P packet at the rectangle's corners and center.
+  const double probes[5][2] = { { 0.5 * (rect[0] + rect[2]), 0.5 * (rect[1] + rect[3]) },
+    { double(rect[0]), double(rect[1]) }, { double(rect[2] - 8), double(rect[1]) },
+    { double(rect[0]), double(rect[3] - 8) }, { double(rect[2] - 8), double(rect[3] - 8) } };
+  for (int p = 8; p > 1; p /= 2)
+  {
+    bool fits = true;
+    for (const auto& probe : probes)
+    {
+      double cpn[3], cdir[3], cfar, qc[3], dc[3];
+      if (!this->RayThrough(probe[0] + 0.5 * (p - 1), probe[1] + 0.5 * (p - 1), cpn, cdir, cfar))
+      {
+        fits = false;
+        break;
+      }
+      this->ToIndex(cpn, cdir, cfar, qc, dc);
+      double spread = 0.0;
+      for (int corner = 0; corner < 4 && fits; ++corner)
+      {
+        double kpn[3], kdir[3], kfar, q[3], d[3];
+        if (!this->RayThrough(probe[0] + (corner & 1 ? p - 1 : 0),
+              probe[1] + (corner & 2 ? p - 1 : 0), kpn, kdir, kfar))
+        {
+          fits = false;
+          break;
+        }
+        this->ToIndex(kpn, kdir, kfar, q, d);
+        for (int a = 0; a < 3; ++a)
+        {
+          spread = std::max(spread, std::fabs(q[a] - qc[a]) + lambdaMax * std::fabs(d[a] - dc[a]));
+        }
+      }
+      // Leave room: the packets' actual depth ranges differ from the probes'.
+      fits = fits && spread <= 0.75 * bs;
+      if (!fits)
+      {
+        break;
+      }
+    }
+    if (fits)
+    {
+      return p;
+    }
+  }
+  return 1;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayGenerator::Generate(vtkHybridRayTile& tile) const
+{
+  const int p = this->PacketSize;
+  tile.PacketSize = p;
+  tile.PacketsX = (tile.Width + p - 1) / p;
+  tile.PacketsY = (tile.Height + p - 1) / p;
+  tile.Index.assign(vtkHybridRayTile::IndexComponents * static_cast<size_t>(tile.PacketsX) * tile.PacketsY, 0);
+  tile.Spans.clear();
+  tile.Holes.clear();
+  tile.HolesExact = false;
+  tile.PredictedSaturated.clear();
+
+  // Packet rows in parallel, each into a buffer of its own; then concatenated.
+  std::vector<vtkHybridRayTile> rows(tile.PacketsY);
+  vtkSMPThreadLocal<Scratch> scratch;
+  vtkSMPTools::For(0, tile.PacketsY, [&](vtkIdType b, vtkIdType e) {
+    Scratch& local = scratch.Local();
+    for (vtkIdType j = b; j < e; ++j)
+    {
+      vtkHybridRayTile& row = rows[j];
+      row.X0 = tile.X0;
+      row.Y0 = tile.Y0;
+      row.Width = tile.Width;
+      row.Height = tile.Height;
+      row.PacketSize = p;
+      row.PacketsX = tile.PacketsX;
+      row.PacketsY = tile.PacketsY;
+      for (int i = 0; i < tile.PacketsX; ++i)
+      {
+        // Writes the packet's index entry into the tile (disjoint per packet) and its spans
+        // into the row.
+        this->GeneratePacket(row, i, static_cast<int>(j), local);
+        int32_t* out = &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i)];
+        const int32_t* in = &row.Index[vtkHybridRayTile::IndexComponents * static_cast<size_t>(i)];
+        std::copy(in, in + vtkHybridRayTile::IndexComponents, out);
+      }
+    }
+  });
+  tile.Rays = tile.Packets = tile.RefusedPackets = tile.HoleCandidates = 0;
+  tile.SlabSamples = tile.PlannedSamples = tile.BoxSamples = tile.LongestRay = 0;
+  for (int j = 0; j < tile.PacketsY; ++j)
+  {
+    const vtkHybridRayTile& row = rows[j];
+    const int base = static_cast<int>(tile.Spans.size() / 2);
+    for (int i = 0; i < tile.PacketsX; ++i)
+    {
+      int32_t* index = &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i)];
+      if (index[1] > 0)
+      {
+        index[0] += base;
+      }
+    }
+    tile.Spans.insert(tile.Spans.end(), row.Spans.begin(), row.Spans.end());
+    tile.Rays += row.Rays;
+    tile.Packets += row.Packets;
+    tile.RefusedPackets += row.RefusedPackets;
+    tile.HoleCandidates += row.HoleCandidates;
+    tile.SlabSamples += row.SlabSamples;
+    tile.PlannedSamples += row.PlannedSamples;
+    tile.BoxSamples += row.BoxSamples;
+    tile.LongestRay = std::max(tile.LongestRay, row.LongestRay);
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayGenerator::GeneratePacket(
+  vtkHybridRayTile& row, int i, int j, Scratch& scratch) const
+{
+  // `row` collects the spans of packet row j; its Index holds one entry per packet of the row.
+  if (row.Index.empty())
+  {
+    row.Index.assign(vtkHybridRayTile::IndexComponents * static_cast<size_t>(row.PacketsX), 0);
+  }
+  int32_t* index = &row.Index[vtkHybridRayTile::IndexComponents * static_cast<size_t>(i)];
+  const int p = row.PacketSize;
+  const int x0 = row.X0 + i * p, y0 = row.Y0 + j * p;
+  const int cols = std::min(p, row.X0 + row.Width - x0);
+  const int rows = std::min(p, row.Y0 + row.Height - y0);
+  const bool single = cols == 1 && rows == 1;
+  const double bs = this->Grid ? this->Grid->GetBlockLength() : 0.0;
+  double pn[3], dir[3], far, qc[3], dc[3];
+  if (!this->RayThrough(x0 + 0.5 * (cols - 1), y0 + 0.5 * (rows - 1), pn, dir, far))
+  {
+    return;
+  }
+  this->ToIndex(pn, dir, far, qc, dc);
+  // The corner rays: how far the packet's rays stray from the center one (at lambda, by at
+  // most spread0 + lambda * spread1 in every index axis: their points are affine in the pixel).
+  const int corners = single ? 1 : 4;
+  double cq[4][3], cd[4][3];
+  bool valid[4] = { false, false, false, false };
+  double spread0 = 0.0, spread1 = 0.0, farMax = far;
+  for (int corner = 0; corner < corners; ++corner)
+  {
+    double kfar = far;
+    if (single)
+    {
+      std::copy(qc, qc + 3, cq[corner]);
+      std::copy(dc, dc + 3, cd[corner]);
+    }
+    else
+    {
+      double kpn[3], kdir[3];
+      if (!this->RayThrough(x0 + (corner & 1 ? cols - 1 : 0), y0 + (corner & 2 ? rows - 1 : 0),
+            kpn, kdir, kfar))
+      {
+        spread0 = std::numeric_limits<double>::infinity();
+        continue;
+      }
+      this->ToIndex(kpn, kdir, kfar, cq[corner], cd[corner]);
+    }
+    valid[corner] = true;
+    farMax = std::max(farMax, kfar);
+    for (int a = 0; a < 3; ++a)
+    {
+      spread0 = std::max(spread0, std::fabs(cq[corner][a] - qc[a]));
+      spread1 = std::max(spread1, std::fabs(cd[corner][a] - dc[a]));
+    }
+  }
+  // The packet's depth: its corner rays clipped to the volume box grown so that no ray of the
+  // packet can meet the volume outside that depth (any ray's point is within twice the spread
+  // of a corner's; with the dilated grid, two blocks: see vtkHybridMacroCellGrid), plus a
+  // sliver for the GPU's float rounding.
+  const double spread = spread0 + spread1;
+  const double grow = single ? 1e-3
+    : (this->Grid && spread <= bs)  ? std::max(2.0 * bs, 2.0 * spread) + 1e-3
+                                    : 2.0 * spread + 1e-3;
+  const double box[6] = { this->VolumeBox[0] - grow, this->VolumeBox[1] + grow,
+    this->VolumeBox[2] - grow, this->VolumeBox[3] + grow, this->VolumeBox[4] - grow,
+    this->VolumeBox[5] + grow };
+  double lambdaLo = std::numeric_limits<double>::infinity(), lambdaHi = -lambdaLo;
+  for (int corner = 0; corner < corners; ++corner)
+  {
+    double t0 = 0.0, t1 = 1.0;
+    if (valid[corner] && ClipBox(cq[corner], cd[corner], box, t0, t1))
+    {
+      lambdaLo = std::min(lambdaLo, t0);
+      lambdaHi = std::max(lambdaHi, t1);
+    }
+  }
+  if (!std::isfinite(spread0))
+  {
+    lambdaLo = 0.0; // a corner ray could not be built: the whole depth
+    lambdaHi = 1.0;
+  }
+  if (!(lambdaHi > lambdaLo))
+  {
+    return; // no ray of the packet meets the (grown) box
+  }
+  farMax *= 1.0 + 1e-6;
+
+  // One traversal for the packet.
+  std::vector<double>& spans = scratch.Spans;
+  spans.clear();
+  bool refused = false;
+  if (!this->Grid)
+  {
+    spans.push_back(lambdaLo);
+    spans.push_back(lambdaHi);
+  }
+  else if (single)
+  {
+    this->Grid->Traverse(qc, dc, lambdaLo, lambdaHi, spans);
+  }
+  else if ((spread0 + lambdaHi * spread1) * (1.0 + 1e-6) + 1e-9 <= bs)
+  {
+    this->Grid->TraverseDilated(qc, dc, lambdaLo, lambdaHi, spans);
+  }
+  else
+  {
+    refused = true; // the packet's rays part too far for one traversal: no skipping here
+    spans.push_back(lambdaLo);
+    spans.push_back(lambdaHi);
+  }
+  if (spans.empty())
+  {
+    return;
+  }
+  // An upper bound of the steps of any ray of the packet: each span at the packet's longest
+  // near-far distance, plus one for rounding.
+  const double d = this->SampleDistance;
+  double bound = 0.0;
+  for (size_t k = 0; k < spans.size(); k += 2)
+  {
+    bound += std::ceil((spans[k + 1] - spans[k]) * farMax / d) + 1.0;
+  }
+  index[0] = static_cast<int32_t>(row.Spans.size() / 2); // row-local until concatenated
+  index[1] = static_cast<int32_t>(spans.size() / 2);
+  index[2] = static_cast<int32_t>(std::min(bound, 2147483647.0));
+  index[3] = refused ? 1 : 0;
+  for (double v : spans)
+  {
+    row.Spans.push_back(static_cast<float>(v));
+  }
+  const double pixels = static_cast<double>(cols) * rows;
+  row.Rays += static_cast<vtkIdType>(pixels);
+  ++row.Packets;
+  row.RefusedPackets += refused ? 1 : 0;
+  row.PlannedSamples += bound * pixels;
+  row.SlabSamples += std::min(bound, static_cast<double>(this->SlabSteps)) * pixels;
+  row.BoxSamples += std::ceil((lambdaHi - lambdaLo) * farMax / d) * pixels;
+  row.LongestRay = std::max(row.LongestRay, bound);
+  if (bound > this->SlabSteps)
+  {
+    row.HoleCandidates += static_cast<vtkIdType>(pixels);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayGenerator::PixelRange(
+  int px, int py, double qn[3], double dq[3], double& far, double& lo, double& hi) const
+{
+  // What hybridRay.glsl does for a pixel, in double.
   double pn[3], dir[3];
   if (!this->RayThrough(px, py, pn, dir, far))
   {
     return false;
   }
-  tMin = 0.0;
-  tMax = far;
-
-  // Opaque geometry.
-  if (this->Depth)
+  this->ToIndex(pn, dir, far, qn, dq);
+  lo = 0.0;
+  hi = 1.0;
+  const double* v = this->VolumeBox;
+  const double box[6] = { v[0] - 1e-3, v[1] + 1e-3, v[2] - 1e-3, v[3] + 1e-3, v[4] - 1e-3,
+    v[5] + 1e-3 }; // as hybridRay.glsl
+  if (!ClipBox(qn, dq, box, lo, hi))
   {
-    const float z = this->Depth[static_cast<size_t>(py) * this->Width + px];
-    if (z < 1.0f)
-    {
-      const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
-      const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
-      const double ndc[4] = { nx, ny, 2.0 * z - 1.0, 1.0 };
-      double p[4];
-      Transform(this->NDCToWorld, ndc, p);
-      if (p[3] != 0.0)
-      {
-        double t = 0.0;
-        for (int a = 0; a < 3; ++a)
-        {
-          t += (p[a] / p[3] - pn[a]) * dir[a];
-        }
-        tMax = std::min(tMax, t);
-      }
-    }
+    return false;
   }
-  // Clipping planes (world space).
-  for (size_t p = 0; p + 3 < this->Planes.size(); p += 4)
+  for (size_t k = 0; k + 3 < this->Planes.size(); k += 4)
   {
-    const double* pl = &this->Planes[p];
+    const double* pl = &this->Planes[k];
     const double s0 = pl[0] * pn[0] + pl[1] * pn[1] + pl[2] * pn[2] + pl[3];
-    const double ds = pl[0] * dir[0] + pl[1] * dir[1] + pl[2] * dir[2];
+    const double ds = (pl[0] * dir[0] + pl[1] * dir[1] + pl[2] * dir[2]) * far;
     if (ds == 0.0)
     {
       if (s0 < 0.0)
@@ -303,272 +508,124 @@ bool vtkHybridRayGenerator::ClipRay(int px, int py, double q0[3], double dq[3], 
     const double t = -s0 / ds;
     if (ds > 0.0)
     {
-      tMin = std::max(tMin, t);
+      lo = std::max(lo, t);
     }
     else
     {
-      tMax = std::min(tMax, t);
-    }
-    if (!(tMax > tMin))
-    {
-      return false;
+      hi = std::min(hi, t);
     }
   }
-  if (!(tMax > tMin))
+  if (this->Depth)
   {
-    return false;
-  }
-  this->ToIndex(pn, dir, q0, dq);
-  return true;
-}
-
-//------------------------------------------------------------------------------
-bool vtkHybridRayGenerator::BoxIntervals(const double q0[3], const double dq[3], double tMin,
-  double tMax, RayScratch& scratch, std::vector<double>& out) const
-{
-  std::vector<double>& intervals = scratch.Intervals;
-  intervals.clear();
-  for (size_t b = 0; b + 5 < this->Boxes.size(); b += 6)
-  {
-    double t0 = tMin, t1 = tMax;
-    if (ClipBox(q0, dq, &this->Boxes[b], t0, t1))
+    const float z = this->Depth[static_cast<size_t>(py) * this->Width + px];
+    if (z < 1.0f)
     {
-      intervals.push_back(t0);
-      intervals.push_back(t1);
-    }
-  }
-  out.clear();
-  if (intervals.size() <= 2)
-  {
-    out = intervals;
-    return !out.empty();
-  }
-  // Union of the box intervals (cropping regions), front to back.
-  scratch.Pairs.clear();
-  for (size_t i = 0; i < intervals.size(); i += 2)
-  {
-    scratch.Pairs.emplace_back(intervals[i], intervals[i + 1]);
-  }
-  std::sort(scratch.Pairs.begin(), scratch.Pairs.end());
-  for (const auto& v : scratch.Pairs)
-  {
-    if (!out.empty() && v.first <= out.back())
-    {
-      out.back() = std::max(out.back(), v.second);
-    }
-    else
-    {
-      out.push_back(v.first);
-      out.push_back(v.second);
-    }
-  }
-  return true;
-}
-
-//------------------------------------------------------------------------------
-int vtkHybridRayGenerator::GeneratePacket(
-  vtkHybridRayTile& tile, int row0, int rows, int col0, int cols, RayScratch& scratch)
-{
-  // Clip every ray of the packet.
-  std::vector<PacketRay>& rays = scratch.Rays;
-  rays.resize(static_cast<size_t>(rows) * cols);
-  double lambdaLo = std::numeric_limits<double>::infinity(), lambdaHi = 0.0;
-  bool any = false, overflow = false;
-  for (int r = 0; r < rows; ++r)
-  {
-    for (int c = 0; c < cols; ++c)
-    {
-      PacketRay& ray = rays[static_cast<size_t>(r) * cols + c];
-      ray.Valid = false;
-      ray.Overflow = false;
-      double tMin, tMax;
-      if (!this->ClipRay(tile.X0 + col0 + c, tile.Y0 + row0 + r, ray.Q0, ray.DQ, tMin, tMax,
-            ray.Far) ||
-        !this->BoxIntervals(ray.Q0, ray.DQ, tMin, tMax, scratch, scratch.Merged))
+      const double nx = 2.0 * (px + 0.5) / this->Width - 1.0;
+      const double ny = 2.0 * (py + 0.5) / this->Height - 1.0;
+      const double ndc[4] = { nx, ny, 2.0 * z - 1.0, 1.0 };
+      double h[4];
+      Transform(this->NDCToWorld, ndc, h);
+      if (h[3] != 0.0)
       {
-        continue;
-      }
-      ray.Valid = true;
-      any = true;
-      ray.Intervals = static_cast<int>(scratch.Merged.size() / 2);
-      ray.Overflow = ray.Intervals > 8;
-      overflow = overflow || ray.Overflow;
-      for (int k = 0; k < std::min(ray.Intervals, 8) * 2; ++k)
-      {
-        ray.Box[k] = scratch.Merged[k];
-      }
-      lambdaLo = std::min(lambdaLo, scratch.Merged.front() / ray.Far);
-      lambdaHi = std::max(lambdaHi, scratch.Merged.back() / ray.Far);
-    }
-  }
-  if (!any)
-  {
-    return 0;
-  }
-
-  // One traversal for the packet: the ray through its center, on the dilated grid, in the
-  // near-far parameter lambda (every ray's point at lambda is affine in its pixel position, so
-  // the corner rays bound how far any ray of the packet strays from the center ray).
-  bool shared = false;
-  const bool packet = this->Grid && (rows > 1 || cols > 1) && !overflow;
-  if (packet)
-  {
-    double pn[3], dir[3], far, qc[3], dc[3];
-    if (this->RayThrough(tile.X0 + col0 + 0.5 * (cols - 1), tile.Y0 + row0 + 0.5 * (rows - 1),
-          pn, dir, far))
-    {
-      this->ToIndex(pn, dir, qc, dc);
-      double dC[3] = { dc[0] * far, dc[1] * far, dc[2] * far };
-      double spread0 = 0.0, spread1 = 0.0;
-      for (int corner = 0; corner < 4; ++corner)
-      {
-        const int cx = corner & 1 ? cols - 1 : 0, cy = corner & 2 ? rows - 1 : 0;
-        double cpn[3], cdir[3], cfar, cq[3], cd[3];
-        if (!this->RayThrough(tile.X0 + col0 + cx, tile.Y0 + row0 + cy, cpn, cdir, cfar))
-        {
-          spread0 = std::numeric_limits<double>::infinity();
-          break;
-        }
-        this->ToIndex(cpn, cdir, cq, cd);
+        double t = 0.0;
         for (int a = 0; a < 3; ++a)
         {
-          spread0 = std::max(spread0, std::fabs(cq[a] - qc[a]));
-          spread1 = std::max(spread1, std::fabs(cd[a] * cfar - dC[a]));
+          t += (h[a] / h[3] - pn[a]) * dir[a];
         }
-      }
-      // Affine in the pixel position: the corners bound every ray; a small margin covers the
-      // rounding of the transforms.
-      const double spread = (spread0 + lambdaHi * spread1) * (1.0 + 1e-6) + 1e-9;
-      if (spread <= this->Grid->GetBlockLength())
-      {
-        scratch.PacketSpans.clear();
-        this->Grid->TraverseDilated(qc, dC, lambdaLo, lambdaHi, scratch.PacketSpans);
-        shared = true;
+        hi = std::min(hi, t / far);
       }
     }
   }
-
-  // Every ray: its segments (the packet's spans intersected with its box intervals, or its own
-  // traversal), then its steps.
-  std::vector<double>& spans = scratch.Spans;
-  for (int r = 0; r < rows; ++r)
-  {
-    for (int c = 0; c < cols; ++c)
-    {
-      const PacketRay& ray = rays[static_cast<size_t>(r) * cols + c];
-      if (!ray.Valid)
-      {
-        continue;
-      }
-      RowOutput& out = this->Rows[row0 + r];
-      spans.clear();
-      const double invDq[3] = { ray.DQ[0] != 0.0 ? 1.0 / ray.DQ[0] : 0.0,
-        ray.DQ[1] != 0.0 ? 1.0 / ray.DQ[1] : 0.0, ray.DQ[2] != 0.0 ? 1.0 / ray.DQ[2] : 0.0 };
-      for (int k = 0; k < std::min(ray.Intervals, 8); ++k)
-      {
-        const double a = ray.Box[2 * k], b = ray.Box[2 * k + 1];
-        out.BoxSamples += std::ceil((b - a) / this->SampleDistance);
-        if (shared)
-        {
-          const std::vector<double>& ps = scratch.PacketSpans;
-          for (size_t s = 0; s < ps.size(); s += 2)
-          {
-            double lo = std::max(a, ps[s] * ray.Far), hi = std::min(b, ps[s + 1] * ray.Far);
-            if (hi > lo)
-            {
-              // The dilated grid adds up to a block at each end: trim to this ray's blocks.
-              lo = this->Grid->SkipEmpty(ray.Q0, ray.DQ, invDq, lo, hi, 3);
-              if (hi > lo)
-              {
-                hi = this->Grid->SkipEmpty(ray.Q0, ray.DQ, invDq, hi, lo, 3);
-              }
-            }
-            if (hi > lo)
-            {
-              spans.push_back(lo);
-              spans.push_back(hi);
-            }
-          }
-        }
-        else if (this->Grid)
-        {
-          this->Grid->Traverse(ray.Q0, ray.DQ, a, b, spans);
-        }
-        else
-        {
-          spans.push_back(a);
-          spans.push_back(b);
-        }
-      }
-      this->EmitRay(tile, row0 + r, col0 + c, ray.Q0, ray.DQ, spans, out);
-    }
-  }
-  return shared ? 1 : (packet ? 2 : 0);
+  return hi > lo;
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayGenerator::EmitRay(vtkHybridRayTile& tile, int row, int col, const double q0[3],
-  const double dq[3], const std::vector<double>& spans, RowOutput& out) const
+double vtkHybridRayGenerator::PixelSegments(
+  const vtkHybridRayTile& tile, int px, int py, std::vector<float>& segments) const
 {
-  // Steps of each segment; the first SlabSteps of the ray feed the slab, the rest the holes.
-  const int px = tile.X0 + col, py = tile.Y0 + row;
-  const double d = this->SampleDistance;
-  const double slabSteps = this->SlabSteps;
-  const double offset = this->PreIntegration ? 0.0 : (this->Jitter ? PixelHash(px, py) : 0.5);
-  const int first = static_cast<int>(out.Segments.size() / vtkHybridRayTile::SegmentFloats);
-  int count = 0;
-  double total = 0.0;
-  vtkHybridHoleRay hole;
-  bool isHole = false;
-  for (size_t i = 0; i < spans.size(); i += 2)
+  const int p = tile.PacketSize;
+  const int i = (px - tile.X0) / p, j = (py - tile.Y0) / p;
+  if (i < 0 || j < 0 || i >= tile.PacketsX || j >= tile.PacketsY)
   {
-    const double L = spans[i + 1] - spans[i];
+    return 0.0;
+  }
+  const int32_t* index = &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i)];
+  double qn[3], dq[3], far, lo, hi;
+  if (index[1] <= 0 || !this->PixelRange(px, py, qn, dq, far, lo, hi))
+  {
+    return 0.0;
+  }
+  const double d = this->SampleDistance;
+  const double offset = this->PreIntegration ? 0.0 : (this->Jitter ? PixelHash(px, py) : 0.5);
+  double total = 0.0;
+  for (int k = 0; k < index[1]; ++k)
+  {
+    const double a = std::max(lo, static_cast<double>(tile.Spans[2 * (index[0] + k)]));
+    const double b = std::min(hi, static_cast<double>(tile.Spans[2 * (index[0] + k) + 1]));
+    const double L = (b - a) * far;
     if (!(L > 0.0))
     {
       continue;
     }
-    const double n = std::max(1.0, std::ceil(L / d - 1e-9));
-    if (n > 16777216.0)
-    {
-      continue; // beyond float-exact counts: the caller limits the sample distance
-    }
-    const double ds = L / n;
-    const double t = spans[i] + offset * ds;
-    out.Segments.insert(out.Segments.end(),
-      { static_cast<float>(q0[0] + t * dq[0]), static_cast<float>(q0[1] + t * dq[1]),
-        static_cast<float>(q0[2] + t * dq[2]), static_cast<float>(n),
-        static_cast<float>(dq[0] * ds), static_cast<float>(dq[1] * ds),
-        static_cast<float>(dq[2] * ds), static_cast<float>(ds) });
-    if (!isHole && total + n > slabSteps)
-    {
-      isHole = true;
-      hole.Segment = first + count;
-      hole.Skip = static_cast<int>(slabSteps - total);
-    }
-    ++count;
+    const double n = std::max(1.0, std::ceil(L / d - 1e-6));
+    const double dl = (b - a) / n;
+    const double t = a + offset * dl;
+    segments.insert(segments.end(),
+      { static_cast<float>(qn[0] + t * dq[0]), static_cast<float>(qn[1] + t * dq[1]),
+        static_cast<float>(qn[2] + t * dq[2]), static_cast<float>(n),
+        static_cast<float>(dq[0] * dl), static_cast<float>(dq[1] * dl),
+        static_cast<float>(dq[2] * dl), static_cast<float>(dl * far) });
     total += n;
   }
-  if (count == 0)
+  return total;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayGenerator::ListHoles(vtkHybridRayTile& tile) const
+{
+  std::vector<std::vector<vtkHybridHoleRay>> rows(tile.PacketsY);
+  vtkSMPThreadLocal<Scratch> scratch;
+  const double n = this->SlabSteps;
+  vtkSMPTools::For(0, tile.PacketsY, [&](vtkIdType b, vtkIdType e) {
+    Scratch& local = scratch.Local();
+    for (vtkIdType j = b; j < e; ++j)
+    {
+      for (int i = 0; i < tile.PacketsX; ++i)
+      {
+        const int32_t* index = &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i)];
+        if (index[1] <= 0 || index[2] <= n)
+        {
+          continue;
+        }
+        const int p = tile.PacketSize;
+        for (int y = tile.Y0 + static_cast<int>(j) * p; y < std::min(tile.Y0 + (static_cast<int>(j) + 1) * p, tile.Y0 + tile.Height); ++y)
+        {
+          for (int x = tile.X0 + i * p; x < std::min(tile.X0 + (i + 1) * p, tile.X0 + tile.Width); ++x)
+          {
+            local.Segments.clear();
+            const double total = this->PixelSegments(tile, x, y, local.Segments);
+            // The GPU's step counts may differ by one a span (float rounding): a margin.
+            const double spans = static_cast<double>(local.Segments.size() / 8);
+            if (total + spans + 1.0 > n)
+            {
+              vtkHybridHoleRay hole;
+              hole.X = x;
+              hole.Y = y;
+              hole.RemainingSamples = std::max(0.0, total - n);
+              rows[j].push_back(hole);
+            }
+          }
+        }
+      }
+    }
+  });
+  tile.Holes.clear();
+  for (const auto& row : rows)
   {
-    return;
+    tile.Holes.insert(tile.Holes.end(), row.begin(), row.end());
   }
-  int32_t* index =
-    &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(row) * tile.Width + col)];
-  index[0] = first; // row-local until the rows are concatenated
-  index[1] = count;
-  index[2] = static_cast<int32_t>(std::min(total, 2147483647.0));
-  ++out.Rays;
-  out.PlannedSamples += total;
-  out.SlabSamples += std::min(total, slabSteps);
-  out.LongestRay = std::max(out.LongestRay, total);
-  if (isHole)
-  {
-    hole.X = px;
-    hole.Y = py;
-    hole.RemainingSamples = total - slabSteps;
-    out.LongestHole = std::max(out.LongestHole, hole.RemainingSamples);
-    out.Holes.push_back(hole);
-  }
+  tile.PredictedSaturated.assign(tile.Holes.size(), 0);
+  tile.HolesExact = true;
 }
 
 //------------------------------------------------------------------------------
@@ -578,8 +635,8 @@ void vtkHybridRayGenerator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Viewport: " << this->Width << " x " << this->Height << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "SlabSteps: " << this->SlabSteps << "\n";
-  os << indent << "Boxes: " << this->Boxes.size() / 6 << "\n";
   os << indent << "Planes: " << this->Planes.size() / 4 << "\n";
+  os << indent << "Cropping: " << this->CroppingEnabled << "\n";
   os << indent << "Jitter: " << this->Jitter << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "PacketSize: " << this->PacketSize << "\n";

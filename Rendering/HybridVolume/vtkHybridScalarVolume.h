@@ -57,31 +57,38 @@ public:
    * the (up to) 8 voxels around q for linear interpolation, the nearest voxel for nearest. Any
    * convex weighting (whatever the GPU's filter precision) stays inside it.
    */
-  void ValueBounds(const float q[3], bool linear, float& lo, float& hi) const
+  void ValueBounds(const float q[3], bool linear, float& lo, float& hi, float tolerance = 0.0f) const
   {
+    // Every voxel any position within `tolerance` (per axis) of q may read.
     int i0[3], i1[3];
     for (int a = 0; a < 3; ++a)
     {
       const int last = this->Dimensions[a] - 1;
-      float x = q[a] < 0.0f ? 0.0f : (q[a] > last ? static_cast<float>(last) : q[a]);
+      const float x0 = std::min(std::max(q[a] - tolerance, 0.0f), static_cast<float>(last));
+      const float x1 = std::min(std::max(q[a] + tolerance, 0.0f), static_cast<float>(last));
       if (linear)
       {
-        i0[a] = static_cast<int>(std::floor(x));
-        i1[a] = std::min(i0[a] + 1, last);
+        i0[a] = static_cast<int>(std::floor(x0));
+        i1[a] = std::min(static_cast<int>(std::floor(x1)) + 1, last);
       }
       else
       {
-        i0[a] = i1[a] = static_cast<int>(std::floor(x + 0.5f)) > last
-          ? last
-          : static_cast<int>(std::floor(x + 0.5f));
+        i0[a] = std::min(static_cast<int>(std::floor(x0 + 0.5f)), last);
+        i1[a] = std::min(static_cast<int>(std::floor(x1 + 0.5f)), last);
       }
     }
     lo = hi = this->At(i0[0], i0[1], i0[2]);
-    for (int c = 1; c < 8; ++c)
+    for (int k = i0[2]; k <= i1[2]; ++k)
     {
-      const float v = this->At(c & 1 ? i1[0] : i0[0], c & 2 ? i1[1] : i0[1], c & 4 ? i1[2] : i0[2]);
-      lo = v < lo ? v : lo;
-      hi = v > hi ? v : hi;
+      for (int j = i0[1]; j <= i1[1]; ++j)
+      {
+        for (int i = i0[0]; i <= i1[0]; ++i)
+        {
+          const float v = this->At(i, j, k);
+          lo = v < lo ? v : lo;
+          hi = v > hi ? v : hi;
+        }
+      }
     }
   }
 

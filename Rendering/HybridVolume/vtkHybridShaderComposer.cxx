@@ -9,6 +9,7 @@
 #include "hybridHoleFS.h"
 #include "hybridHoleVS.h"
 #include "hybridIntegrate.h"
+#include "hybridRay.h"
 #include "hybridShading.h"
 #include "hybridSlabFS.h"
 
@@ -76,6 +77,22 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("compensated_sums");
   }
+  if (this->Planes > 0)
+  {
+    names.emplace_back("clipping_planes");
+  }
+  if (this->Depth)
+  {
+    names.emplace_back("opaque_depth");
+  }
+  if (this->Cropping)
+  {
+    names.emplace_back("cropping");
+  }
+  if (this->Jitter)
+  {
+    names.emplace_back("jittering");
+  }
   if (this->GradientOpacity)
   {
     names.emplace_back("gradient_opacity");
@@ -122,6 +139,10 @@ bool vtkHybridShaderComposer::FragmentShader(
   {
     defines += (composite && f.PreIntegration) ? "#define HYBRID_PREINTEGRATED\n" : "";
     defines += f.Compensated ? "#define HYBRID_COMPENSATED\n" : "";
+    defines += f.Planes > 0 ? "#define HYBRID_PLANES " + std::to_string(f.Planes) + "\n" : "";
+    defines += f.Depth ? "#define HYBRID_DEPTH\n" : "";
+    defines += f.Cropping ? "#define HYBRID_CROPPING\n" : "";
+    defines += f.Jitter ? "#define HYBRID_JITTER\n" : "";
     defines += shading ? "#define HYBRID_SHADING\n" : "";
     defines += gradientOpacity ? "#define HYBRID_GRADIENT_OPACITY\n" : "";
     defines += (shading || gradientOpacity) ? "#define HYBRID_GRADIENT\n" : "";
@@ -189,7 +210,8 @@ bool vtkHybridShaderComposer::FragmentShader(
   {
     return false;
   }
-  return Replace(source, "//HYBRID::Integrate", integrate, error);
+  return Replace(source, "//HYBRID::Integrate", integrate, error) &&
+    Replace(source, "//HYBRID::Ray", hybridRay, error);
 }
 
 //------------------------------------------------------------------------------

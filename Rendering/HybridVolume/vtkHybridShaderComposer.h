@@ -24,13 +24,18 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool PreIntegration = false; ///< steps integrated from both ends (composite only)
   bool HolePixels = false;    ///< hole filling as a viewport pass (else GL_POINTS)
   bool Compensated = false;   ///< compensated (Kahan) sums: rays of more than CompactSteps steps
+  int Planes = 0;             ///< clipping planes (their count)
+  bool Depth = false;         ///< opaque geometry's depth clips the rays
+  bool Cropping = false;      ///< per-sample cropping-region test
+  bool Jitter = false;        ///< per-pixel jittered first sample
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
       this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
       this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
-      this->Compensated == o.Compensated && this->Unroll == o.Unroll;
+      this->Compensated == o.Compensated && this->Planes == o.Planes && this->Depth == o.Depth &&
+      this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

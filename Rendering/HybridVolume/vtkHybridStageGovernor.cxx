@@ -45,18 +45,24 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
   {
     this->Exploring = -1; // the scene no longer has that stage: drop this exploration
   }
-  // Finish an exploration whose frames have all been issued once their costs are in (or
-  // give up on the missing ones after a few frames).
+  // Finish an exploration whose frames have all been issued once every cost is in; when some
+  // never arrive (no timer, a lost query), drop it and try again later.
   if (this->Exploring >= 0 && this->ExplorationStep >= 2 * this->ExplorationPairs)
   {
-    const size_t have = this->Costs[0].size() + this->Costs[1].size();
-    const bool late = this->ExplorationStep >= 2 * this->ExplorationPairs + 4;
-    if (have >= static_cast<size_t>(2 * this->ExplorationPairs) || late)
+    const size_t pairs = static_cast<size_t>(this->ExplorationPairs);
+    if (this->Costs[0].size() >= pairs && this->Costs[1].size() >= pairs)
     {
       this->FinishExploration();
     }
+    else if (this->ExplorationStep >= 2 * this->ExplorationPairs + 8)
+    {
+      Knob& k = this->Knobs[this->Exploring];
+      k.ExploitUntil = id + this->ExploitationFrames;
+      this->Exploring = -1;
+    }
   }
-  if (this->Exploring < 0)
+  // No exploration while the first frames after a change still compile shaders and upload.
+  if (this->Exploring < 0 && id >= this->QuietUntil)
   {
     for (int i = 0; i < n && this->Exploring < 0; ++i)
     {
@@ -131,6 +137,20 @@ void vtkHybridStageGovernor::FinishExploration()
   {
     const double off = Median(this->Costs[0]);
     const double on = Median(this->Costs[1]);
+    // A spread within an arm larger than the difference between the arms is noise (another
+    // process, a shader compile): measure again soon rather than decide on it.
+    auto spread = [](const std::vector<double>& v) {
+      return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+    };
+    const double noise = std::max(spread(this->Costs[0]), spread(this->Costs[1]));
+    if (noise > 2.0 * std::fabs(on - off) && noise > 0.5 * std::min(on, off))
+    {
+      k.NeedsExploration = true;
+      this->Exploring = -1;
+      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+      this->QuietUntil = last + 1 + this->SettlingFrames;
+      return;
+    }
     k.Gain = on - off;
     k.HasGain = true;
     const double current = k.Choice ? on : off;
@@ -147,10 +167,7 @@ void vtkHybridStageGovernor::FinishExploration()
   // The exploration counts as recent use of the knob's arm: exploit for a while.
   long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
   k.ExploitUntil = last + this->ExploitationFrames;
-  if (k.NeedsExploration)
-  {
-    k.NeedsExploration = false; // retry after ExploitationFrames, not at once
-  }
+  k.NeedsExploration = false; // without measurements: retry after ExploitationFrames
   this->Exploring = -1;
 }
 
@@ -161,6 +178,9 @@ void vtkHybridStageGovernor::Invalidate()
   {
     k.NeedsExploration = true;
   }
+  const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+  this->QuietUntil = last + 1 + this->SettlingFrames;
+  this->Exploring = -1;
 }
 
 //------------------------------------------------------------------------------

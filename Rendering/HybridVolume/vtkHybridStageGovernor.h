@@ -12,7 +12,9 @@
  * - Exploring a knob renders 2 * ExplorationPairs frames with the arms in ABBA order (the other
  *   knobs hold still), so a steady change of the view (a turning camera) shifts both arms
  *   alike; the arm with the lower median frame cost wins, and the other arm must beat the
- *   current one by Margin to take over.
+ *   current one by Margin to take over. An exploration whose arms scatter more than they
+ *   differ is noise (another process, a shader compile) and is repeated instead of decided
+ *   on; nothing is measured in the first SettlingFrames frames after a change.
  * - Between explorations the chosen arm runs for ExploitationFrames frames; then the next
  *   eligible knob is explored again. Camera motion does not reset anything; a scene change
  *   that can change a knob's worth (transfer function, data, viewport size, mapper settings)
@@ -53,6 +55,11 @@ public:
   /// Frames between explorations. Default 60.
   vtkSetClampMacro(ExploitationFrames, int, 1, 1000000);
   vtkGetMacro(ExploitationFrames, int);
+  ///@}
+  ///@{
+  /// Frames after a change (and at the start) before anything is measured. Default 3.
+  vtkSetClampMacro(SettlingFrames, int, 0, 1000);
+  vtkGetMacro(SettlingFrames, int);
   ///@}
   ///@{
   /// Relative advantage the other arm needs to take over. Default 0.03.
@@ -111,6 +118,8 @@ protected:
   std::vector<double> Costs[2]; // measured costs of its off / on frames
   int NextKnob = 0;
   int ExplorationPairs = 3;
+  int SettlingFrames = 3;
+  long long QuietUntil = 3;
   int ExploitationFrames = 60;
   double Margin = 0.03;
 

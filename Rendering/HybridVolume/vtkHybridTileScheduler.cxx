@@ -29,8 +29,10 @@ bool vtkHybridTileScheduler::Run(vtkOpenGLRenderWindow* win, vtkHybridRayGenerat
 {
   this->Error.clear();
   const int w = rect[2] - rect[0], h = rect[3] - rect[1];
-  const int tw = tileSize > 0 ? std::min(tileSize, w) : w;
-  const int th = tileSize > 0 ? std::min(tileSize, h) : h;
+  // Tiles are whole packets (the rectangle's origin is a multiple of the packet size).
+  const int p = generator->GetPacketSize();
+  const int tw = tileSize > 0 ? std::min((tileSize + p - 1) / p * p, w) : w;
+  const int th = tileSize > 0 ? std::min((tileSize + p - 1) / p * p, h) : h;
   const int nx = (w + tw - 1) / tw, ny = (h + th - 1) / th;
   this->Tiles.resize(static_cast<size_t>(nx) * ny);
   this->Slots.assign(this->Tiles.size(), -1);
@@ -50,8 +52,9 @@ bool vtkHybridTileScheduler::Run(vtkOpenGLRenderWindow* win, vtkHybridRayGenerat
   auto predictTile = [&](int i) {
     const Clock::time_point t0 = Clock::now();
     vtkHybridRayTile& tile = this->Tiles[i];
-    if (predict && !tile.Holes.empty())
+    if (predict && tile.HasHoleCandidates())
     {
+      generator->ListHoles(tile); // the rays the prediction is about
       r.PredictedSaturated += predictor->Predict(tile);
       r.Predicted = true;
     }
@@ -69,7 +72,7 @@ bool vtkHybridTileScheduler::Run(vtkOpenGLRenderWindow* win, vtkHybridRayGenerat
     Clock::time_point t = Clock::now();
     generator->Generate(tile);
     r.RayDeterminationMs += Ms(t, Clock::now());
-    if (tile.Rays == 0)
+    if (tile.Packets == 0)
     {
       tile.PredictedSaturated.clear();
       continue; // no GPU draw for a tile that no ray enters

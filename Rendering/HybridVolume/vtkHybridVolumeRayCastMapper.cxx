@@ -95,7 +95,10 @@ struct vtkHybridVolumeRayCastMapper::Frame
   vtkHybridShadingParameters Shading;
   int Classify = -1;
   std::vector<float> Depth;
-  std::vector<double> Boxes, Planes;
+  std::vector<double> Planes;
+  double CropPlanes[6] = { 0, 0, 0, 0, 0, 0 };
+  bool Cropping = false;
+  vtkHybridRayParameters Rays;
   double TauMax = 0.0;
   bool CanPredict = false, Predict = false;
   bool CanTile = false, Tile = false;
@@ -109,8 +112,10 @@ struct vtkHybridVolumeRayCastMapper::Frame
 //------------------------------------------------------------------------------
 vtkHybridVolumeRayCastMapper::vtkHybridVolumeRayCastMapper()
 {
-  this->PredictionKnob = this->Governor->AddKnob("hole_prediction", true);
-  this->TilingKnob = this->Governor->AddKnob("tiling", true);
+  // Both start off (the cheaper guess on most machines); the governor measures the other arm.
+  this->PredictionKnob = this->Governor->AddKnob("hole_prediction", false);
+  this->TilingKnob = this->Governor->AddKnob("tiling", false);
+  this->Governor->SetExploitationFrames(150);
 }
 
 vtkHybridVolumeRayCastMapper::~vtkHybridVolumeRayCastMapper() = default;
@@ -416,17 +421,13 @@ bool vtkHybridVolumeRayCastMapper::CaptureDepth(Frame& f)
     }
     f.St.CPUFeatures.emplace_back("opaque_depth");
   }
-  this->BuildBoxes(f.Input, f.Boxes);
   this->BuildPlanes(f.Planes);
-  if (this->Cropping)
-  {
-    f.St.CPUFeatures.emplace_back("cropping");
-  }
-  if (!f.Planes.empty())
-  {
-    f.St.CPUFeatures.emplace_back("clipping_planes");
-  }
-  f.Done = f.Boxes.empty(); // every cropping region is off
+  f.Cropping = this->BuildCropping(f.Input, f.CropPlanes);
+  f.Features.Planes = static_cast<int>(f.Planes.size() / 4);
+  f.Features.Depth = !f.Depth.empty();
+  f.Features.Cropping = f.Cropping;
+  // Every cropping region off: nothing to draw.
+  f.Done = this->Cropping && (this->CroppingRegionFlags & 0x7ffffff) == 0;
   return true;
 }
 
@@ -435,21 +436,52 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
 {
   const bool preintegrated = f.Features.PreIntegration;
   vtkHybridRayGenerator* gen = this->Generator;
+  const int* dims = this->Volume->GetDimensions();
+  const double box[6] = { 0.0, dims[0] - 1.0, 0.0, dims[1] - 1.0, 0.0, dims[2] - 1.0 };
   gen->SetViewport(f.Width, f.Height);
   gen->SetNDCToWorld(f.NDCToWorld);
   gen->SetWorldToIndex(f.WorldToIndex);
-  gen->SetBoxes(f.Boxes);
+  gen->SetVolumeBox(box);
   gen->SetPlanes(f.Planes);
   gen->SetDepth(f.Depth.empty() ? nullptr : f.Depth.data());
   gen->SetGrid(f.Classify >= 0 ? this->Grid.Get() : nullptr);
+  gen->SetCropping(f.Cropping, f.CropPlanes, this->CroppingRegionFlags);
   gen->SetSampleDistance(f.St.SampleDistance);
   gen->SetSlabSteps(this->SlabSteps);
-  gen->SetJitter(this->UseJittering && !preintegrated);
+  f.Features.Jitter = this->UseJittering && !preintegrated;
+  gen->SetJitter(f.Features.Jitter);
   gen->SetPreIntegration(preintegrated);
-  if (this->UseJittering && !preintegrated)
+  // Packets of rays share one traversal; tiles and the rectangle align to them.
+  const int packet = gen->ChoosePacketSize(f.Rect);
+  gen->SetPacketSize(packet);
+  f.Rect[0] -= f.Rect[0] % packet;
+  f.Rect[1] -= f.Rect[1] % packet;
+  if (f.Classify >= 0)
   {
-    f.St.CPUFeatures.emplace_back("jittering");
+    f.St.CPUFeatures.emplace_back("ray_packets_" + std::to_string(packet));
   }
+
+  // The same rays for the GPU (matrices column-major, as GLSL takes them).
+  vtkHybridRayParameters& rays = f.Rays;
+  for (int r = 0; r < 4; ++r)
+  {
+    for (int c = 0; c < 4; ++c)
+    {
+      rays.NDCToWorld[4 * c + r] = static_cast<float>(f.NDCToWorld[4 * r + c]);
+      rays.WorldToIndex[4 * c + r] = static_cast<float>(f.WorldToIndex[4 * r + c]);
+    }
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    rays.BoxMin[a] = static_cast<float>(box[2 * a]);
+    rays.BoxMax[a] = static_cast<float>(box[2 * a + 1]);
+    rays.CropLo[a] = static_cast<float>(std::min(f.CropPlanes[2 * a], f.CropPlanes[2 * a + 1]));
+    rays.CropHi[a] = static_cast<float>(std::max(f.CropPlanes[2 * a], f.CropPlanes[2 * a + 1]));
+  }
+  rays.SampleDistance = static_cast<float>(f.St.SampleDistance);
+  rays.Planes.assign(f.Planes.begin(), f.Planes.end());
+  rays.CropRegions = this->CroppingRegionFlags;
+  rays.Depth = f.Depth.empty() ? nullptr : f.Depth.data();
   f.TauMax = this->OpacityThreshold >= 1.0
     ? 1e30
     : -std::log1p(-std::max(this->OpacityThreshold, 0.0));
@@ -463,6 +495,8 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
   predictor->SetTerminationDepth(f.TauMax);
   predictor->SetLinearInterpolation(f.Linear);
   predictor->SetPreIntegration(preintegrated);
+  predictor->SetGenerator(gen);
+  predictor->SetSlabSteps(this->SlabSteps);
   predictor->SetTableWidening(preintegrated ? this->PreIntegrationTable->GetWidening() : 0);
 }
 
@@ -539,6 +573,8 @@ bool vtkHybridVolumeRayCastMapper::PrepareGPU(Frame& f)
     passes->BeginFrame(f.Window, f.Width, f.Height, f.Features, static_cast<float>(f.TauMax),
       this->SlabSteps, f.St.FrameId);
   f.GPUStarted = ok;
+  ok = ok && passes->SetRays(f.Window, f.Rays);
+  f.St.ShaderFeatures = f.Features.Names();
   f.St.UploadMs += Ms(t, Clock::now());
   if (!ok)
   {
@@ -574,11 +610,12 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   for (const vtkHybridRayTile& tile : this->Scheduler->GetTiles())
   {
     f.St.Rays += tile.Rays;
-    f.St.HoleCandidates += static_cast<long long>(tile.Holes.size());
+    f.St.Packets += tile.Packets;
+    f.St.RefusedPackets += tile.RefusedPackets;
     f.St.SlabSamples += tile.SlabSamples;
     f.St.SkippedSamples += std::max(0.0, tile.BoxSamples - tile.PlannedSamples);
     f.St.LongestRay = std::max(f.St.LongestRay, tile.LongestRay);
-    if (tile.Rays > 0)
+    if (tile.Packets > 0)
     {
       f.Drawn[0] = std::min(f.Drawn[0], tile.X0);
       f.Drawn[1] = std::min(f.Drawn[1], tile.Y0);
@@ -603,19 +640,24 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
 //------------------------------------------------------------------------------
 bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
 {
-  // Step 4: the tiles that keep a hole (pixel mode), or one point per hole (point mode).
+  // Step 4: the tiles that may keep a hole (pixel mode: each pixel resumes its own ray or
+  // discards at once), or one point per hole ray (point mode).
   const bool pixels = this->HoleFillMode == HOLE_FILL_PIXELS;
+  const bool listed = !pixels || this->VerifyPrediction;
   std::vector<vtkHybridHoleDraw> draws;
   std::vector<float> points;
-  double longest = 0.0;
-  const std::vector<vtkHybridRayTile>& tiles = this->Scheduler->GetTiles();
+  std::vector<vtkHybridRayTile>& tiles = this->Scheduler->GetTiles();
   const std::vector<int>& slots = this->Scheduler->GetSlots();
   for (size_t i = 0; i < tiles.size(); ++i)
   {
-    const vtkHybridRayTile& tile = tiles[i];
-    if (slots[i] < 0)
+    vtkHybridRayTile& tile = tiles[i];
+    if (slots[i] < 0 || !tile.HasHoleCandidates())
     {
       continue;
+    }
+    if (listed && !tile.HolesExact)
+    {
+      this->Generator->ListHoles(tile);
     }
     vtkHybridHoleDraw d;
     d.Slot = slots[i];
@@ -624,22 +666,31 @@ bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
     d.Rect[2] = tile.X0 + tile.Width;
     d.Rect[3] = tile.Y0 + tile.Height;
     d.FirstPoint = static_cast<int>(points.size() / 2);
-    const bool known = tile.PredictedSaturated.size() == tile.Holes.size();
-    for (size_t k = 0; k < tile.Holes.size(); ++k)
+    if (tile.HolesExact)
     {
-      if (known && tile.PredictedSaturated[k])
+      f.St.HoleCandidates += static_cast<long long>(tile.Holes.size());
+      for (size_t k = 0; k < tile.Holes.size(); ++k)
       {
-        continue;
+        if (tile.PredictedSaturated[k])
+        {
+          continue;
+        }
+        const vtkHybridHoleRay& hole = tile.Holes[k];
+        ++d.Points;
+        f.St.HoleSamples += hole.RemainingSamples;
+        if (!pixels)
+        {
+          points.push_back(static_cast<float>(hole.X));
+          points.push_back(static_cast<float>(hole.Y));
+        }
       }
-      const vtkHybridHoleRay& hole = tile.Holes[k];
-      ++d.Points;
-      f.St.HoleSamples += hole.RemainingSamples;
-      longest = std::max(longest, hole.RemainingSamples);
-      if (!pixels)
-      {
-        points.push_back(static_cast<float>(hole.X));
-        points.push_back(static_cast<float>(hole.Y));
-      }
+    }
+    else
+    {
+      // Pixel mode without a list: every pixel of the tile's candidate packets may be a hole.
+      f.St.HoleCandidates += tile.HoleCandidates;
+      d.Points = static_cast<int>(tile.HoleCandidates);
+      f.St.HoleSamples += std::max(0.0, tile.PlannedSamples - tile.SlabSamples);
     }
     f.St.HoleRays += d.Points;
     if (d.Points > 0)
@@ -647,12 +698,13 @@ bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
       draws.push_back(d);
     }
   }
-  f.Holes = f.St.HoleRays > 0;
+  f.Holes = !draws.empty();
   if (!f.Holes)
   {
     return true; // no hole-filling pass when no ray is a hole
   }
   const Clock::time_point t = Clock::now();
+  const double longest = std::max(0.0, f.St.LongestRay - this->SlabSteps);
   const int unroll = vtkHybridShaderComposer::UnrollFor(longest);
   const bool compensated = f.St.LongestRay > vtkHybridShaderComposer::CompactSteps;
   if (!this->Passes->DrawHoles(f.Window, draws, points, pixels, unroll, compensated))
@@ -693,7 +745,7 @@ void vtkHybridVolumeRayCastMapper::VerifyHoles(Frame& f)
   f.St.MissedHoles = 0;
   for (const vtkHybridRayTile& tile : this->Scheduler->GetTiles())
   {
-    for (size_t k = 0; k < tile.Holes.size(); ++k)
+    for (size_t k = 0; tile.HolesExact && k < tile.Holes.size(); ++k)
     {
       const vtkHybridHoleRay& hole = tile.Holes[k];
       const float tau = slab[4 * (static_cast<size_t>(hole.Y) * f.Width + hole.X) + 3];
@@ -789,51 +841,27 @@ void vtkHybridVolumeRayCastMapper::ReportFrameCosts(vtkOpenGLRenderWindow* win)
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridVolumeRayCastMapper::BuildBoxes(vtkImageData* input, std::vector<double>& boxes) const
+bool vtkHybridVolumeRayCastMapper::BuildCropping(vtkImageData* input, double cut[6]) const
 {
-  const int* dims = this->Volume->GetDimensions();
-  const double full[6] = { 0.0, dims[0] - 1.0, 0.0, dims[1] - 1.0, 0.0, dims[2] - 1.0 };
-  boxes.clear();
-  if (!this->Cropping)
+  // Cropping planes are in data coordinates; the regions are numbered x + 3y + 9z. All 27
+  // regions on is no cropping at all.
+  if (!this->Cropping || (this->CroppingRegionFlags & 0x7ffffff) == 0x7ffffff)
   {
-    boxes.insert(boxes.end(), full, full + 6);
-    return;
+    return false;
   }
-  // Cropping planes are in data coordinates; the regions are numbered x + 3y + 9z.
-  double origin[3], spacing[3], cut[6];
+  double origin[3], spacing[3];
   int extent[6];
   input->GetOrigin(origin);
   input->GetSpacing(spacing);
   input->GetExtent(extent);
   for (int a = 0; a < 3; ++a)
   {
-    double p0 = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a] - extent[2 * a];
-    double p1 = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a] - extent[2 * a];
+    const double p0 = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a] - extent[2 * a];
+    const double p1 = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a] - extent[2 * a];
     cut[2 * a] = std::min(p0, p1);
     cut[2 * a + 1] = std::max(p0, p1);
   }
-  for (int region = 0; region < 27; ++region)
-  {
-    if (!(this->CroppingRegionFlags & (1 << region)))
-    {
-      continue;
-    }
-    const int idx[3] = { region % 3, (region / 3) % 3, region / 9 };
-    double box[6];
-    bool empty = false;
-    for (int a = 0; a < 3; ++a)
-    {
-      const double lo = idx[a] == 0 ? full[2 * a] : cut[2 * a + (idx[a] == 1 ? 0 : 1)];
-      const double hi = idx[a] == 2 ? full[2 * a + 1] : cut[2 * a + (idx[a] == 0 ? 0 : 1)];
-      box[2 * a] = std::max(lo, full[2 * a]);
-      box[2 * a + 1] = std::min(hi, full[2 * a + 1]);
-      empty = empty || box[2 * a] > box[2 * a + 1];
-    }
-    if (!empty)
-    {
-      boxes.insert(boxes.end(), box, box + 6);
-    }
-  }
+  return true;
 }
 
 //------------------------------------------------------------------------------

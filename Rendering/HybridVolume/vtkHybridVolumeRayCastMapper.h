@@ -299,7 +299,7 @@ protected:
   bool CompositeFrame(Frame& f);
   void FinishFrame(Frame& f);
 
-  void BuildBoxes(vtkImageData* input, std::vector<double>& boxes) const;
+  bool BuildCropping(vtkImageData* input, double cut[6]) const;
   void BuildPlanes(std::vector<double>& planes) const;
   bool ScreenRect(vtkRenderer* ren, vtkVolume* vol, int w, int h, int rect[4]) const;
   void ReportFrameCosts(vtkOpenGLRenderWindow* win);

@@ -1,17 +1,15 @@
 //VTK::System::Dec
 // hybridvr hole filling: resume a ray where the slab pass left it (after N steps) and integrate
-// its remaining steps, from the same segments.
+// its remaining steps, over the same spans.
 //HYBRID::Features
 uniform sampler2D slabTex;
-uniform isampler2D indexTex;     // this tile's rays: first segment, segments, steps
-uniform ivec2 tileOrigin;
 uniform int slabSteps;
 #ifdef HYBRID_HOLE_PIXELS
-uniform vec2 viewSize;
 in vec2 texCoord;                // pixel mode: a viewport quad over the tile
 #endif
 //VTK::Output::Dec
 //HYBRID::Integrate
+//HYBRID::Ray
 
 void main()
 {
@@ -22,10 +20,10 @@ void main()
 #else
   ivec2 pix = ivec2(gl_FragCoord.xy);
 #endif
-  ivec4 ray = texelFetch(indexTex, pix - tileOrigin, 0);
-  if (ray.z <= slabSteps)
+  HybridRay ray;
+  if (!hybridRay(pix, ray) || ray.packet.z <= slabSteps)
   {
-    discard; // the slab pass took every step of this ray: not a hole
+    discard; // no ray, or the slab pass took every step of its packet's rays
   }
   vec4 slab = texelFetch(slabTex, pix, 0);
 #ifdef HYBRID_COMPOSITE
@@ -39,7 +37,7 @@ void main()
   vec4 acc = slab;
 #endif
   vec4 comp = vec4(0.0);
-  hybridIntegrateSegments(ray.x, ray.y, slabSteps, 2147483647, acc, comp);
+  hybridIntegrateRay(ray, slabSteps, 2147483647, acc, comp);
 #ifdef HYBRID_COMPOSITE
   gl_FragData[0] = vec4(acc.rgb, acc.w - slab.w); // added to the slab's state when compositing
 #else

@@ -8,12 +8,16 @@
 
 uniform sampler3D volumeTex;
 uniform sampler2D tableTex;
-uniform samplerBuffer segmentTex; // per segment: (start.xyz, steps), (step.xyz, step length)
 uniform vec3 volumeDims;
 uniform vec2 tableMap;   // texel coordinate u = s * tableMap.x + tableMap.y
 uniform float tableSize;
 uniform float terminationDepth;
 uniform float kahanOne;  // 1.0 (see the compensated sums below)
+#ifdef HYBRID_CROPPING
+uniform vec3 cropLo;       // cropping planes in index space (the lower and upper of each axis)
+uniform vec3 cropHi;
+uniform int cropRegions;   // kept regions, bit x + 3y + 9z as vtkVolumeMapper numbers them
+#endif
 #ifdef HYBRID_PREINTEGRATED
 uniform sampler2D preintTex; // (color, sigma) averaged over the scalars from u_front to u_back
 uniform float preintScale;   // pre-integration grid coordinate per table texel
@@ -44,6 +48,15 @@ vec4 hybridPreintegrated(float sFront, float sBack)
 {
   vec2 u = vec2(hybridTexel(sFront), hybridTexel(sBack));
   return texture(preintTex, (u * preintScale + vec2(0.5)) / preintSize);
+}
+#endif
+
+#ifdef HYBRID_CROPPING
+// Whether index-space point q lies in a kept cropping region.
+bool hybridCropped(vec3 q)
+{
+  ivec3 r = ivec3(step(cropLo, q)) + ivec3(greaterThan(q, cropHi));
+  return ((cropRegions >> (r.x + 3 * r.y + 9 * r.z)) & 1) != 0;
 }
 #endif
 
@@ -114,9 +127,21 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
   float s = hybridScalar(q);
   vec4 tf = hybridPreintegrated(front, s);
   front = s;
+#ifdef HYBRID_CROPPING
+  if (!hybridCropped(q))
+  {
+    return false;
+  }
+#endif
   return hybridComposite(tf, q, dq, ds, acc, comp);
 #else
   vec3 q = q0 + float(k) * dq;
+#ifdef HYBRID_CROPPING
+  if (!hybridCropped(q))
+  {
+    return false;
+  }
+#endif
   float s = hybridScalar(q);
 #if defined(HYBRID_COMPOSITE)
   return hybridComposite(hybridTable(s), q, dq, ds, acc, comp);
@@ -169,32 +194,6 @@ bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout ve
     {
       return true;
     }
-  }
-  return false;
-}
-
-// Integrate the ray's segments [first, first + count) from its step `skip` (counted across the
-// segments) for at most `budget` steps. Returns true when the ray is saturated.
-bool hybridIntegrateSegments(int first, int count, int skip, int budget, inout vec4 acc,
-  inout vec4 comp)
-{
-  for (int i = 0; i < count && budget > 0; ++i)
-  {
-    vec4 start = texelFetch(segmentTex, 2 * (first + i));
-    int n = int(start.w);
-    if (skip >= n)
-    {
-      skip -= n;
-      continue;
-    }
-    vec4 step = texelFetch(segmentTex, 2 * (first + i) + 1);
-    int m = min(n - skip, budget);
-    if (hybridIntegrate(start.xyz + float(skip) * step.xyz, step.xyz, step.w, m, acc, comp))
-    {
-      return true;
-    }
-    budget -= m;
-    skip = 0;
   }
   return false;
 }

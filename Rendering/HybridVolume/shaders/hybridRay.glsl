@@ -1,0 +1,143 @@
+// hybridvr: each pixel's ray, built on the GPU exactly as vtkHybridRayGenerator::PixelRange and
+// PixelSegments build it on the CPU: from the near to the far plane (lambda 0 to 1), clipped to
+// the volume box, the clipping planes and the opaque geometry's depth, over the non-empty spans
+// the CPU found for the pixel's packet. Inserted at //HYBRID::Ray.
+uniform mat4 ndcToWorld;
+uniform mat4 worldToIndex;
+uniform vec2 viewSize;
+uniform float sampleDistance;     // world units
+uniform vec3 boxMin;              // the volume's box in index space
+uniform vec3 boxMax;
+uniform isampler2D packetTex;     // per packet of the tile: first span, spans, step bound, flags
+uniform samplerBuffer spanTex;    // (lambda0, lambda1) a span
+uniform int packetSize;
+uniform ivec2 tileOrigin;         // the tile's lower-left pixel in the viewport
+#ifdef HYBRID_PLANES
+uniform vec4 clipPlanes[HYBRID_PLANES]; // world space: n.x + d >= 0 is kept
+#endif
+#ifdef HYBRID_DEPTH
+uniform sampler2D depthTex;       // window depth of the viewport's opaque geometry
+#endif
+
+struct HybridRay
+{
+  vec3 qn;      // index-space point at lambda 0 (the near plane)
+  vec3 dq;      // index-space change per unit of lambda
+  float far;    // world length of the near-far segment
+  float lo;     // the clipped lambda range
+  float hi;
+  float offset; // first sample within the first step (fraction of a step)
+  ivec4 packet;
+};
+
+#ifdef HYBRID_JITTER
+// The fixed per-pixel offset of vtkHybridRayGenerator (the same integer hash).
+float hybridPixelHash(ivec2 p)
+{
+  uint h = (uint(p.x) * 0x8da6b343u) ^ (uint(p.y) * 0xd8163841u);
+  h ^= h >> 15u;
+  h *= 0x2c1b3c6du;
+  h ^= h >> 12u;
+  h *= 0x297a2d39u;
+  h ^= h >> 15u;
+  return float(h >> 8u) * (1.0 / 16777216.0);
+}
+#endif
+
+bool hybridRay(ivec2 pix, out HybridRay r)
+{
+  r.packet = texelFetch(packetTex, (pix - tileOrigin) / packetSize, 0);
+  if (r.packet.y <= 0)
+  {
+    return false;
+  }
+  vec2 ndc = 2.0 * (vec2(pix) + vec2(0.5)) / viewSize - vec2(1.0);
+  vec4 hn = ndcToWorld * vec4(ndc, -1.0, 1.0);
+  vec4 hf = ndcToWorld * vec4(ndc, 1.0, 1.0);
+  vec3 pn = hn.xyz / hn.w;
+  vec3 dirWorld = hf.xyz / hf.w - pn;
+  r.far = length(dirWorld);
+  r.qn = (worldToIndex * vec4(pn, 1.0)).xyz;
+  r.dq = (worldToIndex * vec4(dirWorld, 0.0)).xyz;
+  // The box, as slabs (a zero direction component becomes a tiny one: no 0 * inf).
+  vec3 d = mix(r.dq, vec3(1.0e-30), equal(r.dq, vec3(0.0)));
+  // (A sliver wider than the box: a ray along a face stays in, whatever the float rounding.)
+  vec3 t0 = (boxMin - vec3(1.0e-3) - r.qn) / d;
+  vec3 t1 = (boxMax + vec3(1.0e-3) - r.qn) / d;
+  vec3 tNear = min(t0, t1);
+  vec3 tFar = max(t0, t1);
+  r.lo = max(max(max(tNear.x, tNear.y), tNear.z), 0.0);
+  r.hi = min(min(min(tFar.x, tFar.y), tFar.z), 1.0);
+#ifdef HYBRID_PLANES
+  for (int i = 0; i < HYBRID_PLANES; ++i)
+  {
+    float s0 = dot(clipPlanes[i].xyz, pn) + clipPlanes[i].w;
+    float ds = dot(clipPlanes[i].xyz, dirWorld);
+    if (ds == 0.0)
+    {
+      if (s0 < 0.0)
+      {
+        return false;
+      }
+    }
+    else if (ds > 0.0)
+    {
+      r.lo = max(r.lo, -s0 / ds);
+    }
+    else
+    {
+      r.hi = min(r.hi, -s0 / ds);
+    }
+  }
+#endif
+#ifdef HYBRID_DEPTH
+  float z = texelFetch(depthTex, pix, 0).r;
+  if (z < 1.0)
+  {
+    vec4 h = ndcToWorld * vec4(ndc, 2.0 * z - 1.0, 1.0);
+    r.hi = min(r.hi, dot(h.xyz / h.w - pn, dirWorld) / (r.far * r.far));
+  }
+#endif
+#if defined(HYBRID_COMPOSITE) && defined(HYBRID_PREINTEGRATED)
+  r.offset = 0.0;
+#elif defined(HYBRID_JITTER)
+  r.offset = hybridPixelHash(pix);
+#else
+  r.offset = 0.5;
+#endif
+  return r.hi > r.lo;
+}
+
+// Integrate the ray's steps [skip, skip + budget) (counted across its spans): each span of world
+// length L gets ceil(L / sampleDistance) equal steps. Returns true when the ray is saturated.
+bool hybridIntegrateRay(HybridRay r, int skip, int budget, inout vec4 acc, inout vec4 comp)
+{
+  for (int i = 0; i < r.packet.y && budget > 0; ++i)
+  {
+    vec2 span = texelFetch(spanTex, r.packet.x + i).xy;
+    float a = max(span.x, r.lo);
+    float b = min(span.y, r.hi);
+    float len = (b - a) * r.far;
+    if (!(len > 0.0))
+    {
+      continue;
+    }
+    int n = max(1, int(ceil(len / sampleDistance - 1.0e-6)));
+    if (skip >= n)
+    {
+      skip -= n;
+      continue;
+    }
+    float dl = (b - a) / float(n);
+    vec3 step = r.dq * dl;
+    vec3 q0 = r.qn + (a + (float(skip) + r.offset) * dl) * r.dq;
+    int m = min(n - skip, budget);
+    if (hybridIntegrate(q0, step, dl * r.far, m, acc, comp))
+    {
+      return true;
+    }
+    budget -= m;
+    skip = 0;
+  }
+  return false;
+}
