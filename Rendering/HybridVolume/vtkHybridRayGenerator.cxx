@@ -450,18 +450,26 @@ void vtkHybridRayGenerator::GeneratePacket(
   {
     bound += std::ceil((spans[k + 1] - spans[k]) * farMax / d) + 1.0;
   }
+  // Spans are stored relative to the packet's reference lambda (its entry, as a float): the
+  // GPU measures lengths from there, without the cancellation of two nearby absolute lambdas.
+  // (In units of 2^-24: exact as an integer and as a float, on both sides; GLSL 1.50 has no
+  // intBitsToFloat.)
+  const int32_t referenceUnits =
+    static_cast<int32_t>(std::llround(std::min(std::max(lambdaLo, 0.0), 1.0) * 16777216.0));
+  const double reference = referenceUnits / 16777216.0;
   index[0] = static_cast<int32_t>(row.Spans.size() / 2); // row-local until concatenated
   index[1] = static_cast<int32_t>(spans.size() / 2);
   index[2] = static_cast<int32_t>(std::min(bound, 2147483647.0));
-  index[3] = refused ? 1 : 0;
+  index[3] = referenceUnits;
   for (double v : spans)
   {
-    row.Spans.push_back(static_cast<float>(v));
+    row.Spans.push_back(static_cast<float>(v - reference));
   }
   const double pixels = static_cast<double>(cols) * rows;
   row.Rays += static_cast<vtkIdType>(pixels);
   ++row.Packets;
   row.RefusedPackets += refused ? 1 : 0;
+  (void)refused;
   row.PlannedSamples += bound * pixels;
   row.SlabSamples += std::min(bound, static_cast<double>(this->SlabSteps)) * pixels;
   row.BoxSamples += std::ceil((lambdaHi - lambdaLo) * farMax / d) * pixels;
@@ -473,22 +481,24 @@ void vtkHybridRayGenerator::GeneratePacket(
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayGenerator::PixelRange(
-  int px, int py, double qn[3], double dq[3], double& far, double& lo, double& hi) const
+bool vtkHybridRayGenerator::PixelRange(int px, int py, double reference, double qn[3],
+  double dq[3], double& far, double& lo, double& hi) const
 {
-  // What hybridRay.glsl does for a pixel, in double.
+  // What hybridRay.glsl does for a pixel, in double: lambda measured from `reference` (qn is
+  // the ray's point there).
   double pn[3], dir[3];
   if (!this->RayThrough(px, py, pn, dir, far))
   {
     return false;
   }
+  for (int a = 0; a < 3; ++a)
+  {
+    pn[a] += reference * far * dir[a];
+  }
   this->ToIndex(pn, dir, far, qn, dq);
-  lo = 0.0;
-  hi = 1.0;
-  const double* v = this->VolumeBox;
-  const double box[6] = { v[0] - 1e-3, v[1] + 1e-3, v[2] - 1e-3, v[3] + 1e-3, v[4] - 1e-3,
-    v[5] + 1e-3 }; // as hybridRay.glsl
-  if (!ClipBox(qn, dq, box, lo, hi))
+  lo = -reference;
+  hi = 1.0 - reference;
+  if (!ClipBox(qn, dq, this->VolumeBox, lo, hi))
   {
     return false;
   }
@@ -551,7 +561,8 @@ double vtkHybridRayGenerator::PixelSegments(
   }
   const int32_t* index = &tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i)];
   double qn[3], dq[3], far, lo, hi;
-  if (index[1] <= 0 || !this->PixelRange(px, py, qn, dq, far, lo, hi))
+  const double reference = index[3] / 16777216.0;
+  if (index[1] <= 0 || !this->PixelRange(px, py, reference, qn, dq, far, lo, hi))
   {
     return 0.0;
   }

@@ -148,8 +148,8 @@ protected:
   bool RayThrough(double px, double py, double pn[3], double dir[3], double& far) const;
   void ToIndex(const double pn[3], const double dir[3], double far, double qn[3], double dq[3]) const;
   void GeneratePacket(vtkHybridRayTile& tile, int i, int j, Scratch& scratch) const;
-  bool PixelRange(int px, int py, double qn[3], double dq[3], double& far, double& lo,
-    double& hi) const;
+  bool PixelRange(int px, int py, double reference, double qn[3], double dq[3], double& far,
+    double& lo, double& hi) const;
 
   int Width = 0, Height = 0;
   double NDCToWorld[16];

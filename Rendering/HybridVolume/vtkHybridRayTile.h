@@ -11,7 +11,9 @@
  * nothing); the hole-filling pass resumes where the slab stopped. Indices are integers.
  *
  * Per packet: first span, number of spans, an upper bound of the steps of any of its rays, and
- * a flag (1: the traversal was refused, the packet's span covers its whole depth).
+ * the packet's reference lambda (a float's bits): spans are stored relative to it, so that the
+ * GPU measures a span's length without cancelling two nearby absolute lambdas (the reference in
+ * units of 2^-24, exact as an integer and as a float).
  */
 #ifndef vtkHybridRayTile_h
 #define vtkHybridRayTile_h
@@ -30,14 +32,14 @@ struct vtkHybridHoleRay
 
 struct vtkHybridRayTile
 {
-  /// Integers per packet in Index: first span, number of spans, step bound, flags.
+  /// Integers per packet in Index: first span, number of spans, step bound, reference lambda.
   static constexpr int IndexComponents = 4;
 
   int X0 = 0, Y0 = 0, Width = 0, Height = 0;
   int PacketSize = 1;
   int PacketsX = 0, PacketsY = 0;
   std::vector<int32_t> Index;            ///< IndexComponents ints a packet, row 0 at the bottom
-  std::vector<float> Spans;              ///< 2 floats (lambda0, lambda1) a span
+  std::vector<float> Spans;              ///< 2 floats a span: lambda0, lambda1 - reference
   std::vector<vtkHybridHoleRay> Holes;   ///< rays with steps left after the slab (see below)
   std::vector<uint8_t> PredictedSaturated; ///< per hole: the CPU proved the slab saturates it
   /// Holes lists every ray with steps left (HolesExact), or is empty and HoleCandidates counts

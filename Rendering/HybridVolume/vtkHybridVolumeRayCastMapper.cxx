@@ -436,8 +436,17 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
 {
   const bool preintegrated = f.Features.PreIntegration;
   vtkHybridRayGenerator* gen = this->Generator;
+  // The box spanned by the voxel centers, a sliver wider along the axes it has extent in, so
+  // that a ray along a face stays inside whatever the float rounding of the GPU's ray (a
+  // one-voxel-thin axis stays thin: rays meet it over zero length).
   const int* dims = this->Volume->GetDimensions();
-  const double box[6] = { 0.0, dims[0] - 1.0, 0.0, dims[1] - 1.0, 0.0, dims[2] - 1.0 };
+  double box[6];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double sliver = dims[a] > 1 ? 1e-4 : 0.0;
+    box[2 * a] = -sliver;
+    box[2 * a + 1] = dims[a] - 1.0 + sliver;
+  }
   gen->SetViewport(f.Width, f.Height);
   gen->SetNDCToWorld(f.NDCToWorld);
   gen->SetWorldToIndex(f.WorldToIndex);

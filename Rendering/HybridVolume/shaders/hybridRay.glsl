@@ -6,10 +6,11 @@ uniform mat4 ndcToWorld;
 uniform mat4 worldToIndex;
 uniform vec2 viewSize;
 uniform float sampleDistance;     // world units
-uniform vec3 boxMin;              // the volume's box in index space
+uniform vec3 boxMin;              // the volume's box in index space (a sliver wider: see the mapper)
 uniform vec3 boxMax;
-uniform isampler2D packetTex;     // per packet of the tile: first span, spans, step bound, flags
-uniform samplerBuffer spanTex;    // (lambda0, lambda1) a span
+uniform isampler2D packetTex;     // per packet of the tile: first span, spans, step bound, and
+                                  // the packet's reference lambda (in units of 2^-24)
+uniform samplerBuffer spanTex;    // (lambda0, lambda1) a span, minus the reference
 uniform int packetSize;
 uniform ivec2 tileOrigin;         // the tile's lower-left pixel in the viewport
 #ifdef HYBRID_PLANES
@@ -21,10 +22,10 @@ uniform sampler2D depthTex;       // window depth of the viewport's opaque geome
 
 struct HybridRay
 {
-  vec3 qn;      // index-space point at lambda 0 (the near plane)
+  vec3 qn;      // index-space point at the packet's reference lambda
   vec3 dq;      // index-space change per unit of lambda
   float far;    // world length of the near-far segment
-  float lo;     // the clipped lambda range
+  float lo;     // the clipped lambda range, from the reference
   float hi;
   float offset; // first sample within the first step (fraction of a step)
   ivec4 packet;
@@ -57,17 +58,20 @@ bool hybridRay(ivec2 pix, out HybridRay r)
   vec3 pn = hn.xyz / hn.w;
   vec3 dirWorld = hf.xyz / hf.w - pn;
   r.far = length(dirWorld);
+  // Lambda is measured from the packet's reference (near the volume), so that lengths come out
+  // exact even when the volume is a small part of the near-far range.
+  float reference = float(r.packet.w) * (1.0 / 16777216.0);
+  pn += reference * dirWorld;
   r.qn = (worldToIndex * vec4(pn, 1.0)).xyz;
   r.dq = (worldToIndex * vec4(dirWorld, 0.0)).xyz;
   // The box, as slabs (a zero direction component becomes a tiny one: no 0 * inf).
   vec3 d = mix(r.dq, vec3(1.0e-30), equal(r.dq, vec3(0.0)));
-  // (A sliver wider than the box: a ray along a face stays in, whatever the float rounding.)
-  vec3 t0 = (boxMin - vec3(1.0e-3) - r.qn) / d;
-  vec3 t1 = (boxMax + vec3(1.0e-3) - r.qn) / d;
+  vec3 t0 = (boxMin - r.qn) / d;
+  vec3 t1 = (boxMax - r.qn) / d;
   vec3 tNear = min(t0, t1);
   vec3 tFar = max(t0, t1);
-  r.lo = max(max(max(tNear.x, tNear.y), tNear.z), 0.0);
-  r.hi = min(min(min(tFar.x, tFar.y), tFar.z), 1.0);
+  r.lo = max(max(max(tNear.x, tNear.y), tNear.z), -reference);
+  r.hi = min(min(min(tFar.x, tFar.y), tFar.z), 1.0 - reference);
 #ifdef HYBRID_PLANES
   for (int i = 0; i < HYBRID_PLANES; ++i)
   {
