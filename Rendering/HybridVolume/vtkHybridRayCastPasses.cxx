@@ -242,13 +242,13 @@ bool vtkHybridRayCastPasses::UploadVolume(
     this->VolumeTexture->SetWrapS(vtkTextureObject::ClampToEdge);
     this->VolumeTexture->SetWrapT(vtkTextureObject::ClampToEdge);
     this->VolumeTexture->SetWrapR(vtkTextureObject::ClampToEdge);
-    if (!this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT,
-          const_cast<float*>(volume->GetData())) ||
+    if (!this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, volume->GetGPUType(),
+          const_cast<void*>(volume->GetGPUData())) ||
       !this->CheckGLErrors("volume upload"))
     {
       this->Error = "could not create the volume's 3D texture of " + std::to_string(dims[0]) +
         "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
-        " floats (out of GPU memory?)" + (this->Error.empty() ? "" : ": " + this->Error);
+        " voxels (out of GPU memory?)" + (this->Error.empty() ? "" : ": " + this->Error);
       this->VolumeTexture->ReleaseGraphicsResources(win);
       return false;
     }
@@ -263,6 +263,8 @@ bool vtkHybridRayCastPasses::UploadVolume(
     this->VolumeLinear = linear;
   }
   std::copy(dims, dims + 3, this->Dims);
+  this->VolumeMap[0] = static_cast<float>(volume->GetGPUScale());
+  this->VolumeMap[1] = static_cast<float>(volume->GetGPUBias());
   return true;
 }
 
@@ -405,6 +407,7 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   const float dims[3] = { static_cast<float>(this->Dims[0]), static_cast<float>(this->Dims[1]),
     static_cast<float>(this->Dims[2]) };
   p->SetUniform3f("volumeDims", dims);
+  p->SetUniform2f("volumeMap", this->VolumeMap);
   p->SetUniform2f("tableMap", this->TableMap);
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);

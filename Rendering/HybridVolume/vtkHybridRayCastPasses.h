@@ -225,6 +225,7 @@ protected:
   int Width = 0, Height = 0;
   int SlabSteps = 32;
   int Dims[3] = { 0, 0, 0 };
+  float VolumeMap[2] = { 1.0f, 0.0f }; // fetched value -> normalized scalar
   float TableMap[2] = { 1.0f, 0.0f };
   float TableSize = 1.0f;
   float UnitDistance = 1.0f;

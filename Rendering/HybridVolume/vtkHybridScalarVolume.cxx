@@ -137,12 +137,95 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
       out[i] = static_cast<float>((v - lo) * scale);
     }
   });
+  this->BuildGPUData(scalars);
   this->InputTime = t;
   this->LastInput = image;
   this->LastArray = arrayName ? arrayName : "";
   this->Modified();
   this->BuildTime = this->GetMTime();
   return true;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
+{
+  // 8- and 16-bit scalars go to the GPU as they are (normalized integers, 1 or 2 bytes a
+  // voxel: less memory, faster fetches); the shader maps a fetched value v in [0, 1] back to
+  // the normalized scalar with v * GPUScale + GPUBias. Everything else goes as the floats of
+  // Data.
+  const int type = scalars->GetDataType();
+  const vtkIdType count = static_cast<vtkIdType>(this->Data.size());
+  const double lo = this->Range[0], width = this->Range[1] - this->Range[0];
+  double typeMin = 0.0, levels = 0.0;
+  switch (type)
+  {
+    case VTK_UNSIGNED_CHAR:
+      levels = 255.0;
+      break;
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      typeMin = -128.0;
+      levels = 255.0;
+      break;
+    case VTK_UNSIGNED_SHORT:
+      levels = 65535.0;
+      break;
+    case VTK_SHORT:
+      typeMin = -32768.0;
+      levels = 65535.0;
+      break;
+    default:
+      break;
+  }
+  this->GPUData8.clear();
+  this->GPUData16.clear();
+  if (levels == 0.0)
+  {
+    this->GPUType = VTK_FLOAT;
+    this->GPUScale = 1.0;
+    this->GPUBias = 0.0;
+    return;
+  }
+  this->GPUScale = levels / width;
+  this->GPUBias = (typeMin - lo) / width;
+  if (levels == 255.0)
+  {
+    this->GPUType = VTK_UNSIGNED_CHAR;
+    this->GPUData8.resize(count);
+    uint8_t* out = this->GPUData8.data();
+    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        out[i] = static_cast<uint8_t>(scalars->GetComponent(i, 0) - typeMin);
+      }
+    });
+  }
+  else
+  {
+    this->GPUType = VTK_UNSIGNED_SHORT;
+    this->GPUData16.resize(count);
+    uint16_t* out = this->GPUData16.data();
+    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        out[i] = static_cast<uint16_t>(scalars->GetComponent(i, 0) - typeMin);
+      }
+    });
+  }
+}
+
+//------------------------------------------------------------------------------
+const void* vtkHybridScalarVolume::GetGPUData() const
+{
+  switch (this->GPUType)
+  {
+    case VTK_UNSIGNED_CHAR:
+      return this->GPUData8.data();
+    case VTK_UNSIGNED_SHORT:
+      return this->GPUData16.data();
+    default:
+      return this->Data.data();
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -153,4 +236,5 @@ void vtkHybridScalarVolume::PrintSelf(ostream& os, vtkIndent indent)
      << this->Dimensions[2] << "\n";
   os << indent << "Range: " << this->Range[0] << " " << this->Range[1] << "\n";
   os << indent << "NonFinite: " << this->NonFinite << "\n";
+  os << indent << "GPUType: " << vtkImageScalarTypeNameMacro(this->GPUType) << "\n";
 }

@@ -19,9 +19,11 @@
 
 #include <algorithm> // for std::min
 #include <cmath>     // for std::floor
+#include <cstdint>   // for uint8_t, uint16_t
 #include <string>    // for std::string
 #include <vector>    // for std::vector
 
+class vtkDataArray;
 class vtkImageData;
 
 class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridScalarVolume : public vtkObject
@@ -44,6 +46,19 @@ public:
   const float* GetData() const { return this->Data.data(); }
   /// Number of non-finite voxels that were replaced.
   vtkIdType GetNumberOfNonFiniteVoxels() const { return this->NonFinite; }
+  ///@{
+  /**
+   * What the GPU gets: GetGPUData() holds GetGPUType() voxels (VTK_UNSIGNED_CHAR or
+   * VTK_UNSIGNED_SHORT for 8- and 16-bit scalars, as normalized integers; else the floats of
+   * GetData()); a fetched value v in [0, 1] is the normalized scalar v * GetGPUScale() +
+   * GetGPUBias().
+   */
+  const void* GetGPUData() const;
+  int GetGPUType() const { return this->GPUType; }
+  double GetGPUScale() const { return this->GPUScale; }
+  double GetGPUBias() const { return this->GPUBias; }
+  ///@}
+
   /// Time of the last conversion (the 3D texture and macro cells rebuild after it).
   vtkMTimeType GetBuildTime() const { return this->BuildTime; }
 
@@ -96,7 +111,14 @@ protected:
   vtkHybridScalarVolume();
   ~vtkHybridScalarVolume() override;
 
+  void BuildGPUData(vtkDataArray* scalars);
+
   std::vector<float> Data;
+  std::vector<uint8_t> GPUData8;
+  std::vector<uint16_t> GPUData16;
+  int GPUType = VTK_FLOAT;
+  double GPUScale = 1.0;
+  double GPUBias = 0.0;
   int Dimensions[3] = { 0, 0, 0 };
   double Range[2] = { 0.0, 1.0 };
   vtkIdType NonFinite = 0;

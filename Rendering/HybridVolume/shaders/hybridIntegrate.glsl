@@ -9,6 +9,7 @@
 uniform sampler3D volumeTex;
 uniform sampler2D tableTex;
 uniform vec3 volumeDims;
+uniform vec2 volumeMap;  // fetched value -> normalized scalar: v * volumeMap.x + volumeMap.y
 uniform vec2 tableMap;   // texel coordinate u = s * tableMap.x + tableMap.y
 uniform float tableSize;
 uniform float terminationDepth;
@@ -27,7 +28,7 @@ uniform float preintSize;
 
 float hybridScalar(vec3 q)
 {
-  return texture(volumeTex, (q + vec3(0.5)) / volumeDims).r;
+  return texture(volumeTex, (q + vec3(0.5)) / volumeDims).r * volumeMap.x + volumeMap.y;
 }
 
 float hybridTexel(float s)
