@@ -149,8 +149,8 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
 //------------------------------------------------------------------------------
 void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
 {
-  // 8- and 16-bit scalars go to the GPU as they are (normalized integers, 1 or 2 bytes a
-  // voxel: less memory, faster fetches); the shader maps a fetched value v in [0, 1] back to
+  // 8- and 16-bit scalars go to the GPU as normalized 16-bit integers (2 bytes a voxel instead
+  // of 4: less memory, faster fetches); the shader maps a fetched value v in [0, 1] back to
   // the normalized scalar with v * GPUScale + GPUBias. Everything else goes as the floats of
   // Data.
   const int type = scalars->GetDataType();
@@ -177,7 +177,6 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
     default:
       break;
   }
-  this->GPUData8.clear();
   this->GPUData16.clear();
   if (levels == 0.0)
   {
@@ -188,30 +187,19 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   }
   this->GPUScale = levels / width;
   this->GPUBias = (typeMin - lo) / width;
-  if (levels == 255.0)
-  {
-    this->GPUType = VTK_UNSIGNED_CHAR;
-    this->GPUData8.resize(count);
-    uint8_t* out = this->GPUData8.data();
-    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        out[i] = static_cast<uint8_t>(scalars->GetComponent(i, 0) - typeMin);
-      }
-    });
-  }
-  else
-  {
-    this->GPUType = VTK_UNSIGNED_SHORT;
-    this->GPUData16.resize(count);
-    uint16_t* out = this->GPUData16.data();
-    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        out[i] = static_cast<uint16_t>(scalars->GetComponent(i, 0) - typeMin);
-      }
-    });
-  }
+  // 8-bit scalars go as 16-bit ones too (v * 257): some rasterizers (llvmpipe) filter 8-bit
+  // textures in 8-bit arithmetic, which moves interpolated values by whole units of the data.
+  const double factor = levels == 255.0 ? 257.0 : 1.0;
+  this->GPUType = VTK_UNSIGNED_SHORT;
+  this->GPUScale = levels / width;
+  this->GPUData16.resize(count);
+  uint16_t* out = this->GPUData16.data();
+  vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      out[i] = static_cast<uint16_t>((scalars->GetComponent(i, 0) - typeMin) * factor);
+    }
+  });
 }
 
 //------------------------------------------------------------------------------
@@ -219,8 +207,6 @@ const void* vtkHybridScalarVolume::GetGPUData() const
 {
   switch (this->GPUType)
   {
-    case VTK_UNSIGNED_CHAR:
-      return this->GPUData8.data();
     case VTK_UNSIGNED_SHORT:
       return this->GPUData16.data();
     default:

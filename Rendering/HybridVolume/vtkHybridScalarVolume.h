@@ -48,10 +48,9 @@ public:
   vtkIdType GetNumberOfNonFiniteVoxels() const { return this->NonFinite; }
   ///@{
   /**
-   * What the GPU gets: GetGPUData() holds GetGPUType() voxels (VTK_UNSIGNED_CHAR or
-   * VTK_UNSIGNED_SHORT for 8- and 16-bit scalars, as normalized integers; else the floats of
-   * GetData()); a fetched value v in [0, 1] is the normalized scalar v * GetGPUScale() +
-   * GetGPUBias().
+   * What the GPU gets: GetGPUData() holds GetGPUType() voxels (VTK_UNSIGNED_SHORT for 8- and
+   * 16-bit scalars, as normalized integers; else the floats of GetData()); a fetched value v in
+   * [0, 1] is the normalized scalar v * GetGPUScale() + GetGPUBias().
    */
   const void* GetGPUData() const;
   int GetGPUType() const { return this->GPUType; }
@@ -114,7 +113,6 @@ protected:
   void BuildGPUData(vtkDataArray* scalars);
 
   std::vector<float> Data;
-  std::vector<uint8_t> GPUData8;
   std::vector<uint16_t> GPUData16;
   int GPUType = VTK_FLOAT;
   double GPUScale = 1.0;
