@@ -98,6 +98,8 @@ vtkIdType vtkHybridMacroCellGrid::Classify(vtkHybridTransferFunctionTable* table
   });
   this->NonEmpty = nonEmpty;
   this->ComputeDistances();
+  this->Modified();
+  this->ClassifyTime = this->GetMTime();
   return this->NonEmpty;
 }
 

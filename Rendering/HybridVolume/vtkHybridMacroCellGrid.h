@@ -62,6 +62,11 @@ public:
   }
   vtkMTimeType GetRangesTime() const { return this->RangesTime; }
 
+  /// The exact empty flags (1: empty), x fastest, GetGridDimensions() blocks.
+  const std::vector<uint8_t>& GetEmptyFlags() const { return this->Empty; }
+  /// Time of the last Classify (the GPU's occupancy texture follows it).
+  vtkMTimeType GetClassifyTime() const { return this->ClassifyTime; }
+
   /**
    * Append to `segments` (pairs t0, t1) the parts of [tIn, tOut] of the ray q(t) = q0 + t * dq
    * (index space) that cross non-empty blocks, front to back, adjacent blocks merged.
@@ -116,6 +121,7 @@ protected:
   std::vector<uint8_t> Empty;
   vtkIdType NonEmpty = 0;
   vtkMTimeType RangesTime = 0;
+  vtkMTimeType ClassifyTime = 0;
   vtkMTimeType SourceTime = 0;
   int SourceBlockSize = 0;
 

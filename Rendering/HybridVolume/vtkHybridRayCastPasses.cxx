@@ -614,6 +614,38 @@ bool vtkHybridRayCastPasses::SetRays(vtkOpenGLRenderWindow* win, const vtkHybrid
 }
 
 //------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UploadOccupancy(vtkOpenGLRenderWindow* win, const int dims[3],
+  double blockSize, const std::vector<uint8_t>& empty, vtkMTimeType time)
+{
+  this->BlockSize = static_cast<float>(blockSize);
+  if (time == this->OccupancyTime && this->OccupancyTexture->GetHandle())
+  {
+    return true;
+  }
+  std::vector<uint8_t> occupied(empty.size());
+  for (size_t i = 0; i < empty.size(); ++i)
+  {
+    occupied[i] = empty[i] ? 0 : 255;
+  }
+  vtkTextureObject* tex = this->OccupancyTexture;
+  tex->ReleaseGraphicsResources(win);
+  tex->SetContext(win);
+  tex->SetMinificationFilter(vtkTextureObject::Nearest);
+  tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetWrapR(vtkTextureObject::ClampToEdge);
+  if (!tex->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_CHAR, occupied.data()))
+  {
+    this->Error = "could not create the macro-cell occupancy texture";
+    return false;
+  }
+  std::copy(dims, dims + 3, this->OccupancyDims);
+  this->OccupancyTime = time;
+  return this->CheckGLErrors("occupancy upload");
+}
+
+//------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::SetRayUniforms(
   vtkShaderProgram* p, const vtkHybridRayTile* tile, int slot)
 {
@@ -637,6 +669,15 @@ void vtkHybridRayCastPasses::SetRayUniforms(
   {
     this->DepthTexture->Activate();
     p->SetUniformi("depthTex", this->DepthTexture->GetTextureUnit());
+  }
+  if (this->Features.Trim)
+  {
+    this->OccupancyTexture->Activate();
+    p->SetUniformi("occupancyTex", this->OccupancyTexture->GetTextureUnit());
+    const float dims[3] = { static_cast<float>(this->OccupancyDims[0]),
+      static_cast<float>(this->OccupancyDims[1]), static_cast<float>(this->OccupancyDims[2]) };
+    p->SetUniform3f("gridDims", dims);
+    p->SetUniformf("blockSize", this->BlockSize);
   }
   if (this->Features.Cropping)
   {
@@ -674,6 +715,10 @@ bool vtkHybridRayCastPasses::DrawSlab(
     if (this->Features.Depth)
     {
       this->DepthTexture->Deactivate();
+    }
+    if (this->Features.Trim)
+    {
+      this->OccupancyTexture->Deactivate();
     }
     this->DeactivateIntegrationTextures();
   }
@@ -815,6 +860,10 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
     if (this->Features.Depth)
     {
       this->DepthTexture->Deactivate();
+    }
+    if (this->Features.Trim)
+    {
+      this->OccupancyTexture->Deactivate();
     }
     this->SlabTexture->Deactivate();
     this->DeactivateIntegrationTextures();
@@ -999,6 +1048,8 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   this->PreIntegrationTexture->ReleaseGraphicsResources(win);
   this->GradientTableTexture->ReleaseGraphicsResources(win);
   this->DepthTexture->ReleaseGraphicsResources(win);
+  this->OccupancyTexture->ReleaseGraphicsResources(win);
+  this->OccupancyTime = 0;
   this->UploadedGradientTable.clear();
   this->SlabTexture->ReleaseGraphicsResources(win);
   this->HoleTexture->ReleaseGraphicsResources(win);
@@ -1033,7 +1084,7 @@ void vtkHybridRayCastPasses::AbandonGraphicsResources()
   this->CompositeQuad[1].reset();
   this->ProgramsReady = false;
   this->Timer->AbandonGraphicsResources();
-  this->VolumeTime = this->TableTime = this->PreIntegrationTime = 0;
+  this->VolumeTime = this->TableTime = this->PreIntegrationTime = this->OccupancyTime = 0;
   this->UploadedGradientTable.clear();
   this->Width = this->Height = 0;
   this->HasResources = false;

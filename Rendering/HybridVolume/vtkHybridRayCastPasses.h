@@ -161,6 +161,13 @@ public:
   /// The rays of this frame (after BeginFrame; uploads the depth texture when given).
   bool SetRays(vtkOpenGLRenderWindow* win, const vtkHybridRayParameters& rays);
 
+  /**
+   * The exact macro-cell grid for span trimming (features.Trim): empty flags (1: empty),
+   * x fastest, uploaded when `time` changed.
+   */
+  bool UploadOccupancy(vtkOpenGLRenderWindow* win, const int dims[3], double blockSize,
+    const std::vector<uint8_t>& empty, vtkMTimeType time);
+
   /// Shading / gradient-opacity values for this frame (used when those features are on).
   bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
 
@@ -202,6 +209,10 @@ protected:
   vtkNew<vtkTextureObject> PreIntegrationTexture;
   vtkNew<vtkTextureObject> GradientTableTexture;
   vtkNew<vtkTextureObject> DepthTexture;
+  vtkNew<vtkTextureObject> OccupancyTexture;
+  int OccupancyDims[3] = { 0, 0, 0 };
+  float BlockSize = 8.0f;
+  vtkMTimeType OccupancyTime = 0;
   vtkHybridRayParameters Rays;
   vtkNew<vtkTextureObject> SlabTexture;
   vtkNew<vtkTextureObject> HoleTexture;

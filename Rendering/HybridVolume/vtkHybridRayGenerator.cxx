@@ -568,11 +568,22 @@ double vtkHybridRayGenerator::PixelSegments(
   }
   const double d = this->SampleDistance;
   const double offset = this->PreIntegration ? 0.0 : (this->Jitter ? PixelHash(px, py) : 0.5);
+  const bool trim = this->Trim && this->Grid;
+  const double invDq[3] = { dq[0] != 0.0 ? 1.0 / dq[0] : 0.0, dq[1] != 0.0 ? 1.0 / dq[1] : 0.0,
+    dq[2] != 0.0 ? 1.0 / dq[2] : 0.0 };
   double total = 0.0;
   for (int k = 0; k < index[1]; ++k)
   {
-    const double a = std::max(lo, static_cast<double>(tile.Spans[2 * (index[0] + k)]));
-    const double b = std::min(hi, static_cast<double>(tile.Spans[2 * (index[0] + k) + 1]));
+    double a = std::max(lo, static_cast<double>(tile.Spans[2 * (index[0] + k)]));
+    double b = std::min(hi, static_cast<double>(tile.Spans[2 * (index[0] + k) + 1]));
+    if (trim && b > a)
+    {
+      a = this->Grid->SkipEmpty(qn, dq, invDq, a, b, 3);
+      if (b > a)
+      {
+        b = this->Grid->SkipEmpty(qn, dq, invDq, b, a, 3);
+      }
+    }
     const double L = (b - a) * far;
     if (!(L > 0.0))
     {
@@ -651,4 +662,5 @@ void vtkHybridRayGenerator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Jitter: " << this->Jitter << "\n";
   os << indent << "PreIntegration: " << this->PreIntegration << "\n";
   os << indent << "PacketSize: " << this->PacketSize << "\n";
+  os << indent << "Trim: " << this->Trim << "\n";
 }

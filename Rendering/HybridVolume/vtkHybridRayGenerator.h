@@ -95,6 +95,16 @@ public:
 
   ///@{
   /**
+   * Trim each span, per ray, to the ray's own macro cells (at most 3 cells at each end), as
+   * the GPU does with span trimming on (hybridRay.glsl): PixelSegments then returns the steps
+   * the GPU takes. Default off.
+   */
+  vtkSetMacro(Trim, bool);
+  vtkGetMacro(Trim, bool);
+  ///@}
+
+  ///@{
+  /**
    * Edge of the packets in pixels (1, 2, 4 or 8; tiles are multiples of it). Default 4. See
    * ChoosePacketSize().
    */
@@ -166,6 +176,7 @@ protected:
   bool Jitter = false;
   bool PreIntegration = false;
   int PacketSize = 4;
+  bool Trim = false;
 
 private:
   vtkHybridRayGenerator(const vtkHybridRayGenerator&) = delete;

@@ -93,6 +93,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("jittering");
   }
+  if (this->Trim)
+  {
+    names.emplace_back("span_trimming");
+  }
   if (this->GradientOpacity)
   {
     names.emplace_back("gradient_opacity");
@@ -143,6 +147,7 @@ bool vtkHybridShaderComposer::FragmentShader(
     defines += f.Depth ? "#define HYBRID_DEPTH\n" : "";
     defines += f.Cropping ? "#define HYBRID_CROPPING\n" : "";
     defines += f.Jitter ? "#define HYBRID_JITTER\n" : "";
+    defines += f.Trim ? "#define HYBRID_TRIM\n" : "";
     defines += shading ? "#define HYBRID_SHADING\n" : "";
     defines += gradientOpacity ? "#define HYBRID_GRADIENT_OPACITY\n" : "";
     defines += (shading || gradientOpacity) ? "#define HYBRID_GRADIENT\n" : "";

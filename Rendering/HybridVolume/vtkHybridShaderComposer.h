@@ -28,6 +28,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Depth = false;         ///< opaque geometry's depth clips the rays
   bool Cropping = false;      ///< per-sample cropping-region test
   bool Jitter = false;        ///< per-pixel jittered first sample
+  bool Trim = false;          ///< spans of the dilated grid trimmed to each ray's own macro cells
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
@@ -35,7 +36,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
       this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
       this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
       this->Compensated == o.Compensated && this->Planes == o.Planes && this->Depth == o.Depth &&
-      this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Unroll == o.Unroll;
+      this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Trim == o.Trim &&
+      this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

@@ -19,10 +19,10 @@ double Median(std::vector<double> v)
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// ABBA order over pairs: the alternative arm first in pairs 0, 3, 4, 7, 8, ...
+// ABBA order over pairs: the alternative arm first in every other pair (AB BA AB ...).
 bool AlternativeFirst(int pair)
 {
-  return ((pair + 1) / 2) % 2 == 0;
+  return pair % 2 == 0;
 }
 }
 
@@ -40,6 +40,10 @@ int vtkHybridStageGovernor::AddKnob(const char* name, bool initial)
 std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector<bool>& eligible)
 {
   const int n = this->GetNumberOfKnobs();
+  if (this->QuietUntil < 0)
+  {
+    this->QuietUntil = id + this->SettlingFrames; // the first frames compile and upload
+  }
   auto canExplore = [&](int k) { return k < static_cast<int>(eligible.size()) && eligible[k]; };
   if (this->Exploring >= 0 && !canExplore(this->Exploring))
   {
@@ -131,7 +135,6 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
 void vtkHybridStageGovernor::FinishExploration()
 {
   Knob& k = this->Knobs[this->Exploring];
-  ++k.Explorations;
   k.NeedsExploration = false;
   if (!this->Costs[0].empty() && !this->Costs[1].empty())
   {
@@ -151,6 +154,7 @@ void vtkHybridStageGovernor::FinishExploration()
       this->QuietUntil = last + 1 + this->SettlingFrames;
       return;
     }
+    ++k.Explorations;
     k.Gain = on - off;
     k.HasGain = true;
     const double current = k.Choice ? on : off;

@@ -52,7 +52,7 @@ public:
   vtkGetMacro(ExplorationPairs, int);
   ///@}
   ///@{
-  /// Frames between explorations. Default 60.
+  /// Frames between explorations of a knob. Default 60.
   vtkSetClampMacro(ExploitationFrames, int, 1, 1000000);
   vtkGetMacro(ExploitationFrames, int);
   ///@}
@@ -119,7 +119,7 @@ protected:
   int NextKnob = 0;
   int ExplorationPairs = 3;
   int SettlingFrames = 3;
-  long long QuietUntil = 3;
+  long long QuietUntil = -1; // first frame that may be measured (-1: from the first Decide)
   int ExploitationFrames = 60;
   double Margin = 0.03;
 

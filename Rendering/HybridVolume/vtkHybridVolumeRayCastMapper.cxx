@@ -544,6 +544,10 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   }
   f.Predict = arms[this->PredictionKnob];
   f.Tile = arms[this->TilingKnob];
+  // Spans from the dilated grid are trimmed on the GPU to each ray's own macro cells, unless
+  // hole prediction runs: it must see the very sample positions the GPU takes.
+  f.Features.Trim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1 && !f.Predict;
+  this->Generator->SetTrim(f.Features.Trim);
   if (!this->HolePrediction)
   {
     f.St.PredictionSkipped = "disabled";
@@ -582,7 +586,10 @@ bool vtkHybridVolumeRayCastMapper::PrepareGPU(Frame& f)
     passes->BeginFrame(f.Window, f.Width, f.Height, f.Features, static_cast<float>(f.TauMax),
       this->SlabSteps, f.St.FrameId);
   f.GPUStarted = ok;
-  ok = ok && passes->SetRays(f.Window, f.Rays);
+  ok = ok && passes->SetRays(f.Window, f.Rays) &&
+    (!f.Features.Trim ||
+      passes->UploadOccupancy(f.Window, this->Grid->GetGridDimensions(),
+        this->Grid->GetBlockLength(), this->Grid->GetEmptyFlags(), this->Grid->GetClassifyTime()));
   f.St.ShaderFeatures = f.Features.Names();
   f.St.UploadMs += Ms(t, Clock::now());
   if (!ok)

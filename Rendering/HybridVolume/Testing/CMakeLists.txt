@@ -26,3 +26,11 @@ endforeach ()
 
 hybridvr_add_python_test(NAME PythonHybridVolumeRayCastMapper
   FILE "${CMAKE_CURRENT_SOURCE_DIR}/test_hybrid_mapper.py" LABELS mapper)
+
+# Unit tests of the frame's helpers (no OpenGL).
+foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable TestHybridRayGenerator)
+  hybridvr_add_cxx_test(NAME ${_unit}
+    SOURCES ${_unit}.cxx
+    LIBRARIES HybridVR::RenderingHybridVolume VTK::RenderingCore VTK::CommonDataModel
+    LABELS mapper unit)
+endforeach ()

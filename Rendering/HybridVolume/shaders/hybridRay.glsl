@@ -19,6 +19,11 @@ uniform vec4 clipPlanes[HYBRID_PLANES]; // world space: n.x + d >= 0 is kept
 #ifdef HYBRID_DEPTH
 uniform sampler2D depthTex;       // window depth of the viewport's opaque geometry
 #endif
+#ifdef HYBRID_TRIM
+uniform sampler3D occupancyTex;   // per macro cell: 1 non-empty, 0 empty (the exact grid)
+uniform vec3 gridDims;           // macro cells per axis
+uniform float blockSize;          // macro-cell edge in voxels
+#endif
 
 struct HybridRay
 {
@@ -112,6 +117,60 @@ bool hybridRay(ivec2 pix, out HybridRay r)
   return r.hi > r.lo;
 }
 
+#ifdef HYBRID_TRIM
+// The packet's spans come from a grid dilated by one block: walk this ray's own macro cells
+// from lambda a toward b (either way) for at most 3 cells and return where the first non-empty
+// one begins (b when they are all empty up to it), as vtkHybridMacroCellGrid::SkipEmpty does.
+float hybridSkipEmpty(HybridRay r, float a, float b)
+{
+  float span = abs(b - a);
+  float dir = b >= a ? 1.0 : -1.0;
+  vec3 d = r.dq * dir / blockSize;        // cells per unit of lambda
+  vec3 p = (r.qn + a * r.dq) / blockSize; // cell coordinates at a
+  ivec3 cell = ivec3(floor(p + d * (1.0e-6 * span)));
+  if (any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, ivec3(gridDims))))
+  {
+    return a; // outside the grid: keep the span as it is
+  }
+  ivec3 stepDir = ivec3(sign(d));
+  vec3 ad = max(abs(d), vec3(1.0e-30));
+  vec3 next = mix(p - vec3(cell), vec3(cell) + vec3(1.0) - p, greaterThan(d, vec3(0.0)));
+  vec3 tMax = mix(vec3(1.0e30), next / ad, notEqual(stepDir, ivec3(0)));
+  vec3 tDelta = 1.0 / ad;
+  float travelled = 0.0;
+  for (int k = 0; k < 3; ++k)
+  {
+    if (texelFetch(occupancyTex, cell, 0).r > 0.5)
+    {
+      return a + dir * travelled;
+    }
+    if (tMax.x <= tMax.y && tMax.x <= tMax.z)
+    {
+      travelled = tMax.x;
+      cell.x += stepDir.x;
+      tMax.x += tDelta.x;
+    }
+    else if (tMax.y <= tMax.z)
+    {
+      travelled = tMax.y;
+      cell.y += stepDir.y;
+      tMax.y += tDelta.y;
+    }
+    else
+    {
+      travelled = tMax.z;
+      cell.z += stepDir.z;
+      tMax.z += tDelta.z;
+    }
+    if (travelled >= span || any(lessThan(cell, ivec3(0))) || any(greaterThanEqual(cell, ivec3(gridDims))))
+    {
+      return b; // empty up to b, or beyond the grid
+    }
+  }
+  return a + dir * travelled;
+}
+#endif
+
 // Integrate the ray's steps [skip, skip + budget) (counted across its spans): each span of world
 // length L gets ceil(L / sampleDistance) equal steps. Returns true when the ray is saturated.
 bool hybridIntegrateRay(HybridRay r, int skip, int budget, inout vec4 acc, inout vec4 comp)
@@ -121,6 +180,16 @@ bool hybridIntegrateRay(HybridRay r, int skip, int budget, inout vec4 acc, inout
     vec2 span = texelFetch(spanTex, r.packet.x + i).xy;
     float a = max(span.x, r.lo);
     float b = min(span.y, r.hi);
+#ifdef HYBRID_TRIM
+    if (b > a)
+    {
+      a = hybridSkipEmpty(r, a, b);
+    }
+    if (b > a)
+    {
+      b = hybridSkipEmpty(r, b, a);
+    }
+#endif
     float len = (b - a) * r.far;
     if (!(len > 0.0))
     {

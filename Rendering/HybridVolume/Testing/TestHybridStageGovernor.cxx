@@ -1,0 +1,154 @@
+// vtkHybridStageGovernor on synthetic frame costs: it keeps the cheaper arm of a knob, measures
+// arms in ABBA order with late-arriving costs, re-measures noise instead of deciding on it,
+// explores again after Invalidate() but not because frames pass under a moving camera, and
+// leaves a knob that does not apply off.
+#include "vtkHybridStageGovernor.h"
+#include "vtkNew.h"
+
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <utility>
+
+namespace
+{
+int Failures = 0;
+void Check(bool ok, const std::string& what)
+{
+  std::cout << (ok ? "  ok: " : "  FAILED: ") << what << "\n";
+  Failures += ok ? 0 : 1;
+}
+
+// Runs `frames` frames: cost(frame, arms) gives each frame's cost, reported `delay` frames later
+// (as GPU timer queries are). Returns the arms of the last frame.
+std::vector<bool> Run(vtkHybridStageGovernor* g, long long& id, int frames,
+  const std::vector<bool>& eligible, const std::function<double(long long, const std::vector<bool>&)>& cost,
+  int delay = 2, std::vector<std::vector<bool>>* history = nullptr)
+{
+  std::deque<std::pair<long long, double>> pending;
+  std::vector<bool> arms;
+  for (int f = 0; f < frames; ++f)
+  {
+    ++id;
+    while (!pending.empty() && pending.front().first <= id - delay)
+    {
+      g->Report(pending.front().first, pending.front().second);
+      pending.pop_front();
+    }
+    arms = g->Decide(id, eligible);
+    if (history)
+    {
+      history->push_back(arms);
+    }
+    pending.emplace_back(id, cost(id, arms));
+  }
+  return arms;
+}
+}
+
+int main()
+{
+  const std::vector<bool> both = { true, true };
+  {
+    // Knob 0 on saves 30 %; knob 1 on costs 20 %: the governor ends with 0 on, 1 off, and the
+    // camera moving (a cost that drifts with the frame) does not confuse it.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("saves", false);
+    g->AddKnob("costs", false);
+    g->SetExploitationFrames(150);
+    long long id = 0;
+    auto cost = [](long long f, const std::vector<bool>& a) {
+      const double view = 10.0 + 3.0 * std::sin(0.05 * f); // the camera turns
+      return view * (a[0] ? 0.7 : 1.0) * (a[1] ? 1.2 : 1.0);
+    };
+    std::vector<std::vector<bool>> history;
+    const std::vector<bool> arms = Run(g, id, 60, both, cost, 2, &history);
+    Check(arms[0] && !arms[1], "keeps the knob that saves, drops the one that costs");
+    Check(g->GetMeasuredGain(0) < 0.0 && g->GetMeasuredGain(1) > 0.0,
+      "measured gains have the right signs (" + std::to_string(g->GetMeasuredGain(0)) + ", " +
+        std::to_string(g->GetMeasuredGain(1)) + ")");
+    Check(!history[0][0] && !history[1][0] && !history[2][0], "nothing explored while settling");
+    int onFrames = 0;
+    for (size_t f = 30; f < history.size(); ++f)
+    {
+      onFrames += history[f][1] ? 1 : 0;
+    }
+    Check(onFrames == 0, "the costly arm does not run between explorations");
+    // Frames pass (the camera moves on): no exploration before ExploitationFrames.
+    std::vector<std::vector<bool>> later;
+    Run(g, id, 40, both, cost, 2, &later);
+    int explored = 0;
+    for (const auto& a : later)
+    {
+      explored += (!a[0] || a[1]) ? 1 : 0;
+    }
+    Check(explored == 0, "no re-exploration within ExploitationFrames of a moving camera");
+    // A scene change: both knobs are measured again.
+    const int before = g->GetNumberOfExplorations(0) + g->GetNumberOfExplorations(1);
+    g->Invalidate();
+    Run(g, id, 40, both, cost);
+    Check(g->GetNumberOfExplorations(0) + g->GetNumberOfExplorations(1) >= before + 2,
+      "Invalidate() makes it measure every knob again");
+  }
+  {
+    // Exploration order: the alternative arm in ABBA pairs.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("k", false);
+    g->SetSettlingFrames(0);
+    long long id = 0;
+    std::vector<std::vector<bool>> h;
+    Run(g, id, 6, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 5.0 : 10.0; },
+      2, &h);
+    std::string order;
+    for (const auto& a : h)
+    {
+      order += a[0] ? "A" : "B";
+    }
+    Check(order == "ABBAAB", "ABBA order of arms (got " + order + ")");
+  }
+  {
+    // Noise: one frame of one arm spikes (a shader compile, another process): the arms scatter
+    // more than they differ, so that exploration decides nothing and is repeated; the repeat,
+    // without the spike, decides (and keeps the arm: both cost the same).
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("noisy", false);
+    long long id = 0;
+    auto cost = [](long long f, const std::vector<bool>&) { return f == 5 ? 100.0 : 10.0; };
+    Run(g, id, 12, { true }, cost);
+    Check(g->GetNumberOfExplorations(0) == 0 && !g->GetChoice(0),
+      "a spiky comparison is not decided on (explorations " +
+        std::to_string(g->GetNumberOfExplorations(0)) + ")");
+    Run(g, id, 20, { true }, cost);
+    Check(g->GetNumberOfExplorations(0) == 1 && !g->GetChoice(0),
+      "the repeated measurement decides and keeps the arm (explorations " +
+        std::to_string(g->GetNumberOfExplorations(0)) + ")");
+  }
+  {
+    // A knob that does not apply is off and not explored; costs that never arrive do not
+    // decide anything.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("absent", true);
+    long long id = 0;
+    const std::vector<bool> arms =
+      Run(g, id, 20, { false }, [](long long, const std::vector<bool>&) { return 1.0; });
+    Check(!arms[0] && g->GetNumberOfExplorations(0) == 0, "an ineligible knob is off, unexplored");
+    vtkNew<vtkHybridStageGovernor> silent;
+    silent->AddKnob("k", false);
+    id = 0;
+    for (int f = 0; f < 30; ++f)
+    {
+      silent->Decide(++id, { true }); // no Report at all (no timer queries)
+    }
+    Check(!silent->GetChoice(0) && std::isnan(silent->GetMeasuredGain(0)),
+      "without measurements the initial arm stays");
+  }
+  if (Failures)
+  {
+    std::cout << "FAILED (" << Failures << " failures)\n";
+    return 1;
+  }
+  std::cout << "all passed\n";
+  return 0;
+}
