@@ -497,15 +497,53 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
   }
   this->Width = width;
   this->Height = height;
-  if (!AllocateState(this->SlabTexture, win, width, height))
+  this->StateUsed = false;
+  return this->CheckGLErrors("frame set-up");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UseState(vtkOpenGLRenderWindow* win)
+{
+  // The ray state texture, sized and cleared the first time a frame needs it.
+  if (this->StateUsed)
   {
-    this->Error = "could not allocate the per-pixel ray state (" + std::to_string(width) + "x" +
-      std::to_string(height) + " RGBA floats)";
+    return true;
+  }
+  if (!AllocateState(this->SlabTexture, win, this->Width, this->Height))
+  {
+    this->Error = "could not allocate the per-pixel ray state (" + std::to_string(this->Width) +
+      "x" + std::to_string(this->Height) + " RGBA floats)";
     return false;
   }
-  return AttachAndClear(
-           this->SlabFramebuffer, this->SlabTexture, win, width, height, this->Error) &&
-    this->CheckGLErrors("frame set-up");
+  this->StateUsed = AttachAndClear(
+    this->SlabFramebuffer, this->SlabTexture, win, this->Width, this->Height, this->Error);
+  return this->StateUsed;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::ReadyDirectProgram(vtkOpenGLRenderWindow* win)
+{
+  vtkHybridShaderFeatures f = this->Features;
+  f.Direct = true;
+  if (this->DirectQuad && this->DirectFeatures == f)
+  {
+    return true;
+  }
+  std::string fs;
+  if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::SLAB, f, fs, this->Error))
+  {
+    return false;
+  }
+  this->DirectQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
+  if (!this->DirectQuad->Program)
+  {
+    this->Error = "the direct slab shader failed to compile (see the log above)";
+    this->DirectQuad.reset();
+    return false;
+  }
+  this->DirectFeatures = f;
+  this->Sources[SLAB] = fs;
+  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -688,19 +726,23 @@ void vtkHybridRayCastPasses::SetRayUniforms(
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayCastPasses::DrawSlab(
-  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot)
+bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile,
+  int slot, bool direct, const int viewportOrigin[2])
 {
   if (!this->UploadTile(win, tile, slot))
   {
     return false;
   }
-  TileSlot& s = *this->Slots[slot];
+  direct = direct && this->Features.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  if (direct ? !this->ReadyDirectProgram(win) : !this->UseState(win))
   {
-    OffscreenPass pass(win->GetState(), this->SlabFramebuffer, this->Width, this->Height);
-    pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
-    win->GetShaderCache()->ReadyShaderProgram(this->SlabQuad->Program);
-    vtkShaderProgram* p = this->SlabQuad->Program;
+    return false;
+  }
+  TileSlot& s = *this->Slots[slot];
+  vtkOpenGLQuadHelper* quad = direct ? this->DirectQuad.get() : this->SlabQuad.get();
+  auto draw = [&]() {
+    win->GetShaderCache()->ReadyShaderProgram(quad->Program);
+    vtkShaderProgram* p = quad->Program;
     this->SetIntegrationUniforms(p);
     this->SetRayUniforms(p, &tile, slot);
     s.Index->Activate();
@@ -709,7 +751,7 @@ bool vtkHybridRayCastPasses::DrawSlab(
     p->SetUniformi("spanTex", s.Segments->GetTextureUnit());
     const int origin[2] = { tile.X0, tile.Y0 };
     p->SetUniform2i("tileOrigin", origin);
-    this->SlabQuad->Render();
+    quad->Render();
     s.Index->Deactivate();
     s.Segments->Deactivate();
     if (this->Features.Depth)
@@ -721,10 +763,35 @@ bool vtkHybridRayCastPasses::DrawSlab(
       this->OccupancyTexture->Deactivate();
     }
     this->DeactivateIntegrationTextures();
+  };
+  if (direct)
+  {
+    // Premultiplied color over what the window holds, in the renderer's viewport.
+    vtkOpenGLState* state = win->GetState();
+    vtkOpenGLState::ScopedglBlendFuncSeparate sbf(state);
+    vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglScissor ssc(state);
+    vtkOpenGLState::ScopedglDepthMask sdm(state);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    state->vtkglDepthMask(GL_FALSE);
+    state->vtkglEnable(GL_SCISSOR_TEST);
+    state->vtkglScissor(
+      viewportOrigin[0] + tile.X0, viewportOrigin[1] + tile.Y0, tile.Width, tile.Height);
+    draw();
+  }
+  else
+  {
+    OffscreenPass pass(win->GetState(), this->SlabFramebuffer, this->Width, this->Height);
+    pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
+    draw();
   }
   s.Fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   glFlush(); // let the GPU start on this tile while the CPU goes on
-  return this->CheckGLErrors("slab pass");
+  return this->CheckGLErrors(direct ? "direct slab pass" : "slab pass");
 }
 
 //------------------------------------------------------------------------------
@@ -1003,7 +1070,11 @@ bool vtkHybridRayCastPasses::ReadDepth(
 //------------------------------------------------------------------------------
 std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* win)
 {
-  std::vector<float> out(4 * static_cast<size_t>(this->Width) * this->Height);
+  std::vector<float> out(4 * static_cast<size_t>(this->Width) * this->Height, 0.0f);
+  if (!this->StateUsed)
+  {
+    return out; // every tile went straight to the window this frame
+  }
   vtkOpenGLState* state = win->GetState();
   state->PushFramebufferBindings();
   this->SlabFramebuffer->Bind(GL_READ_FRAMEBUFFER);
@@ -1029,6 +1100,7 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   }
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(win);
   this->SlabQuad.reset();
+  this->DirectQuad.reset();
   this->HoleQuad.reset();
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
@@ -1079,6 +1151,7 @@ void vtkHybridRayCastPasses::AbandonGraphicsResources()
   this->PointArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
   this->PointArrayProgram = nullptr;
   this->SlabQuad.reset();
+  this->DirectQuad.reset();
   this->HoleQuad.reset();
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();

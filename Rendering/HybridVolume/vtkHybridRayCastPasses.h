@@ -116,9 +116,14 @@ public:
     long long frameId);
   /**
    * Upload one tile's rays into slot `slot` and draw its slab pass (scissored to the tile),
-   * then flush and fence, so the GPU starts on it while the CPU goes on.
+   * then flush and fence, so the GPU starts on it while the CPU goes on. `direct` (composite
+   * only, for a tile without hole candidates): the rays are whole in this pass and blend
+   * straight into the window's framebuffer at viewportOrigin; no state, no composite.
    */
-  bool DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot);
+  bool DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, bool direct,
+    const int viewportOrigin[2]);
+  /// Whether some tile of this frame went through the ray state (needs the composite pass).
+  bool GetStateUsed() const { return this->StateUsed; }
   /// True when the GPU has finished the slab of `slot` (never waits).
   bool IsSlabFinished(int slot);
   /**
@@ -186,6 +191,8 @@ protected:
   bool UseContext(vtkOpenGLRenderWindow* win);
   bool CheckGLErrors(const char* where);
   bool ReadyPrograms(vtkOpenGLRenderWindow* win);
+  bool ReadyDirectProgram(vtkOpenGLRenderWindow* win);
+  bool UseState(vtkOpenGLRenderWindow* win);
   vtkShaderProgram* ReadyHoleProgram(
     vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated);
   void SetIntegrationUniforms(vtkShaderProgram* program);
@@ -222,6 +229,9 @@ protected:
   vtkNew<vtkOpenGLFramebufferObject> HoleFramebuffer;
   vtkNew<vtkHybridFrameTimer> Timer;
   std::unique_ptr<vtkOpenGLQuadHelper> SlabQuad;
+  std::unique_ptr<vtkOpenGLQuadHelper> DirectQuad;
+  vtkHybridShaderFeatures DirectFeatures;
+  bool StateUsed = false; // this frame cleared and wrote the ray state
   std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
   std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[2]; // without / with the hole state
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)

@@ -148,6 +148,7 @@ bool vtkHybridShaderComposer::FragmentShader(
     defines += f.Cropping ? "#define HYBRID_CROPPING\n" : "";
     defines += f.Jitter ? "#define HYBRID_JITTER\n" : "";
     defines += f.Trim ? "#define HYBRID_TRIM\n" : "";
+    defines += (pass == SLAB && f.Direct && composite) ? "#define HYBRID_DIRECT\n" : "";
     defines += shading ? "#define HYBRID_SHADING\n" : "";
     defines += gradientOpacity ? "#define HYBRID_GRADIENT_OPACITY\n" : "";
     defines += (shading || gradientOpacity) ? "#define HYBRID_GRADIENT\n" : "";

@@ -29,6 +29,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Cropping = false;      ///< per-sample cropping-region test
   bool Jitter = false;        ///< per-pixel jittered first sample
   bool Trim = false;          ///< spans of the dilated grid trimmed to each ray's own macro cells
+  bool Direct = false;        ///< slab blended straight into the window (composite, no holes)
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
@@ -37,7 +38,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
       this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
       this->Compensated == o.Compensated && this->Planes == o.Planes && this->Depth == o.Depth &&
       this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Trim == o.Trim &&
-      this->Unroll == o.Unroll;
+      this->Direct == o.Direct && this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

@@ -83,7 +83,8 @@ bool vtkHybridTileScheduler::Run(vtkOpenGLRenderWindow* win, vtkHybridRayGenerat
     }
     t = Clock::now();
     const int slot = r.TilesDrawn++;
-    if (!passes->DrawSlab(win, tile, slot))
+    const bool direct = this->Direct && !tile.HasHoleCandidates();
+    if (!passes->DrawSlab(win, tile, slot, direct, this->ViewportOrigin))
     {
       this->Error = passes->GetError();
       return false;

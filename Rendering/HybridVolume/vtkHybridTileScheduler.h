@@ -60,6 +60,17 @@ public:
     vtkHybridHolePredictor* predictor, vtkHybridRayCastPasses* passes, const int rect[4],
     int tileSize, bool predict, bool synchronize, Result& result);
 
+  /**
+   * Tiles without hole candidates blend straight into the window (composite blend only, when
+   * nothing reads the ray state back). Default off. The viewport's origin in the window.
+   */
+  void SetDirect(bool direct, const int viewportOrigin[2])
+  {
+    this->Direct = direct;
+    this->ViewportOrigin[0] = viewportOrigin[0];
+    this->ViewportOrigin[1] = viewportOrigin[1];
+  }
+
   /// The tiles of the last run (row-major over the rectangle).
   std::vector<vtkHybridRayTile>& GetTiles() { return this->Tiles; }
   /// Per tile of the last run: its slot in the passes (-1: not drawn).
@@ -73,6 +84,8 @@ protected:
   std::vector<vtkHybridRayTile> Tiles; // kept between frames: their buffers keep their capacity
   std::vector<int> Slots;
   std::string Error;
+  bool Direct = false;
+  int ViewportOrigin[2] = { 0, 0 };
 
 private:
   vtkHybridTileScheduler(const vtkHybridTileScheduler&) = delete;

@@ -102,6 +102,7 @@ struct vtkHybridVolumeRayCastMapper::Frame
   double TauMax = 0.0;
   bool CanPredict = false, Predict = false;
   bool CanTile = false, Tile = false;
+  bool CanTrim = false;
   bool Holes = false;
   bool GPUStarted = false;
   bool Done = false; // nothing (more) to draw: the frame is complete
@@ -115,6 +116,7 @@ vtkHybridVolumeRayCastMapper::vtkHybridVolumeRayCastMapper()
   // Both start off (the cheaper guess on most machines); the governor measures the other arm.
   this->PredictionKnob = this->Governor->AddKnob("hole_prediction", false);
   this->TilingKnob = this->Governor->AddKnob("tiling", false);
+  this->TrimmingKnob = this->Governor->AddKnob("span_trimming", true);
   this->Governor->SetExploitationFrames(150);
 }
 
@@ -534,9 +536,13 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
     this->SceneKey = key.str();
     this->Governor->Invalidate();
   }
-  std::vector<bool> eligible(2, false);
+  // Span trimming costs a short DDA per span on the GPU and saves the steps of the dilated
+  // grid's extra cells: worth it when steps are many.
+  f.CanTrim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1;
+  std::vector<bool> eligible(3, false);
   eligible[this->PredictionKnob] = f.CanPredict;
   eligible[this->TilingKnob] = f.CanTile;
+  eligible[this->TrimmingKnob] = f.CanTrim;
   std::vector<bool> arms = eligible;
   if (this->AdaptiveStages)
   {
@@ -546,7 +552,7 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   f.Tile = arms[this->TilingKnob];
   // Spans from the dilated grid are trimmed on the GPU to each ray's own macro cells, unless
   // hole prediction runs: it must see the very sample positions the GPU takes.
-  f.Features.Trim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1 && !f.Predict;
+  f.Features.Trim = arms[this->TrimmingKnob] && !f.Predict;
   this->Generator->SetTrim(f.Features.Trim);
   if (!this->HolePrediction)
   {
@@ -606,6 +612,8 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   vtkHybridTileScheduler::Result r;
   const int tileSize = f.Tile ? this->TileSize : 0;
   f.St.TileSize = tileSize;
+  const int origin[2] = { f.X0, f.Y0 };
+  this->Scheduler->SetDirect(f.Blend == COMPOSITE_BLEND && !this->VerifyPrediction, origin);
   if (!this->Scheduler->Run(f.Window, this->Generator, this->Predictor, this->Passes, f.Rect,
         tileSize, f.Predict, this->SynchronizeStages, r))
   {
@@ -776,6 +784,15 @@ void vtkHybridVolumeRayCastMapper::VerifyHoles(Frame& f)
 //------------------------------------------------------------------------------
 bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
 {
+  if (!this->Passes->GetStateUsed())
+  {
+    f.St.Passes.emplace_back("direct");
+    if (f.Blend == COMPOSITE_BLEND)
+    {
+      f.St.ShaderFeatures.emplace_back("early_termination");
+    }
+    return true; // every tile blended straight into the window: no composite pass
+  }
   const Clock::time_point t = Clock::now();
   const int origin[2] = { f.X0, f.Y0 };
   if (!this->Passes->Composite(f.Window, origin, f.Drawn, f.Holes))
@@ -830,6 +847,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   stage("hole_prediction", this->PredictionKnob, f.CanPredict, f.Predict,
     f.Predict ? st.HolePredictionMs : 0.0);
   stage("tiling", this->TilingKnob, f.CanTile, f.Tile, -1.0);
+  stage("span_trimming", this->TrimmingKnob, f.CanTrim, f.Features.Trim, -1.0);
   st.GPUFrameMs = this->Statistics.MeasuredFrame >= 0 && st.MeasuredFrame < 0
     ? this->Statistics.GPUFrameMs
     : st.GPUFrameMs;

@@ -85,9 +85,9 @@ public:
 
   ///@{
   /**
-   * Decide per frame, from measured frame costs, whether hole prediction and tiling run (see
-   * vtkHybridStageGovernor): each is kept only while it makes frames cheaper. Off: both run
-   * whenever they apply (HolePrediction, TileSize). Default on.
+   * Decide per frame, from measured frame costs, whether hole prediction, tiling and span
+   * trimming run (see vtkHybridStageGovernor): each is kept only while it makes frames
+   * cheaper. Off: each runs whenever it applies (HolePrediction, TileSize). Default on.
    */
   vtkSetMacro(AdaptiveStages, bool);
   vtkGetMacro(AdaptiveStages, bool);
@@ -336,6 +336,7 @@ protected:
   vtkNew<vtkHybridStageGovernor> Governor;
   int PredictionKnob = -1;
   int TilingKnob = -1;
+  int TrimmingKnob = -1;
 
   vtkHybridFrameStatistics Statistics;
   std::string LastError;

@@ -20,5 +20,15 @@ void main()
   vec4 acc = vec4(0.0);
   vec4 comp = vec4(0.0);
   hybridIntegrateRay(ray, 0, slabSteps, acc, comp);
+#ifdef HYBRID_DIRECT
+  // The whole ray in this pass (no hole can follow): premultiplied color and opacity, blended
+  // over the window's framebuffer at once (no state texture, no composite pass).
+  if (acc.w <= 0.0)
+  {
+    discard;
+  }
+  gl_FragData[0] = vec4(acc.rgb, hybridAlpha(acc.w));
+#else
   gl_FragData[0] = acc;
+#endif
 }
