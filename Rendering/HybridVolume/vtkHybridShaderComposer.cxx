@@ -1,6 +1,11 @@
 #include "vtkHybridShaderComposer.h"
 
 #include "vtkShaderProgram.h"
+
+#include <cctype>
+#include <cstring>
+#include <set>
+#include <sstream>
 #include "vtkVolumeMapper.h"
 
 #include "hybridCompositeFS.h"
@@ -30,6 +35,197 @@ const char* BlendDefine(int mode)
     default:
       return "HYBRID_COMPOSITE";
   }
+}
+
+// A small evaluator of the preprocessor conditions the .glsl files use on HYBRID_ macros:
+// defined(NAME), !, &&, || and parentheses.
+class ConditionParser
+{
+public:
+  ConditionParser(const std::string& text, const std::set<std::string>& defined)
+    : Text(text)
+    , Defined(defined)
+  {
+  }
+  bool Parse(bool& value)
+  {
+    value = this->Or();
+    this->Skip();
+    return this->Ok && this->Pos == this->Text.size();
+  }
+
+private:
+  void Skip()
+  {
+    while (this->Pos < this->Text.size() && std::isspace(static_cast<unsigned char>(this->Text[this->Pos])))
+    {
+      ++this->Pos;
+    }
+  }
+  bool Eat(const char* token)
+  {
+    this->Skip();
+    const size_t n = std::strlen(token);
+    if (this->Text.compare(this->Pos, n, token) == 0)
+    {
+      this->Pos += n;
+      return true;
+    }
+    return false;
+  }
+  std::string Name()
+  {
+    this->Skip();
+    const size_t b = this->Pos;
+    while (this->Pos < this->Text.size() &&
+      (std::isalnum(static_cast<unsigned char>(this->Text[this->Pos])) || this->Text[this->Pos] == '_'))
+    {
+      ++this->Pos;
+    }
+    return this->Text.substr(b, this->Pos - b);
+  }
+  bool Or()
+  {
+    bool v = this->And();
+    while (this->Eat("||"))
+    {
+      const bool w = this->And();
+      v = v || w;
+    }
+    return v;
+  }
+  bool And()
+  {
+    bool v = this->Unary();
+    while (this->Eat("&&"))
+    {
+      const bool w = this->Unary();
+      v = v && w;
+    }
+    return v;
+  }
+  bool Unary()
+  {
+    if (this->Eat("!"))
+    {
+      return !this->Unary();
+    }
+    if (this->Eat("("))
+    {
+      const bool v = this->Or();
+      this->Ok = this->Ok && this->Eat(")");
+      return v;
+    }
+    if (this->Eat("defined"))
+    {
+      const bool paren = this->Eat("(");
+      const std::string name = this->Name();
+      if (paren)
+      {
+        this->Ok = this->Ok && this->Eat(")");
+      }
+      this->Ok = this->Ok && name.compare(0, 7, "HYBRID_") == 0;
+      return this->Defined.count(name) > 0;
+    }
+    this->Ok = false;
+    return false;
+  }
+  const std::string& Text;
+  const std::set<std::string>& Defined;
+  size_t Pos = 0;
+  bool Ok = true;
+};
+
+// Drop the code of the HYBRID_ conditionals that are off, so that the source handed to GL
+// holds only what the frame's features use (and what is off is absent from it, testably).
+bool ResolveConditionals(std::string& source, std::string& error)
+{
+  std::istringstream in(source);
+  std::ostringstream out;
+  std::set<std::string> defined;
+  struct Level
+  {
+    bool Active;    // lines of the current branch are kept
+    bool Taken;     // some branch of this #if was taken
+    bool Enclosing; // the enclosing level is active
+  };
+  std::vector<Level> stack;
+  auto active = [&]() { return stack.empty() || stack.back().Active; };
+  std::string line;
+  while (std::getline(in, line))
+  {
+    const size_t first = line.find_first_not_of(" \t");
+    const std::string t = first == std::string::npos ? "" : line.substr(first);
+    auto condition = [&](const std::string& text, bool& value) {
+      if (!ConditionParser(text, defined).Parse(value))
+      {
+        error = "shader composer: cannot evaluate \"" + line + "\"";
+        return false;
+      }
+      return true;
+    };
+    bool value = false;
+    if (t.compare(0, 7, "#ifdef ") == 0 || t.compare(0, 8, "#ifndef ") == 0 || t.compare(0, 4, "#if ") == 0)
+    {
+      const bool ifdef = t.compare(0, 7, "#ifdef ") == 0, ifndef = t.compare(0, 8, "#ifndef ") == 0;
+      const std::string rest = t.substr(ifdef ? 7 : ifndef ? 8 : 4);
+      if (!condition(ifdef || ifndef ? "defined(" + rest + ")" : rest, value))
+      {
+        return false;
+      }
+      value = ifndef ? !value : value;
+      const bool enclosing = active();
+      stack.push_back({ enclosing && value, value, enclosing });
+      continue;
+    }
+    if (t.compare(0, 6, "#elif ") == 0 || t.compare(0, 5, "#else") == 0 || t.compare(0, 6, "#endif") == 0)
+    {
+      if (stack.empty())
+      {
+        error = "shader composer: unbalanced \"" + line + "\"";
+        return false;
+      }
+      Level& l = stack.back();
+      if (t.compare(0, 6, "#endif") == 0)
+      {
+        stack.pop_back();
+      }
+      else if (t.compare(0, 5, "#else") == 0)
+      {
+        l.Active = l.Enclosing && !l.Taken;
+        l.Taken = true;
+      }
+      else
+      {
+        if (!condition(t.substr(6), value))
+        {
+          return false;
+        }
+        l.Active = l.Enclosing && !l.Taken && value;
+        l.Taken = l.Taken || value;
+      }
+      continue;
+    }
+    if (!active())
+    {
+      continue;
+    }
+    if (t.compare(0, 8, "#define ") == 0)
+    {
+      std::istringstream d(t.substr(8));
+      std::string name;
+      d >> name;
+      defined.insert(name);
+    }
+    out << line << "\n";
+  }
+  if (!stack.empty())
+  {
+    error = "shader composer: an #if without #endif";
+    return false;
+  }
+  source = out.str();
+  return true;
 }
 
 bool Replace(std::string& source, const char* marker, const std::string& text, std::string& error)
@@ -159,7 +355,7 @@ bool vtkHybridShaderComposer::FragmentShader(
   }
   if (pass == COMPOSITE)
   {
-    return true;
+    return ResolveConditionals(source, error);
   }
   std::string integrate = hybridIntegrate;
   std::string dec;
@@ -217,7 +413,7 @@ bool vtkHybridShaderComposer::FragmentShader(
     return false;
   }
   return Replace(source, "//HYBRID::Integrate", integrate, error) &&
-    Replace(source, "//HYBRID::Ray", hybridRay, error);
+    Replace(source, "//HYBRID::Ray", hybridRay, error) && ResolveConditionals(source, error);
 }
 
 //------------------------------------------------------------------------------

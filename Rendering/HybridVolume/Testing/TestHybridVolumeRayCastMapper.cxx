@@ -16,6 +16,7 @@
 #include "vtkTestErrorObserver.h"
 #include "vtkTransform.h"
 
+#include <chrono>
 #include <cstring>
 #include <iostream>
 #include <map>
@@ -490,6 +491,157 @@ int BadInput()
 }
 }
 
+
+// One mapper rendered in two windows in turn (w1, w2, w1): each window gets the image, the
+// resources follow the context (released in the one, rebuilt in the other).
+int Windows()
+{
+  Scene a, b;
+  if (!a.Init(64, 64) || !b.Init(64, 64))
+    return 125;
+  for (Scene* s : { &a, &b })
+  {
+    s->Color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
+    s->Color->AddRGBPoint(1.3, 1.0, 1.0, 0.7);
+    s->Opacity->AddPoint(0.0, 0.0);
+    s->Opacity->AddPoint(0.1, 0.0);
+    s->Opacity->AddPoint(1.3, 0.5);
+    s->LookFrom(30, -110, 40);
+  }
+  vtkNew<vtkHybridVolumeRayCastMapper> m;
+  m->SetInputData(Blob());
+  m->SetSampleDistance(0.5);
+  const std::vector<float> first = a.Render(m);
+  const std::vector<float> other = b.Render(m);
+  b.Volume->SetMapper(nullptr);
+  const std::vector<float> again = a.Render(m);
+  std::cout << "w1 coverage " << Coverage(first) << ", w2 " << Coverage(other) << ", w1 again "
+            << Coverage(again) << ", w1 vs w1 rmse " << RMSE(first, again) << "\n";
+  Check(Coverage(first) > 0.05 && Coverage(other) > 0.05, "both windows get the image");
+  Check(Coverage(again) > 0.05 && RMSE(first, again) < 1e-3, "the first window again: same image");
+  Check(m->GetLastError().empty() && m->GetNumberOfRays() > 0, "no error, rays cast");
+  return 0;
+}
+
+// Limits and bad settings: a sample distance that is not a positive finite number is refused
+// (with an error) and changes nothing; a tiny one is raised to the per-ray and per-frame
+// sample limits with a warning instead of hanging.
+int Limits()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4, 48))
+    return 125;
+  vtkNew<vtkTest::ErrorObserver> obs;
+  c.Hybrid->AddObserver(vtkCommand::ErrorEvent, obs);
+  c.Hybrid->AddObserver(vtkCommand::WarningEvent, obs);
+  for (double bad : { std::nan(""), -1.0, 0.0, 1.0 / 0.0 })
+  {
+    obs->Clear();
+    c.Hybrid->SetSampleDistance(bad);
+    Check(c.Hybrid->GetSampleDistance() == 0.5 && obs->GetError(),
+      "SampleDistance(" + std::to_string(bad) + ") refused with an error");
+  }
+  c.Hybrid->SetSampleDistance(1e-9);
+  c.Hybrid->SetMaximumSamplesPerFrame(2e6);
+  obs->Clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<float> img = c.S.Render(c.Hybrid);
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+  std::cout << "sample distance 1e-9: frame " << seconds << " s, used " << st.SampleDistance
+            << ", steps " << st.SlabSamples + st.HoleSamples << "\n";
+  Check(obs->GetWarning() && st.SampleDistance > 1e-9, "a tiny sample distance is raised, with a warning");
+  Check(st.SlabSamples + st.HoleSamples <= 4e6 && seconds < 30.0, "the frame stays within the limit");
+  Check(Coverage(img) > 0.02 && AllFinite(img), "and still renders the volume");
+  return 0;
+}
+
+// What a scene leaves out is absent from the shader source the mapper compiled.
+int ShaderSource()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+    return 125;
+  c.Hybrid->SetSlabSteps(8); // holes: the hole pass is composed too
+  c.Compare(0.01, "plain");
+  auto has = [&](int pass, const char* text) {
+    return c.Hybrid->GetShaderSource(pass).find(text) != std::string::npos;
+  };
+  const int slab = vtkHybridVolumeRayCastMapper::SLAB_PASS;
+  const int hole = vtkHybridVolumeRayCastMapper::HOLE_PASS;
+  Check(!c.Hybrid->GetShaderSource(slab).empty() && !c.Hybrid->GetShaderSource(hole).empty(),
+    "sources of the slab and hole passes are there");
+  for (const char* absent : { "#define HYBRID_SHADING", "hybridShade(", "#define HYBRID_GRADIENT",
+         "hybridGradient(", "#define HYBRID_PLANES", "clipPlanes", "#define HYBRID_DEPTH",
+         "depthTex", "#define HYBRID_CROPPING", "hybridCropped(", "#define HYBRID_PREINTEGRATED",
+         "preintTex", "#define HYBRID_JITTER", "#define HYBRID_COMPENSATED", "#define HYBRID_UNROLL" })
+  {
+    Check(!has(slab, absent) && !has(hole, absent), std::string("no ") + absent);
+  }
+  // Turned on, each is there.
+  c.S.Property->ShadeOn();
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(0, 0, 0);
+  plane->SetNormal(1, 0, 0.2);
+  vtkNew<vtkPlaneCollection> planes;
+  planes->AddItem(plane);
+  c.Hybrid->SetClippingPlanes(planes);
+  c.Hybrid->CroppingOn();
+  c.Hybrid->SetCroppingRegionPlanes(-10, 10, -10, 10, -10, 10);
+  c.Hybrid->SetCroppingRegionFlagsToSubVolume();
+  c.S.Render(c.Hybrid);
+  for (const char* present : { "#define HYBRID_SHADING", "hybridShade(", "#define HYBRID_PLANES 1",
+         "#define HYBRID_CROPPING", "hybridCropped(" })
+  {
+    Check(has(slab, present), std::string("with the feature: ") + present);
+  }
+  Check(c.Hybrid->GetLastError().empty(), "renders with them");
+  return 0;
+}
+
+// Pre-integration is exact for a scalar that varies linearly along the ray: a ramp at steps of
+// 16 voxels matches steps of a quarter voxel; point sampling at 16 voxels does not.
+int PreIntegration()
+{
+  Scene s;
+  if (!s.Init(32, 32))
+    return 125;
+  auto ramp = MakeVolume(64, 8, 8, [](double x, double, double) { return 127.0 * (x + 1.0); });
+  ramp->SetOrigin(-31.5, -3.5, -3.5);
+  s.Color->AddRGBPoint(0, 0, 0, 0);
+  s.Color->AddRGBPoint(80, 0.9, 0.3, 0.1);
+  s.Color->AddRGBPoint(160, 0.2, 0.9, 0.3);
+  s.Color->AddRGBPoint(254, 1, 1, 1);
+  s.Opacity->AddPoint(0, 0);
+  s.Opacity->AddPoint(120, 0.02);
+  s.Opacity->AddPoint(130, 0.9); // a sharp step between two samples of 16 voxels
+  s.Opacity->AddPoint(140, 0.02);
+  s.Opacity->AddPoint(254, 0.05);
+  vtkCamera* cam = s.Renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetFocalPoint(0, 0, 0);
+  cam->SetPosition(-200, 0, 0);
+  cam->SetViewUp(0, 0, 1);
+  cam->SetParallelScale(2);
+  auto render = [&](bool pre, double sd) {
+    vtkNew<vtkHybridVolumeRayCastMapper> m;
+    m->SetInputData(ramp);
+    m->SetPreIntegration(pre);
+    m->SetSampleDistance(sd);
+    return s.Render(m);
+  };
+  const std::vector<float> fine = render(false, 0.25);
+  const std::vector<float> pre = render(true, 16.0);
+  const std::vector<float> point = render(false, 16.0);
+  std::cout << "ramp: pre-integrated at 16 voxels rmse " << RMSE(fine, pre)
+            << ", point sampled " << RMSE(fine, point) << " (against a quarter voxel)\n";
+  Check(Coverage(fine) > 0.5, "the ramp is visible");
+  Check(RMSE(fine, pre) < 0.01, "pre-integration at 16 voxels matches fine sampling");
+  Check(RMSE(fine, point) > 3.0 * RMSE(fine, pre), "point sampling at 16 voxels does not");
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   const std::string which = argc > 1 ? argv[1] : "composite";
@@ -497,6 +649,10 @@ int main(int argc, char* argv[])
   if (which == "composite") rc = Composite(false);
   else if (which == "nearest") rc = Composite(true);
   else if (which == "points") rc = Composite(false, true);
+  else if (which == "windows") rc = Windows();
+  else if (which == "limits") rc = Limits();
+  else if (which == "shader-source") rc = ShaderSource();
+  else if (which == "preintegration") rc = PreIntegration();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
