@@ -954,6 +954,13 @@ bool vtkHybridVolumeRayCastMapper::ScreenRect(
       hi[a] = std::max(hi[a], q[a] / q[3]);
     }
   }
+  // NDC beyond the viewport (a very narrow view puts the corners far outside) is clamped
+  // before it becomes a pixel index; NaN (a degenerate camera) takes the whole viewport.
+  for (int a = 0; a < 2; ++a)
+  {
+    lo[a] = std::isnan(lo[a]) ? -1.0 : std::min(std::max(lo[a], -2.0), 2.0);
+    hi[a] = std::isnan(hi[a]) ? 1.0 : std::min(std::max(hi[a], -2.0), 2.0);
+  }
   rect[0] = std::max(0, static_cast<int>(std::floor((lo[0] + 1.0) * 0.5 * w)) - 1);
   rect[1] = std::max(0, static_cast<int>(std::floor((lo[1] + 1.0) * 0.5 * h)) - 1);
   rect[2] = std::min(w, static_cast<int>(std::ceil((hi[0] + 1.0) * 0.5 * w)) + 1);

@@ -554,6 +554,13 @@ int Limits()
   Check(obs->GetWarning() && st.SampleDistance > 1e-9, "a tiny sample distance is raised, with a warning");
   Check(st.SlabSamples + st.HoleSamples <= 4e6 && seconds < 30.0, "the frame stays within the limit");
   Check(Coverage(img) > 0.02 && AllFinite(img), "and still renders the volume");
+  // A very narrow view (far below float resolution across the viewport): the magnified point
+  // fills the view; never a silently black frame.
+  c.Hybrid->SetSampleDistance(0.5);
+  c.S.LookFrom(30, -110, 40, 1e-7);
+  img = c.S.Render(c.Hybrid);
+  Check(c.Hybrid->GetNumberOfRays() > 0 && Coverage(img) > 0.5 && AllFinite(img),
+    "view angle 1e-7 degrees: rays cast, the view is filled");
   return 0;
 }
 
