@@ -17,6 +17,7 @@
 #include "vtkVolumeMapper.h"
 #include "vtk_glew.h"
 
+#include <algorithm>
 #include <iomanip>
 #include <sstream>
 
@@ -370,31 +371,32 @@ bool vtkHybridRayCastPasses::SetShading(
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayCastPasses::ReadyPrograms(vtkOpenGLRenderWindow* win)
+vtkOpenGLQuadHelper* vtkHybridRayCastPasses::ReadySlabProgram(
+  vtkOpenGLRenderWindow* win, const vtkHybridShaderFeatures& f)
 {
-  if (this->ProgramsReady && this->ProgramFeatures == this->Features && this->SlabQuad)
+  // A few variants per frame at most (direct or not, unrolled or compensated for long rays):
+  // kept until the frame's other features change.
+  for (auto& entry : this->SlabPrograms)
   {
-    return true;
+    if (entry.first == f)
+    {
+      return entry.second.get();
+    }
   }
-  std::string slab;
-  if (!vtkHybridShaderComposer::FragmentShader(
-        vtkHybridShaderComposer::SLAB, this->Features, slab, this->Error))
+  std::string fs;
+  if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::SLAB, f, fs, this->Error))
   {
-    return false;
+    return nullptr;
   }
-  this->SlabQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, slab.c_str(), ""));
-  this->CompositeQuad[0].reset();
-  this->CompositeQuad[1].reset();
-  if (!this->SlabQuad->Program)
+  std::unique_ptr<vtkOpenGLQuadHelper> quad(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
+  if (!quad->Program)
   {
     this->Error = "the slab shader failed to compile (see the log above)";
-    this->SlabQuad.reset();
-    return false;
+    return nullptr;
   }
-  this->Sources[SLAB] = slab;
-  this->ProgramFeatures = this->Features;
-  this->ProgramsReady = true;
-  return true;
+  this->Sources[SLAB] = fs;
+  this->SlabPrograms.emplace_back(f, std::move(quad));
+  return this->SlabPrograms.back().second.get();
 }
 
 //------------------------------------------------------------------------------
@@ -491,10 +493,24 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
     return false;
   }
   this->Timer->Begin(win, frameId);
-  if (!this->ReadyPrograms(win))
+  // Slab programs of other features than this frame's are not needed any more.
+  vtkHybridShaderFeatures base = features;
+  for (size_t k = 0; k < this->SlabPrograms.size();)
   {
-    return false;
+    vtkHybridShaderFeatures g = this->SlabPrograms[k].first;
+    g.Direct = base.Direct;
+    g.Unroll = base.Unroll;
+    g.Compensated = base.Compensated;
+    if (g == base)
+    {
+      ++k;
+    }
+    else
+    {
+      this->SlabPrograms.erase(this->SlabPrograms.begin() + k);
+    }
   }
+  this->SlabFeaturesUsed.clear();
   this->Width = width;
   this->Height = height;
   this->StateUsed = false;
@@ -518,32 +534,6 @@ bool vtkHybridRayCastPasses::UseState(vtkOpenGLRenderWindow* win)
   this->StateUsed = AttachAndClear(
     this->SlabFramebuffer, this->SlabTexture, win, this->Width, this->Height, this->Error);
   return this->StateUsed;
-}
-
-//------------------------------------------------------------------------------
-bool vtkHybridRayCastPasses::ReadyDirectProgram(vtkOpenGLRenderWindow* win)
-{
-  vtkHybridShaderFeatures f = this->Features;
-  f.Direct = true;
-  if (this->DirectQuad && this->DirectFeatures == f)
-  {
-    return true;
-  }
-  std::string fs;
-  if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::SLAB, f, fs, this->Error))
-  {
-    return false;
-  }
-  this->DirectQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
-  if (!this->DirectQuad->Program)
-  {
-    this->Error = "the direct slab shader failed to compile (see the log above)";
-    this->DirectQuad.reset();
-    return false;
-  }
-  this->DirectFeatures = f;
-  this->Sources[SLAB] = fs;
-  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -734,12 +724,24 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
     return false;
   }
   direct = direct && this->Features.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
-  if (direct ? !this->ReadyDirectProgram(win) : !this->UseState(win))
+  // The program for this tile's rays: unrolled blocks or compensated sums only when its
+  // longest ray needs them.
+  vtkHybridShaderFeatures f = this->Features;
+  const double steps = std::min(static_cast<double>(this->SlabSteps), tile.LongestRay);
+  f.Direct = direct;
+  f.Unroll = vtkHybridShaderComposer::UnrollFor(steps);
+  f.Compensated = steps > vtkHybridShaderComposer::CompactSteps;
+  vtkOpenGLQuadHelper* quad = this->ReadySlabProgram(win, f);
+  if (!quad || (!direct && !this->UseState(win)))
   {
     return false;
   }
+  if (std::find(this->SlabFeaturesUsed.begin(), this->SlabFeaturesUsed.end(), f) ==
+    this->SlabFeaturesUsed.end())
+  {
+    this->SlabFeaturesUsed.push_back(f);
+  }
   TileSlot& s = *this->Slots[slot];
-  vtkOpenGLQuadHelper* quad = direct ? this->DirectQuad.get() : this->SlabQuad.get();
   auto draw = [&]() {
     win->GetShaderCache()->ReadyShaderProgram(quad->Program);
     vtkShaderProgram* p = quad->Program;
@@ -1099,12 +1101,10 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
     return; // our objects live in another window's context
   }
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(win);
-  this->SlabQuad.reset();
-  this->DirectQuad.reset();
+  this->SlabPrograms.clear();
   this->HoleQuad.reset();
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
-  this->ProgramsReady = false;
   this->PointArrayProgram = nullptr;
   this->PointArray->ReleaseGraphicsResources();
   this->PointBuffer->ReleaseGraphicsResources();
@@ -1150,12 +1150,10 @@ void vtkHybridRayCastPasses::AbandonGraphicsResources()
   this->PointBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
   this->PointArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
   this->PointArrayProgram = nullptr;
-  this->SlabQuad.reset();
-  this->DirectQuad.reset();
+  this->SlabPrograms.clear();
   this->HoleQuad.reset();
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
-  this->ProgramsReady = false;
   this->Timer->AbandonGraphicsResources();
   this->VolumeTime = this->TableTime = this->PreIntegrationTime = this->OccupancyTime = 0;
   this->UploadedGradientTable.clear();

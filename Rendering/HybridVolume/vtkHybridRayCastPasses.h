@@ -29,6 +29,7 @@
 
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
+#include <utility> // for std::pair
 #include <vector> // for std::vector
 
 class vtkHybridPreIntegrationTable;
@@ -124,6 +125,11 @@ public:
     const int viewportOrigin[2]);
   /// Whether some tile of this frame went through the ray state (needs the composite pass).
   bool GetStateUsed() const { return this->StateUsed; }
+  /// The slab program variants this frame used (direct, unrolled, compensated, ...).
+  const std::vector<vtkHybridShaderFeatures>& GetSlabFeaturesUsed() const
+  {
+    return this->SlabFeaturesUsed;
+  }
   /// True when the GPU has finished the slab of `slot` (never waits).
   bool IsSlabFinished(int slot);
   /**
@@ -190,8 +196,7 @@ protected:
 
   bool UseContext(vtkOpenGLRenderWindow* win);
   bool CheckGLErrors(const char* where);
-  bool ReadyPrograms(vtkOpenGLRenderWindow* win);
-  bool ReadyDirectProgram(vtkOpenGLRenderWindow* win);
+  vtkOpenGLQuadHelper* ReadySlabProgram(vtkOpenGLRenderWindow* win, const vtkHybridShaderFeatures& f);
   bool UseState(vtkOpenGLRenderWindow* win);
   vtkShaderProgram* ReadyHoleProgram(
     vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated);
@@ -228,9 +233,8 @@ protected:
   vtkNew<vtkOpenGLFramebufferObject> SlabFramebuffer;
   vtkNew<vtkOpenGLFramebufferObject> HoleFramebuffer;
   vtkNew<vtkHybridFrameTimer> Timer;
-  std::unique_ptr<vtkOpenGLQuadHelper> SlabQuad;
-  std::unique_ptr<vtkOpenGLQuadHelper> DirectQuad;
-  vtkHybridShaderFeatures DirectFeatures;
+  std::vector<std::pair<vtkHybridShaderFeatures, std::unique_ptr<vtkOpenGLQuadHelper>>> SlabPrograms;
+  std::vector<vtkHybridShaderFeatures> SlabFeaturesUsed; // this frame's slab variants
   bool StateUsed = false; // this frame cleared and wrote the ray state
   std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
   std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[2]; // without / with the hole state
@@ -241,8 +245,7 @@ protected:
   vtkHybridShaderFeatures HoleFeatures;
   vtkHybridShadingParameters Shading;
   std::vector<float> UploadedGradientTable;
-  bool ProgramsReady = false;
-  vtkHybridShaderFeatures ProgramFeatures;
+
   int Width = 0, Height = 0;
   int SlabSteps = 32;
   int Dims[3] = { 0, 0, 0 };

@@ -103,6 +103,8 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool CanPredict = false, Predict = false;
   bool CanTile = false, Tile = false;
   bool CanTrim = false;
+  bool CanSplit = false, Split = true;
+  int SlabSteps = 128; // N of this frame
   bool Holes = false;
   bool GPUStarted = false;
   bool Done = false; // nothing (more) to draw: the frame is complete
@@ -117,6 +119,7 @@ vtkHybridVolumeRayCastMapper::vtkHybridVolumeRayCastMapper()
   this->PredictionKnob = this->Governor->AddKnob("hole_prediction", false);
   this->TilingKnob = this->Governor->AddKnob("tiling", false);
   this->TrimmingKnob = this->Governor->AddKnob("span_trimming", true);
+  this->SplitKnob = this->Governor->AddKnob("slab_split", false);
   this->Governor->SetExploitationFrames(150);
 }
 
@@ -174,7 +177,6 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   f.Renderer = ren;
   f.Volume = vol;
   f.St.FrameId = ++this->FrameCount;
-  f.St.SlabSteps = this->SlabSteps;
   bool ok = this->ValidateInputs(f) && (f.Done || this->ComputeGeometry(f));
   if (ok && !f.Done)
   {
@@ -255,8 +257,6 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   // Pre-integration assumes the scalar varies linearly within a step: not with nearest
   // interpolation, where it jumps.
   features.PreIntegration = composite && this->PreIntegration && f.Linear;
-  features.Unroll = vtkHybridShaderComposer::UnrollFor(this->SlabSteps);
-  features.Compensated = this->SlabSteps > vtkHybridShaderComposer::CompactSteps;
   f.St.ShaderFeatures = features.Names();
   // Nothing can be visible: no pass runs.
   f.Done = f.Width < 1 || f.Height < 1 || (composite && this->Table->IsFullyTransparent());
@@ -458,7 +458,6 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
   gen->SetGrid(f.Classify >= 0 ? this->Grid.Get() : nullptr);
   gen->SetCropping(f.Cropping, f.CropPlanes, this->CroppingRegionFlags);
   gen->SetSampleDistance(f.St.SampleDistance);
-  gen->SetSlabSteps(this->SlabSteps);
   f.Features.Jitter = this->UseJittering && !preintegrated;
   gen->SetJitter(f.Features.Jitter);
   gen->SetPreIntegration(preintegrated);
@@ -507,7 +506,6 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
   predictor->SetLinearInterpolation(f.Linear);
   predictor->SetPreIntegration(preintegrated);
   predictor->SetGenerator(gen);
-  predictor->SetSlabSteps(this->SlabSteps);
   predictor->SetTableWidening(preintegrated ? this->PreIntegrationTable->GetWidening() : 0);
 }
 
@@ -522,7 +520,12 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   const bool canSaturate =
     static_cast<double>(this->SlabSteps) * f.St.SampleDistance * this->Table->GetMaxSigma() >=
     f.TauMax;
-  f.CanPredict = this->HolePrediction && composite && !f.Features.GradientOpacity && canSaturate;
+  // Splitting the rays at N (the slab, then hole filling) is what lets the CPU predict while
+  // the GPU works; in one pass every ray is done in the slab.
+  f.CanSplit = true;
+  const bool split = !this->AdaptiveStages || this->Governor->GetChoice(this->SplitKnob);
+  f.CanPredict = this->HolePrediction && composite && !f.Features.GradientOpacity && canSaturate &&
+    split;
   const int rw = f.Rect[2] - f.Rect[0], rh = f.Rect[3] - f.Rect[1];
   f.CanTile = this->TileSize < rw || this->TileSize < rh;
 
@@ -539,17 +542,23 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   // Span trimming costs a short DDA per span on the GPU and saves the steps of the dilated
   // grid's extra cells: worth it when steps are many.
   f.CanTrim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1;
-  std::vector<bool> eligible(3, false);
+  std::vector<bool> eligible(4, false);
   eligible[this->PredictionKnob] = f.CanPredict;
   eligible[this->TilingKnob] = f.CanTile;
   eligible[this->TrimmingKnob] = f.CanTrim;
+  eligible[this->SplitKnob] = f.CanSplit;
   std::vector<bool> arms = eligible;
   if (this->AdaptiveStages)
   {
     arms = this->Governor->Decide(f.St.FrameId, eligible);
   }
-  f.Predict = arms[this->PredictionKnob];
+  f.Split = arms[this->SplitKnob];
+  f.Predict = arms[this->PredictionKnob] && f.Split;
   f.Tile = arms[this->TilingKnob];
+  f.SlabSteps = f.Split ? this->SlabSteps : static_cast<int>(this->MaximumSamplesPerRay);
+  f.St.SlabSteps = f.SlabSteps;
+  this->Generator->SetSlabSteps(f.SlabSteps);
+  this->Predictor->SetSlabSteps(f.SlabSteps);
   // Spans from the dilated grid are trimmed on the GPU to each ray's own macro cells, unless
   // hole prediction runs: it must see the very sample positions the GPU takes.
   f.Features.Trim = arms[this->TrimmingKnob] && !f.Predict;
@@ -557,6 +566,10 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   if (!this->HolePrediction)
   {
     f.St.PredictionSkipped = "disabled";
+  }
+  else if (!f.Split)
+  {
+    f.St.PredictionSkipped = "one_pass";
   }
   else if (composite && f.Features.GradientOpacity)
   {
@@ -590,7 +603,7 @@ bool vtkHybridVolumeRayCastMapper::PrepareGPU(Frame& f)
   }
   ok = ok &&
     passes->BeginFrame(f.Window, f.Width, f.Height, f.Features, static_cast<float>(f.TauMax),
-      this->SlabSteps, f.St.FrameId);
+      f.SlabSteps, f.St.FrameId);
   f.GPUStarted = ok;
   ok = ok && passes->SetRays(f.Window, f.Rays) &&
     (!f.Features.Trim ||
@@ -728,7 +741,7 @@ bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
     return true; // no hole-filling pass when no ray is a hole
   }
   const Clock::time_point t = Clock::now();
-  const double longest = std::max(0.0, f.St.LongestRay - this->SlabSteps);
+  const double longest = std::max(0.0, f.St.LongestRay - f.SlabSteps);
   const int unroll = vtkHybridShaderComposer::UnrollFor(longest);
   const bool compensated = f.St.LongestRay > vtkHybridShaderComposer::CompactSteps;
   if (!this->Passes->DrawHoles(f.Window, draws, points, pixels, unroll, compensated))
@@ -848,6 +861,20 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
     f.Predict ? st.HolePredictionMs : 0.0);
   stage("tiling", this->TilingKnob, f.CanTile, f.Tile, -1.0);
   stage("span_trimming", this->TrimmingKnob, f.CanTrim, f.Features.Trim, -1.0);
+  stage("slab_split", this->SplitKnob, f.CanSplit, f.Split, -1.0);
+  for (const vtkHybridShaderFeatures& g : this->Passes->GetSlabFeaturesUsed())
+  {
+    const std::vector<std::string> extra = { g.Unroll > 1 ? "unrolled_" + std::to_string(g.Unroll) : "",
+      g.Compensated ? "compensated_sums" : "" };
+    for (const std::string& name : extra)
+    {
+      if (!name.empty() &&
+        std::find(st.ShaderFeatures.begin(), st.ShaderFeatures.end(), name) == st.ShaderFeatures.end())
+      {
+        st.ShaderFeatures.push_back(name);
+      }
+    }
+  }
   st.GPUFrameMs = this->Statistics.MeasuredFrame >= 0 && st.MeasuredFrame < 0
     ? this->Statistics.GPUFrameMs
     : st.GPUFrameMs;

@@ -85,9 +85,11 @@ public:
 
   ///@{
   /**
-   * Decide per frame, from measured frame costs, whether hole prediction, tiling and span
-   * trimming run (see vtkHybridStageGovernor): each is kept only while it makes frames
-   * cheaper. Off: each runs whenever it applies (HolePrediction, TileSize). Default on.
+   * Decide per frame, from measured frame costs, whether the rays are split at SlabSteps (a
+   * slab pass, then hole filling) or done in one pass, and whether hole prediction, tiling and
+   * span trimming run (see vtkHybridStageGovernor): each is kept only while it makes frames
+   * cheaper. Off: the rays are split at SlabSteps, and each stage runs whenever it applies
+   * (HolePrediction, TileSize). Default on.
    */
   vtkSetMacro(AdaptiveStages, bool);
   vtkGetMacro(AdaptiveStages, bool);
@@ -337,6 +339,7 @@ protected:
   int PredictionKnob = -1;
   int TilingKnob = -1;
   int TrimmingKnob = -1;
+  int SplitKnob = -1;
 
   vtkHybridFrameStatistics Statistics;
   std::string LastError;
