@@ -410,6 +410,13 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
     static_cast<float>(this->Dims[2]) };
   p->SetUniform3f("volumeDims", dims);
   p->SetUniform2f("volumeMap", this->VolumeMap);
+  const float coord[2][3] = { { 1.0f / dims[0], 1.0f / dims[1], 1.0f / dims[2] },
+    { 0.5f / dims[0], 0.5f / dims[1], 0.5f / dims[2] } };
+  p->SetUniform3fv("volumeCoord", 2, coord);
+  const float n = this->TableSize;
+  const float table[4] = { this->TableMap[0] / n, (this->TableMap[1] + 0.5f) / n, 0.5f / n,
+    1.0f - 0.5f / n };
+  p->SetUniform4f("tableCoord", table);
   p->SetUniform2f("tableMap", this->TableMap);
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);

@@ -10,6 +10,8 @@ uniform sampler3D volumeTex;
 uniform sampler2D tableTex;
 uniform vec3 volumeDims;
 uniform vec2 volumeMap;  // fetched value -> normalized scalar: v * volumeMap.x + volumeMap.y
+uniform vec3 volumeCoord[2]; // index space -> texture coordinates: q * [0] + [1]
+uniform vec4 tableCoord; // normalized scalar -> table texture coordinate (see hybridTable)
 uniform vec2 tableMap;   // texel coordinate u = s * tableMap.x + tableMap.y
 uniform float tableSize;
 uniform float terminationDepth;
@@ -28,7 +30,8 @@ uniform float preintSize;
 
 float hybridScalar(vec3 q)
 {
-  return texture(volumeTex, (q + vec3(0.5)) / volumeDims).r * volumeMap.x + volumeMap.y;
+  // (q + 0.5) / volumeDims, as one multiply-add: volumeCoord = (1 / dims, 0.5 / dims).
+  return texture(volumeTex, q * volumeCoord[0] + volumeCoord[1]).r * volumeMap.x + volumeMap.y;
 }
 
 float hybridTexel(float s)
@@ -38,7 +41,10 @@ float hybridTexel(float s)
 
 vec4 hybridTable(float s)
 {
-  return texture(tableTex, vec2((hybridTexel(s) + 0.5) / tableSize, 0.5));
+  // (clamp(u, 0, size - 1) + 0.5) / size with u = s * tableMap.x + tableMap.y, folded:
+  // tableCoord = (tableMap.x / size, (tableMap.y + 0.5) / size, 0.5 / size, 1 - 0.5 / size).
+  float c = clamp(s * tableCoord.x + tableCoord.y, tableCoord.z, tableCoord.w);
+  return texture(tableTex, vec2(c, 0.5));
 }
 
 #ifdef HYBRID_PREINTEGRATED
