@@ -1,9 +1,22 @@
-# HybridVR::RenderingScene: the scene file (DESIGN.md section 4) -> VTK objects.
+# HybridVR::RenderingScene: the scene file (format: README.md) -> VTK objects.
+#
+#   vtkHybridSceneParser    JSON text -> vtkHybridSceneDescription (checked, defaults applied)
+#   vtkHybridVolumeReader   a volume file -> vtkImageData, with the VTK reader of its format
+#   vtkHybridScene          parser + reader -> volume, property, camera, mapper configuration
+#   vtkHybridOutputWindow   VTK's messages collected as one-line errors and a log
 find_package(nlohmann_json 3 REQUIRED)
 
 vtk_module_add_module(HybridVR::RenderingScene
   CLASSES
-    vtkHybridScene)
+    vtkHybridOutputWindow
+    vtkHybridScene
+    vtkHybridVolumeReader
+  NOWRAP_CLASSES
+    vtkHybridSceneParser
+  HEADERS
+    vtkHybridSceneDescription.h
+  PRIVATE_HEADERS
+    vtkHybridSceneStrings.h)
 
 # The JSON parser is an implementation detail: it never appears in a public header.
 vtk_module_link(HybridVR::RenderingScene

@@ -1,10 +1,13 @@
 /**
  * @class   vtkHybridScene
- * @brief   reads a hybridvr scene file (JSON) into the VTK objects that render it
+ * @brief   a hybridvr scene file (JSON) loaded into the VTK objects that render it
  *
- * vtkHybridScene has one job: turn a scene file (the format of DESIGN.md section 4) into a
- * volume (vtkImageData), a vtkVolumeProperty, a camera, an image size and a background, and the
- * sampling settings of the mappers. It renders nothing itself.
+ * vtkHybridScene holds a loaded scene: the volume (vtkImageData), its vtkVolumeProperty and
+ * volume matrix, the camera (defaults resolved against the volume), the image size and
+ * background, and the sampling settings of the mappers; and it puts them on VTK's objects
+ * (ConfigureCamera, ConfigureRenderer, ConfigureMapper, NewVolume). It renders nothing itself.
+ * Loading is done by its parts: vtkHybridSceneParser checks the JSON text and applies the
+ * defaults, vtkHybridVolumeReader reads the volume file with the VTK reader of its format.
  *
  * @code{.json}
  * {
@@ -24,7 +27,8 @@
  * @endcode
  *
  * Rules (every one of them is checked; a violation makes Load*() return 0 with a one-line
- * GetErrorMessage() that names the key, the expected value and what was found):
+ * GetErrorMessage() that names the key, the expected value and what was found; the full table
+ * is in Rendering/Scene/README.md):
  *
  * - Only "volume.file" is required; every other key may be left out and takes the default shown
  *   above. Unknown keys and duplicate keys are errors. `null` is accepted where the default is
@@ -69,13 +73,12 @@
  * LoadString), e.g. `scene.json: "camera.view_angle" must be a number in (0, 180), got "abc"`,
  * `scene.json: unknown key "transfer_function.colour" (did you mean "color"?)`,
  * `scene.json: volume file not found: /x/head.vti`,
- * `scene.json: cannot read volume /x/bad.vti: <the reader's reason>`. Errors of VTK's readers are
- * caught (observers on the reader, its executive and its parser) and turned into that message.
+ * `scene.json: cannot read volume /x/bad.vti: <the reader's reason>`.
  *
  * A failed Load*() leaves the object empty (GetVolumeData() returns nullptr); a successful one
  * replaces everything loaded before.
  *
- * @sa vtkVolumeProperty vtkGPUVolumeRayCastMapper vtkFixedPointVolumeRayCastMapper
+ * @sa vtkHybridSceneParser vtkHybridVolumeReader vtkVolumeProperty
  */
 
 #ifndef vtkHybridScene_h
@@ -103,17 +106,14 @@ public:
   vtkTypeMacro(vtkHybridScene, vtkObject);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  ///@{
   /**
-   * `text` as one line: line breaks and tabs become blanks, runs of blanks collapse, the ends
-   * are trimmed (every error message of the scene and of the hybridvr program goes through it).
+   * vtkHybridOutputWindow::OneLine() and vtkHybridOutputWindow::CleanVTKMessage(), kept here
+   * for the programs that call them through the scene.
    */
   static std::string OneLine(std::string text);
-
-  /**
-   * The message of a VTK error or warning event as one line: the "ERROR: In file, line N" /
-   * "Warning: In ..." header and the "vtkClass (0x...): " prefix dropped.
-   */
   static std::string CleanVTKMessage(const std::string& raw);
+  ///@}
 
   ///@{
   /**
