@@ -1,14 +1,17 @@
-# HybridVR::RenderingScene: the scene file (format: README.md) -> VTK objects.
+# HybridVR::RenderingScene: the scene file (format: README.md) -> VTK objects, and the set-up that
+# the programs share (vtkHybridRenderSetup, vtkHybridOutputWindow).
 #
 #   vtkHybridSceneParser    JSON text -> vtkHybridSceneDescription (checked, defaults applied)
 #   vtkHybridVolumeReader   a volume file -> vtkImageData, with the VTK reader of its format
 #   vtkHybridScene          parser + reader -> volume, property, camera, mapper configuration
+#   vtkHybridRenderSetup    a mapper by name, its sampling, the reference integrator, the window
 #   vtkHybridOutputWindow   VTK's messages collected as one-line errors and a log
 find_package(nlohmann_json 3 REQUIRED)
 
 vtk_module_add_module(HybridVR::RenderingScene
   CLASSES
     vtkHybridOutputWindow
+    vtkHybridRenderSetup
     vtkHybridScene
     vtkHybridVolumeReader
   NOWRAP_CLASSES

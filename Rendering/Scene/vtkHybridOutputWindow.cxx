@@ -24,21 +24,29 @@ void vtkHybridOutputWindow::DisplayText(const char* text)
   {
     return;
   }
-  const bool isError = this->GetCurrentMessageType() == MESSAGE_TYPE_ERROR;
-  const std::string line = isError ? vtkHybridOutputWindow::CleanVTKMessage(text) : std::string();
   {
     std::lock_guard<std::mutex> guard(this->Lock);
     this->Text += text;
     this->Text += "\n";
-    if (!line.empty())
-    {
-      this->Errors.push_back(line);
-    }
   }
   if (this->Verbose)
   {
     std::cerr << text;
   }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridOutputWindow::DisplayErrorText(const char* text)
+{
+  // Classified here, not from GetCurrentMessageType() in DisplayText: vtkOutputWindow keeps the
+  // current type in one member, which threads reporting at once overwrite.
+  const std::string line = vtkHybridOutputWindow::CleanVTKMessage(text ? text : "");
+  if (!line.empty())
+  {
+    std::lock_guard<std::mutex> guard(this->Lock);
+    this->Errors.push_back(line);
+  }
+  this->Superclass::DisplayErrorText(text);
 }
 
 //------------------------------------------------------------------------------

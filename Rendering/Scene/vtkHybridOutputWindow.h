@@ -45,9 +45,14 @@ public:
 
   /**
    * Every message ends here (vtkOutputWindow routes errors, warnings and debug text through
-   * DisplayText): appended to GetText(), an error also to the errors, and on stderr when Verbose.
+   * DisplayText): appended to GetText(), and printed on stderr when Verbose.
    */
   void DisplayText(const char* text) override;
+
+  /**
+   * An error: its clean line is added to the errors, then it is displayed as any message.
+   */
+  void DisplayErrorText(const char* text) override;
 
   ///@{
   /**

@@ -7,10 +7,11 @@
 #include "vtkDoubleArray.h"
 #include "vtkFixedPointVolumeRayCastMapper.h"
 #include "vtkFloatArray.h"
-#include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkHybridOutputWindow.h"
+#include "vtkHybridRenderSetup.h"
 #include "vtkHybridSceneParser.h"
 #include "vtkHybridSceneStrings.h"
+#include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkHybridVolumeReader.h"
 #include "vtkImageData.h"
 #include "vtkMath.h"
@@ -666,23 +667,10 @@ void vtkHybridScene::ConfigureMapper(vtkVolumeMapper* mapper)
     mapper->SetInputData(this->VolumeData);
   }
   mapper->SetBlendMode(this->BlendMode);
-  if (auto gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
+  if (!vtkHybridVolumeRayCastMapper::SafeDownCast(mapper))
   {
-    gpu->SetAutoAdjustSampleDistances(0);
-    gpu->SetLockSampleDistanceToInputSpacing(0);
-    gpu->SetSampleDistance(static_cast<float>(this->SampleDistance));
-    gpu->SetImageSampleDistance(1.0f);
-    gpu->SetUseJittering(this->Jitter ? 1 : 0);
-  }
-  else if (auto cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(mapper))
-  {
-    cpu->SetAutoAdjustSampleDistances(0);
-    cpu->SetLockSampleDistanceToInputSpacing(0);
-    cpu->SetSampleDistance(static_cast<float>(this->SampleDistance));
-    cpu->SetInteractiveSampleDistance(static_cast<float>(this->SampleDistance));
-    cpu->SetImageSampleDistance(1.0f);
-    cpu->SetMinimumImageSampleDistance(1.0f);
-    cpu->SetMaximumImageSampleDistance(1.0f);
+    vtkHybridRenderSetup::ConfigureSampling(
+      mapper, this->SampleDistance, this->SlabSteps, this->Jitter);
   }
 }
 

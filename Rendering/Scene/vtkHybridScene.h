@@ -78,7 +78,7 @@
  * A failed Load*() leaves the object empty (GetVolumeData() returns nullptr); a successful one
  * replaces everything loaded before.
  *
- * @sa vtkHybridSceneParser vtkHybridVolumeReader vtkVolumeProperty
+ * @sa vtkHybridSceneParser vtkHybridVolumeReader vtkHybridRenderSetup vtkVolumeProperty
  */
 
 #ifndef vtkHybridScene_h
@@ -223,13 +223,12 @@ public:
   void ConfigureRenderer(vtkRenderer* renderer);
 
   /**
-   * Input data and blend mode of any vtkVolumeMapper. For vtkGPUVolumeRayCastMapper also:
-   * AutoAdjustSampleDistances off, LockSampleDistanceToInputSpacing off, SampleDistance,
-   * ImageSampleDistance 1, UseJittering = jitter. For vtkFixedPointVolumeRayCastMapper:
-   * AutoAdjustSampleDistances off, LockSampleDistanceToInputSpacing off, SampleDistance and
-   * InteractiveSampleDistance (both world units in that mapper), ImageSampleDistance 1 (and its
-   * minimum and maximum). Other mappers (the hybrid mapper) get input and blend mode only: set
-   * their sampling from GetSampleDistance(), GetSlabSteps(), GetJitter().
+   * Input data and blend mode of any vtkVolumeMapper. For vtkGPUVolumeRayCastMapper and
+   * vtkFixedPointVolumeRayCastMapper also the scene's sampling
+   * (vtkHybridRenderSetup::ConfigureSampling: AutoAdjustSampleDistances off, SampleDistance,
+   * ImageSampleDistance 1, ...; UseJittering = jitter on the GPU mapper). Other mappers (the
+   * hybrid mapper) get input and blend mode only: their sampling (N, AutoBalance, ...) is the
+   * program's choice; vtkHybridRenderSetup::NewMapper(name, scene) sets it from the scene.
    */
   void ConfigureMapper(vtkVolumeMapper* mapper);
 

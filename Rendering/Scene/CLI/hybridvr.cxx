@@ -1,4 +1,4 @@
-// hybridvr: render a scene file (DESIGN.md section 4) to an image, with statistics.
+// hybridvr: render a scene file (format: Rendering/Scene/README.md) to an image, with statistics.
 //
 //   hybridvr render SCENE.json --output OUT.(png|exr|tif|tiff)
 //                   [--mapper hybrid|vtk-gpu|vtk-cpu|reference] [--stats STATS.json]
@@ -11,22 +11,20 @@
 // written under temporary names in their target folders and renamed at the very end.
 //
 // While it works, the program keeps VTK's and the OpenGL drivers' chatter off the terminal
-// (VTK's messages are collected; the process's stderr points to /dev/null); --verbose lets
-// everything through.
-
-#include "vtkHybridScene.h"
+// (VTK's messages are collected by a vtkHybridOutputWindow; the process's stderr points to
+// /dev/null); --verbose lets everything through. The mapper, the reference integrator and the
+// window come from vtkHybridRenderSetup, as in the benchmark and the stability driver.
 
 #include "vtkCamera.h"
-#include "vtkCommand.h"
-#include "vtkFixedPointVolumeRayCastMapper.h"
 #include "vtkFloatArray.h"
-#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHybridOutputWindow.h"
+#include "vtkHybridReferenceIntegrator.h"
+#include "vtkHybridRenderSetup.h"
+#include "vtkHybridRenderWindowFactory.h"
+#include "vtkHybridScene.h"
+#include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkImageData.h"
-#include "vtkLogger.h"
-#include "vtkMatrix4x4.h"
 #include "vtkNew.h"
-#include "vtkObjectFactory.h"
-#include "vtkOutputWindow.h"
 #include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
@@ -35,18 +33,9 @@
 #include "vtkVolume.h"
 #include "vtkVolumeMapper.h"
 
-#ifdef HYBRIDVR_HAVE_HEADLESS
-#include "vtkHybridRenderWindowFactory.h"
-#endif
 #ifdef HYBRIDVR_HAVE_OIIO
 #include "vtkHybridWindowCapture.h"
 #include "vtkOIIOImageWriter.h"
-#endif
-#ifdef HYBRIDVR_HAVE_REFERENCE
-#include "vtkHybridReferenceIntegrator.h"
-#endif
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
-#include "vtkHybridVolumeRayCastMapper.h"
 #endif
 
 #include <nlohmann/json.hpp>
@@ -96,11 +85,7 @@ const char* const Help =
   "  --mapper NAME       hybrid (vtkHybridVolumeRayCastMapper), vtk-gpu\n"
   "                      (vtkGPUVolumeRayCastMapper), vtk-cpu (vtkFixedPointVolumeRayCastMapper),\n"
   "                      reference (vtkHybridReferenceIntegrator, CPU, no window); default: "
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
   "hybrid\n"
-#else
-  "vtk-gpu\n"
-#endif
   "  --stats FILE        also write the frame statistics as JSON\n"
   "  --window NAME       OpenGL window backend: auto (GLX when an X display answers, else EGL),\n"
   "                      egl, egl-device, egl-surfaceless, glx, osmesa; default: $HYBRIDVR_WINDOW,\n"
@@ -171,45 +156,8 @@ extern "C" void hybridvrSignalHandler(int sig)
 
 std::string OneLine(const std::string& text)
 {
-  return vtkHybridScene::OneLine(text);
+  return vtkHybridOutputWindow::OneLine(text);
 }
-
-//------------------------------------------------------------------------------
-// Collects VTK's messages instead of printing them (or prints them too, with --verbose).
-class vtkHybridCLIOutputWindow : public vtkOutputWindow
-{
-public:
-  static vtkHybridCLIOutputWindow* New();
-  vtkTypeMacro(vtkHybridCLIOutputWindow, vtkOutputWindow);
-
-  void DisplayText(const char* text) override
-  {
-    if (this->Verbose && text)
-    {
-      std::cerr << text;
-    }
-  }
-  void DisplayErrorText(const char* text) override
-  {
-    const std::string line = vtkHybridScene::CleanVTKMessage(text ? text : "");
-    if (!line.empty())
-    {
-      this->Errors.push_back(line);
-    }
-    this->DisplayText(text);
-  }
-  void DisplayWarningText(const char* text) override { this->DisplayText(text); }
-  void DisplayGenericWarningText(const char* text) override { this->DisplayText(text); }
-  void DisplayDebugText(const char* text) override { this->DisplayText(text); }
-
-  bool Verbose = false;
-  std::vector<std::string> Errors;
-
-protected:
-  vtkHybridCLIOutputWindow() = default;
-  ~vtkHybridCLIOutputWindow() override = default;
-};
-vtkStandardNewMacro(vtkHybridCLIOutputWindow);
 
 //------------------------------------------------------------------------------
 struct Options
@@ -221,28 +169,6 @@ struct Options
   std::string Window; // empty: the factory's default ($HYBRIDVR_WINDOW, else auto)
   bool Verbose = false;
 };
-
-std::vector<std::string> MapperNames()
-{
-  return {
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
-    "hybrid",
-#endif
-    "vtk-gpu", "vtk-cpu",
-#ifdef HYBRIDVR_HAVE_REFERENCE
-    "reference",
-#endif
-  };
-}
-
-std::string DefaultMapper()
-{
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
-  return "hybrid";
-#else
-  return "vtk-gpu";
-#endif
-}
 
 std::string Lower(std::string text)
 {
@@ -256,20 +182,10 @@ std::string Extension(const std::string& path)
   return Lower(fs::path(path).extension().string());
 }
 
-bool IsWindowName(const std::string& name)
-{
-#ifdef HYBRIDVR_HAVE_HEADLESS
-  return vtkHybridRenderWindowFactory::IsBackendName(name.c_str());
-#else
-  const std::string n = Lower(name);
-  return n == "auto" || n == "egl" || n == "glx" || n == "osmesa";
-#endif
-}
-
 Options ParseRender(const std::vector<std::string>& args)
 {
   Options options;
-  options.Mapper = DefaultMapper();
+  options.Mapper = vtkHybridRenderSetup::GetDefaultMapperName();
   bool mapperGiven = false, outputGiven = false, statsGiven = false, windowGiven = false;
   for (size_t i = 0; i < args.size(); ++i)
   {
@@ -348,33 +264,15 @@ Options ParseRender(const std::vector<std::string>& args)
   {
     throw UsageError("--output is required");
   }
-  const auto names = MapperNames();
-  if (std::find(names.begin(), names.end(), options.Mapper) == names.end())
+  if (!vtkHybridRenderSetup::IsMapperName(options.Mapper.c_str()))
   {
-    std::string list;
-    for (size_t i = 0; i < names.size(); ++i)
-    {
-      list += (i ? ", " : "") + names[i];
-    }
-    std::string why;
-#ifndef HYBRIDVR_HAVE_HYBRID_MAPPER
-    if (options.Mapper == "hybrid")
-    {
-      why = " (this build has no hybrid mapper: HybridVR::RenderingHybridVolume was not built)";
-    }
-#endif
-#ifndef HYBRIDVR_HAVE_REFERENCE
-    if (options.Mapper == "reference")
-    {
-      why = " (this build has no reference integrator: HybridVR::RenderingReference was not built)";
-    }
-#endif
-    throw UsageError("unknown mapper \"" + options.Mapper + "\"" + why + "; choose one of " + list);
+    throw UsageError("unknown mapper \"" + options.Mapper + "\"; choose one of " +
+      vtkHybridRenderSetup::GetMapperNames());
   }
-  if (windowGiven && !IsWindowName(options.Window))
+  if (windowGiven && !vtkHybridRenderWindowFactory::IsBackendName(options.Window.c_str()))
   {
-    throw UsageError("unknown window backend \"" + options.Window +
-      "\"; choose one of auto, egl, egl-device, egl-surfaceless, glx, osmesa");
+    throw UsageError("unknown window backend \"" + options.Window + "\"; choose one of " +
+      vtkHybridRenderWindowFactory::GetBackendNames());
   }
   const std::string ext = Extension(options.Output);
   if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
@@ -457,68 +355,13 @@ Json CameraJson(vtkCamera* camera)
 }
 
 //------------------------------------------------------------------------------
-// The window: the headless module's factory when it was built, else VTK's default window.
+// What the window runs on, for the image's attributes and the statistics.
 struct WindowInfo
 {
   std::string Backend;     // "egl", "glx", "osmesa"
   std::string Description; // what it runs on
   std::string Renderer;    // GL_RENDERER
 };
-
-std::string RendererFromCapabilities(vtkRenderWindow* window)
-{
-  const std::string caps = window->ReportCapabilities() ? window->ReportCapabilities() : "";
-  const std::string key = "OpenGL renderer string:";
-  const size_t at = caps.find(key);
-  if (at == std::string::npos)
-  {
-    return std::string();
-  }
-  const size_t end = caps.find('\n', at);
-  return OneLine(caps.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size()));
-}
-
-vtkSmartPointer<vtkRenderWindow> MakeWindow(const std::string& name, WindowInfo& info)
-{
-#ifdef HYBRIDVR_HAVE_HEADLESS
-  auto window = vtkSmartPointer<vtkRenderWindow>::Take(
-    vtkHybridRenderWindowFactory::CreateRenderWindow(name.empty() ? nullptr : name.c_str()));
-  if (!window)
-  {
-    throw RunError(OneLine(vtkHybridRenderWindowFactory::GetLastError()));
-  }
-  info.Backend = vtkHybridRenderWindowFactory::GetLastBackend();
-  info.Description = vtkHybridRenderWindowFactory::GetLastDescription();
-  info.Renderer = vtkHybridRenderWindowFactory::GetLastRenderer();
-  if (info.Renderer.empty())
-  {
-    info.Renderer = RendererFromCapabilities(window);
-  }
-  return window;
-#else
-  // Without the headless module only VTK's own (X) window exists, and it aborts the process
-  // when no display answers: ask first.
-  const std::string n = Lower(name.empty() && std::getenv("HYBRIDVR_WINDOW")
-      ? std::string(std::getenv("HYBRIDVR_WINDOW"))
-      : name);
-  if (!n.empty() && n != "auto" && n != "glx")
-  {
-    throw RunError("window backend \"" + n +
-      "\" is not available: this build has no headless window module (only glx)");
-  }
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display)
-  {
-    throw RunError("no OpenGL window: DISPLAY is not set and this build has no headless window "
-                   "module");
-  }
-  auto window = vtkSmartPointer<vtkRenderWindow>::New();
-  window->SetOffScreenRendering(1);
-  info.Backend = "glx";
-  info.Description = std::string("VTK default window on X display ") + display;
-  return window;
-#endif
-}
 
 //------------------------------------------------------------------------------
 struct Frame
@@ -536,29 +379,20 @@ double MillisecondsSince(std::chrono::steady_clock::time_point start)
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 }
 
-void ThrowIfVTKErrors(vtkHybridCLIOutputWindow* messages, const std::string& what)
+void ThrowIfVTKErrors(vtkHybridOutputWindow* messages, const std::string& what)
 {
-  if (!messages->Errors.empty())
+  if (messages->GetNumberOfErrors() > 0)
   {
-    throw RunError(what + ": " + messages->Errors.front());
+    throw RunError(what + ": " + messages->GetFirstError());
   }
 }
 
-Frame RenderReference(vtkHybridScene* scene, vtkHybridCLIOutputWindow* messages)
+Frame RenderReference(vtkHybridScene* scene, vtkHybridOutputWindow* messages)
 {
   Frame frame;
-#ifdef HYBRIDVR_HAVE_REFERENCE
-  vtkNew<vtkCamera> camera;
-  scene->ConfigureCamera(camera);
-  vtkNew<vtkHybridReferenceIntegrator> reference;
-  reference->SetInputData(scene->GetVolumeData());
-  reference->SetVolumeProperty(scene->GetVolumeProperty());
-  reference->SetVolumeMatrix(scene->GetVolumeMatrix());
-  reference->SetCamera(camera);
-  reference->SetSize(scene->GetImageWidth(), scene->GetImageHeight());
-  reference->SetBackground(scene->GetBackground());
-  reference->SetBlendMode(scene->GetBlendMode());
-  reference->SetSampleDistance(scene->GetSampleDistance());
+  vtkSmartPointer<vtkHybridReferenceIntegrator> reference =
+    vtkSmartPointer<vtkHybridReferenceIntegrator>::Take(
+      vtkHybridRenderSetup::NewReferenceIntegrator(scene, nullptr));
   Stage = "rendering (reference)";
   const auto start = std::chrono::steady_clock::now();
   const int ok = reference->Render();
@@ -566,52 +400,24 @@ Frame RenderReference(vtkHybridScene* scene, vtkHybridCLIOutputWindow* messages)
   if (!ok)
   {
     throw RunError("the reference integrator failed" +
-      (messages->Errors.empty() ? std::string() : ": " + messages->Errors.front()));
+      (messages->GetNumberOfErrors() ? ": " + std::string(messages->GetFirstError()) : std::string()));
   }
   ThrowIfVTKErrors(messages, "the reference integrator failed");
   frame.Image = reference->GetOutput();
   frame.Rays = static_cast<long long>(reference->GetNumberOfRays());
-  frame.CameraUsed = CameraJson(camera);
+  frame.CameraUsed = CameraJson(reference->GetCamera());
   frame.Statistics["reference"] = { { "max_estimated_error", reference->GetMaxEstimatedError() },
     { "unconverged_rays", static_cast<long long>(reference->GetNumberOfUnconvergedRays()) },
     { "evaluations", static_cast<long long>(reference->GetNumberOfEvaluations()) } };
-#else
-  (void)scene;
-  (void)messages;
-  throw RunError("this build has no reference integrator");
-#endif
   return frame;
 }
 
 Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
-  vtkHybridCLIOutputWindow* messages, WindowInfo& info)
+  vtkHybridOutputWindow* messages, WindowInfo& info)
 {
   Frame frame;
-  vtkSmartPointer<vtkVolumeMapper> mapper;
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
-  vtkHybridVolumeRayCastMapper* hybrid = nullptr;
-#endif
-  if (options.Mapper == "vtk-gpu")
-  {
-    mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-  }
-  else if (options.Mapper == "vtk-cpu")
-  {
-    mapper = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
-  }
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
-  else if (options.Mapper == "hybrid")
-  {
-    auto m = vtkSmartPointer<vtkHybridVolumeRayCastMapper>::New();
-    m->SetSlabSteps(scene->GetSlabSteps());
-    m->SetSampleDistance(scene->GetSampleDistance());
-    m->SetAutoAdjustSampleDistances(false);
-    m->SetAutoBalance(false); // N is the scene's slab_steps
-    m->SetUseJittering(scene->GetJitter());
-    hybrid = m;
-    mapper = m;
-  }
-#endif
+  vtkSmartPointer<vtkVolumeMapper> mapper = vtkSmartPointer<vtkVolumeMapper>::Take(
+    vtkHybridRenderSetup::NewMapper(options.Mapper.c_str(), scene));
   if (!mapper)
   {
     throw RunError("mapper \"" + options.Mapper + "\" is not available in this build");
@@ -623,11 +429,17 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
   }
 
   Stage = "creating the OpenGL window";
-  vtkSmartPointer<vtkRenderWindow> window = MakeWindow(options.Window, info);
-  messages->Errors.clear(); // backends that failed before one worked are not our error
-  window->SetSize(scene->GetImageWidth(), scene->GetImageHeight());
-  window->SetAlphaBitPlanes(1);
-  window->SetMultiSamples(0);
+  vtkSmartPointer<vtkRenderWindow> window =
+    vtkSmartPointer<vtkRenderWindow>::Take(vtkHybridRenderSetup::NewRenderWindow(
+      options.Window.c_str(), scene->GetImageWidth(), scene->GetImageHeight()));
+  if (!window)
+  {
+    throw RunError(OneLine(vtkHybridRenderWindowFactory::GetLastError()));
+  }
+  info.Backend = vtkHybridRenderWindowFactory::GetLastBackend();
+  info.Description = vtkHybridRenderWindowFactory::GetLastDescription();
+  info.Renderer = vtkHybridRenderWindowFactory::GetLastRenderer();
+  messages->ClearErrors(); // backends that failed before one worked are not our error
   vtkNew<vtkRenderer> renderer;
   window->AddRenderer(renderer);
   vtkSmartPointer<vtkVolume> volume = vtkSmartPointer<vtkVolume>::Take(scene->NewVolume(mapper));
@@ -647,8 +459,7 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
   window->WaitForCompletion();
   frame.FrameMs = MillisecondsSince(start);
   ThrowIfVTKErrors(messages, "rendering failed (" + options.Mapper + ")");
-#ifdef HYBRIDVR_HAVE_HYBRID_MAPPER
-  if (hybrid)
+  if (auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(mapper))
   {
     if (!hybrid->GetLastError().empty())
     {
@@ -663,7 +474,6 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
       throw RunError(std::string("the hybrid mapper's statistics are not JSON: ") + e.what());
     }
   }
-#endif
   frame.CameraUsed = CameraJson(renderer->GetActiveCamera());
 
   Stage = "reading the image back";
@@ -782,9 +592,9 @@ void WriteImage(const Frame& frame, const std::string& path, const Options& opti
 #endif
 }
 
-int Render(const Options& options)
+// Everything that can be checked before any work: the output folders, the output format.
+void CheckOutputs(const Options& options)
 {
-  // 1. Everything that can be checked before any work.
   Stage = "checking the output";
   CheckWritable(options.Output, "output");
   if (!options.Stats.empty())
@@ -797,35 +607,13 @@ int Render(const Options& options)
     throw UsageError("OpenImageIO cannot write " + Extension(options.Output) + " files here");
   }
 #endif
+}
 
-  // 2. VTK's messages are collected, not printed.
-  vtkNew<vtkHybridCLIOutputWindow> messages;
-  messages->Verbose = options.Verbose;
-  vtkOutputWindow::SetInstance(messages);
-  if (!options.Verbose)
-  {
-    vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
-  }
-
-  // 3. The scene.
-  Stage = "loading the scene";
-  vtkNew<vtkHybridScene> scene;
-  if (!scene->LoadFile(options.Scene.c_str()))
-  {
-    throw RunError(scene->GetErrorMessage());
-  }
-  messages->Errors.clear(); // what the readers said is in the scene's message already
-
-  // 4. One frame.
-  WindowInfo info;
-  const Frame frame = options.Mapper == "reference" ? RenderReference(scene, messages)
-                                                    : RenderWithWindow(scene, options, messages, info);
-  if (!frame.Image || frame.Image->GetNumberOfPoints() <= 0)
-  {
-    throw RunError("rendering produced no image");
-  }
-
-  // 5. Files: temporary names first, renamed when both are complete.
+// The files: temporary names first (removed by the signal handler if the process dies),
+// renamed when both are complete.
+void WriteFiles(
+  const Options& options, vtkHybridScene* scene, const WindowInfo& info, const Frame& frame)
+{
   Stage = "writing the image";
   const std::string tempImage = TempName(options.Output);
   std::snprintf(TempImagePath, sizeof(TempImagePath), "%s", tempImage.c_str());
@@ -860,8 +648,33 @@ int Render(const Options& options)
     }
     TempStatsPath[0] = '\0';
   }
-  vtkOutputWindow::SetInstance(nullptr);
-  return 0;
+}
+
+// hybridvr render: check, load, render one frame, write. Throws on failure.
+void Render(const Options& options)
+{
+  CheckOutputs(options);
+  vtkNew<vtkHybridOutputWindow> messages; // VTK's messages are collected, not printed
+  messages->SetVerbose(options.Verbose);
+  messages->Install();
+
+  Stage = "loading the scene";
+  vtkNew<vtkHybridScene> scene;
+  if (!scene->LoadFile(options.Scene.c_str()))
+  {
+    throw RunError(scene->GetErrorMessage());
+  }
+  messages->ClearErrors(); // what the readers said is in the scene's message already
+
+  WindowInfo info;
+  const Frame frame = options.Mapper == "reference" ? RenderReference(scene, messages)
+                                                    : RenderWithWindow(scene, options, messages, info);
+  if (!frame.Image || frame.Image->GetNumberOfPoints() <= 0)
+  {
+    throw RunError("rendering produced no image");
+  }
+  WriteFiles(options, scene, info, frame);
+  messages->Uninstall();
 }
 
 void RemoveTemporaries()
@@ -883,11 +696,11 @@ void PrintError(const std::string& message)
   const std::string line = "hybridvr: error: " + OneLine(message) + "\n";
   WriteAll(ErrorFd, line.c_str());
 }
-} // namespace
 
-int main(int argc, char* argv[])
+// The command line before any work: -1 to go on with `options`, else the exit status (help,
+// version and usage errors are answered here).
+int ParseCommandLine(std::vector<std::string> args, Options& options)
 {
-  std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty())
   {
     PrintError("no command given; usage: hybridvr render SCENE.json --output OUT.png [options] "
@@ -917,8 +730,6 @@ int main(int argc, char* argv[])
     std::cout << Usage << Help;
     return 0;
   }
-
-  Options options;
   try
   {
     options = ParseRender(args);
@@ -928,33 +739,58 @@ int main(int argc, char* argv[])
     PrintError(std::string(e.what()) + " (see hybridvr --help)");
     return 2;
   }
+  return -1;
+}
 
-  // From here on, stderr is quiet unless --verbose: the drivers and VTK write there directly.
-  int savedStderr = -1;
-  if (!options.Verbose)
+// While it lives, stderr is /dev/null (the drivers and VTK write there directly) and the final
+// line goes to the real stderr (ErrorFd); nothing changes when `verbose`.
+class ScopedQuietStderr
+{
+public:
+  explicit ScopedQuietStderr(bool verbose)
   {
-    savedStderr = ::dup(STDERR_FILENO);
+    if (verbose)
+    {
+      return;
+    }
+    this->Saved = ::dup(STDERR_FILENO);
     const int devnull = ::open("/dev/null", O_WRONLY);
-    if (savedStderr >= 0 && devnull >= 0)
+    if (this->Saved >= 0 && devnull >= 0)
     {
       ::fflush(stderr);
       ::dup2(devnull, STDERR_FILENO);
-      ErrorFd = savedStderr;
+      ErrorFd = this->Saved;
     }
     if (devnull >= 0)
     {
       ::close(devnull);
     }
   }
-  for (int sig : { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGINT, SIGTERM })
+  ~ScopedQuietStderr()
   {
-    std::signal(sig, hybridvrSignalHandler);
+    std::cerr.flush();
+    if (this->Saved >= 0)
+    {
+      ::fflush(stderr);
+      ::dup2(this->Saved, STDERR_FILENO);
+      ::close(this->Saved);
+      ErrorFd = STDERR_FILENO;
+    }
   }
 
+private:
+  int Saved = -1;
+  ScopedQuietStderr(const ScopedQuietStderr&) = delete;
+  void operator=(const ScopedQuietStderr&) = delete;
+};
+
+// Render, and turn any failure into the one line on stderr and the exit status.
+int RenderAndReport(const Options& options)
+{
   int status = 0;
   try
   {
-    status = Render(options);
+    Render(options);
   }
   catch (const UsageError& e)
   {
@@ -969,13 +805,22 @@ int main(int argc, char* argv[])
     status = 1;
   }
   vtkOutputWindow::SetInstance(nullptr);
-  std::cerr.flush();
-  if (savedStderr >= 0)
-  {
-    ::fflush(stderr);
-    ::dup2(savedStderr, STDERR_FILENO);
-    ::close(savedStderr);
-    ErrorFd = STDERR_FILENO;
-  }
   return status;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  Options options;
+  const int status = ParseCommandLine(std::vector<std::string>(argv + 1, argv + argc), options);
+  if (status >= 0)
+  {
+    return status;
+  }
+  ScopedQuietStderr quiet(options.Verbose);
+  for (int sig : { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGINT, SIGTERM })
+  {
+    std::signal(sig, hybridvrSignalHandler);
+  }
+  return RenderAndReport(options);
 }
