@@ -8,7 +8,7 @@ find_package(nlohmann_json 3 REQUIRED)
 
 set(_stability_modules
   HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless HybridVR::RenderingReference
-  HybridVR::IOOIIO)
+  HybridVR::RenderingScene HybridVR::IOOIIO)
 foreach (_m IN LISTS _stability_modules)
   if (NOT TARGET ${_m})
     message(STATUS "hybridvr: stability suite left out (${_m} is not built)")

@@ -11,8 +11,10 @@
 // (vtkFramebufferPass, so that NaN, Inf and values below 1/255 are seen as they are; the window's
 // 8-bit image is captured too, with vtkHybridWindowCapture) and compares the float image with
 // vtkOIIOImageCompare to the case's expected image: the reference integrator
-// (vtkHybridReferenceIntegrator, the continuous model of DESIGN.md section 3), a closed-form
+// (vtkHybridReferenceIntegrator, the continuous emission-absorption model), a closed-form
 // image, or the background. Each case states its bound (see --describe and CaseSpec::Why).
+// The mapper (with the case's sampling), the window and the message collection come from
+// vtkHybridRenderSetup and vtkHybridOutputWindow, as in the hybridvr program.
 //
 // Exit status: 0 the case passed (hybrid, reference) or was recorded (VTK's mappers, whose
 // outcome never fails the suite); 1 the hybrid mapper (or the reference's finiteness) failed
@@ -21,11 +23,11 @@
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
-#include "vtkFixedPointVolumeRayCastMapper.h"
 #include "vtkFloatArray.h"
 #include "vtkFramebufferPass.h"
-#include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHybridOutputWindow.h"
 #include "vtkHybridReferenceIntegrator.h"
+#include "vtkHybridRenderSetup.h"
 #include "vtkHybridRenderWindowFactory.h"
 #include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkHybridWindowCapture.h"
@@ -42,7 +44,6 @@
 #include "vtkRenderStepsPass.h"
 #include "vtkRenderWindow.h"
 #include "vtkSmartPointer.h"
-#include "vtkStringOutputWindow.h"
 #include "vtkTextureObject.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -806,93 +807,84 @@ vtkSmartPointer<vtkImageData> IntegrateReference(vtkRenderer* ren, vtkVolume* vo
   return out;
 }
 
-int Run(const Options& opt)
+//------------------------------------------------------------------------------
+// The steps of one run. Each writes what it learns into the result (see WriteResult).
+
+// A case's scene: the renderer (shared by the mapper and the reference), the volume, the mapper.
+struct CaseScene
 {
-  CaseSpec spec;
-  if (!BuildCase(opt.Case, spec))
-  {
-    return Usage(("unknown case '" + opt.Case + "' (see --list)").c_str());
-  }
-  if (opt.SlabSteps > 0)
-  {
-    spec.SlabSteps = opt.SlabSteps;
-  }
-  const std::string& mapperName = opt.Mapper;
-  const bool isHybrid = mapperName == "hybrid";
-  const bool isReference = mapperName == "reference";
-  if (!isHybrid && !isReference && mapperName != "vtk-gpu" && mapperName != "vtk-cpu")
-  {
-    return Usage(("unknown mapper '" + mapperName + "'").c_str());
-  }
-  SetResult("case", opt.Case);
-  SetResult("mapper", mapperName);
-  SetResult("status", "running");
-  SetResult("expected", ExpectName(spec.Expected));
-  SetResult("bound", BoundText(spec));
-  SetResult("width", spec.Width);
-  SetResult("height", spec.Height);
-  WriteResult();
-  StartWatchdog(opt.Timeout);
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkVolume> Volume;
+  vtkSmartPointer<vtkVolumeMapper> Mapper;
+  vtkHybridVolumeRayCastMapper* Hybrid = nullptr; // the mapper, when it is the hybrid one
+};
 
-  // VTK's errors and warnings are collected, reported in the result and echoed at the end.
-  vtkNew<vtkStringOutputWindow> messages;
-  vtkOutputWindow::SetInstance(messages);
-
-  // The scene (the renderer is shared by every mapper and by the reference).
-  vtkNew<vtkRenderer> ren;
+// The mapper comes from vtkHybridRenderSetup with the case's sampling; for the reference a
+// hybrid mapper only holds the input (it is never rendered).
+void BuildScene(CaseSpec& spec, const std::string& mapperName, CaseScene& scene)
+{
+  vtkRenderer* ren = scene.Renderer;
   ren->SetBackground(0, 0, 0);
   ren->SetBackgroundAlpha(0.0);
-  vtkNew<vtkVolume> vol;
-  vol->SetProperty(spec.Property);
-  ren->AddVolume(vol);
+  scene.Volume->SetProperty(spec.Property);
+  ren->AddVolume(scene.Volume);
   spec.Camera(ren->GetActiveCamera());
-
-  vtkSmartPointer<vtkVolumeMapper> mapper;
-  vtkHybridVolumeRayCastMapper* hybrid = nullptr;
-  if (isHybrid || isReference)
+  const bool isReference = mapperName == "reference";
+  scene.Mapper = vtkSmartPointer<vtkVolumeMapper>::Take(vtkHybridRenderSetup::NewMapper(
+    isReference ? "hybrid" : mapperName.c_str(), spec.SampleDistance, spec.SlabSteps, false));
+  if (auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(scene.Mapper))
   {
-    // For the reference this mapper only holds the input (it is never rendered).
-    auto m = vtkSmartPointer<vtkHybridVolumeRayCastMapper>::New();
-    m->SetSampleDistance(spec.SampleDistance);
-    m->SetSlabSteps(spec.SlabSteps);
-    m->SetVerifyPrediction(true); // counts missed holes (checked below)
-    hybrid = isHybrid ? m.Get() : nullptr;
-    mapper = m;
+    hybrid->SetVerifyPrediction(true); // counts missed holes (checked in Evaluate)
+    scene.Hybrid = isReference ? nullptr : hybrid;
   }
-  else if (mapperName == "vtk-gpu")
-  {
-    auto m = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-    m->AutoAdjustSampleDistancesOff();
-    m->SetSampleDistance(spec.SampleDistance);
-    mapper = m;
-  }
-  else
-  {
-    auto m = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
-    m->AutoAdjustSampleDistancesOff();
-    m->SetSampleDistance(spec.SampleDistance);
-    m->SetImageSampleDistance(1.0);
-    mapper = m;
-  }
-  mapper->SetInputData(spec.Volume);
-  vol->SetMapper(mapper);
+  scene.Mapper->SetInputData(spec.Volume);
+  scene.Volume->SetMapper(scene.Mapper);
   ren->ResetCameraClippingRange();
+}
 
-  // Expected image.
-  vtkSmartPointer<vtkImageData> expected;
-  Json refInfo;
-  std::string err;
+// The reference integrator's image of the scene, with the case's reference colors if it has
+// any (kept on the property when `keepColor`).
+vtkSmartPointer<vtkImageData> IntegrateCase(
+  CaseSpec& spec, CaseScene& scene, bool keepColor, Json& info, std::string& err)
+{
+  vtkSmartPointer<vtkColorTransferFunction> saved;
+  vtkNew<vtkColorTransferFunction> refColor;
+  if (spec.ReferenceColor)
+  {
+    spec.ReferenceColor(spec.Property, refColor);
+    saved = spec.Property->GetRGBTransferFunction(0);
+    spec.Property->SetColor(refColor);
+  }
+  vtkSmartPointer<vtkImageData> image =
+    IntegrateReference(scene.Renderer, scene.Volume, spec.Width, spec.Height, info, err);
+  if (saved && !keepColor)
+  {
+    spec.Property->SetColor(saved);
+  }
+  return image;
+}
+
+// What the image is compared with: a closed form, the background, a given reference image,
+// or the reference integrator's image (none when the mapper is the reference itself).
+vtkSmartPointer<vtkImageData> ExpectedImage(CaseSpec& spec, const Options& opt,
+  CaseScene& scene, Json& refInfo, std::string& err)
+{
   SetPhase("expected image");
+  const bool isReference = opt.Mapper == "reference";
   if (spec.Expected == Expect::Analytic)
   {
-    expected = ConstantImage(spec.Width, spec.Height, spec.AnalyticRGBA);
+    return ConstantImage(spec.Width, spec.Height, spec.AnalyticRGBA);
   }
-  else if (spec.Expected == Expect::Background)
+  if (spec.Expected == Expect::Background)
   {
     const double zero[4] = { 0, 0, 0, 0 };
-    expected = ConstantImage(spec.Width, spec.Height, zero);
+    return ConstantImage(spec.Width, spec.Height, zero);
   }
-  else if (!isReference && !opt.ReferenceImage.empty())
+  if (isReference)
+  {
+    return nullptr;
+  }
+  if (!opt.ReferenceImage.empty())
   {
     vtkNew<vtkOIIOImageReader> reader;
     reader->SetFileName(opt.ReferenceImage.c_str());
@@ -900,190 +892,240 @@ int Run(const Options& opt)
     if (*reader->GetErrorMessage())
     {
       err = std::string("cannot read the reference image: ") + reader->GetErrorMessage();
+      return nullptr;
     }
-    else
-    {
-      expected = reader->GetOutput();
-      refInfo["file"] = opt.ReferenceImage;
-    }
+    refInfo["file"] = opt.ReferenceImage;
+    return reader->GetOutput();
   }
-  else if (!isReference)
-  {
-    SetPhase("reference integration");
-    vtkSmartPointer<vtkColorTransferFunction> saved;
-    vtkNew<vtkColorTransferFunction> refColor;
-    if (spec.ReferenceColor)
-    {
-      spec.ReferenceColor(spec.Property, refColor);
-      saved = spec.Property->GetRGBTransferFunction(0);
-      spec.Property->SetColor(refColor);
-    }
-    expected = IntegrateReference(ren, vol, spec.Width, spec.Height, refInfo, err);
-    if (saved)
-    {
-      spec.Property->SetColor(saved);
-    }
-  }
-  if (!err.empty())
-  {
-    SetResult("status", "error");
-    SetResult("message", err);
-    WriteResult();
-    std::cerr << "hybridvr-stability: " << err << "\n";
-    return isHybrid ? 1 : 0;
-  }
+  SetPhase("reference integration");
+  return IntegrateCase(spec, scene, false, refInfo, err);
+}
 
-  // Render.
-  vtkSmartPointer<vtkImageData> image, window8;
-  Json mapperInfo;
-  bool mapperError = false;
-  std::string mapperMessage;
-  std::vector<vtkSmartPointer<vtkImageData>> extraImages; // hybrid: the N = 32 image
-  if (isReference)
+// What the mapper drew: the float image, the window's 8-bit image, and what the mapper said.
+struct Rendered
+{
+  vtkSmartPointer<vtkImageData> Image;
+  vtkSmartPointer<vtkImageData> Window8;
+  vtkSmartPointer<vtkImageData> SlabSteps32; // hybrid, when the case compares with N = 32
+  Json Info;
+  bool MapperError = false;
+  std::string MapperMessage;
+};
+
+// Renders the case into a float32 framebuffer (vtkFramebufferPass, so that NaN, Inf and values
+// below 1/255 are seen as they are). Returns 0, 125 when no window works (SKIP), or 1 with
+// `err` when the float image cannot be read.
+int RenderCase(CaseSpec& spec, CaseScene& scene, Rendered& r, std::string& err)
+{
+  SetPhase("window");
+  vtkSmartPointer<vtkRenderWindow> window = vtkSmartPointer<vtkRenderWindow>::Take(
+    vtkHybridRenderSetup::NewRenderWindow(nullptr, spec.Width, spec.Height));
+  if (!window)
   {
-    SetPhase("reference integration");
-    vtkNew<vtkColorTransferFunction> refColor;
-    if (spec.ReferenceColor)
-    {
-      spec.ReferenceColor(spec.Property, refColor);
-      spec.Property->SetColor(refColor);
-    }
-    image = IntegrateReference(ren, vol, spec.Width, spec.Height, mapperInfo, err);
-    if (!image)
-    {
-      mapperError = true;
-      mapperMessage = err;
-    }
-    else
-    {
-      mapperInfo["frame_ms"] = mapperInfo["ms"];
-    }
+    err = vtkHybridRenderWindowFactory::GetLastError();
+    return 125;
+  }
+  window->AddRenderer(scene.Renderer);
+  SetResult("window", vtkHybridRenderWindowFactory::GetLastBackendName());
+  SetResult("gl_renderer", vtkHybridRenderWindowFactory::GetLastRenderer());
+
+  vtkNew<vtkRenderStepsPass> steps;
+  vtkNew<vtkFramebufferPass> fbPass;
+  fbPass->SetDelegatePass(steps);
+  fbPass->SetColorFormat(vtkTextureObject::Float32);
+  // The depth format must match the window's 32-bit depth buffer: vtkGPUVolumeRayCastMapper
+  // blits the depth and draws nothing when the formats differ (measured with VTK 9.1).
+  fbPass->SetDepthFormat(vtkTextureObject::Fixed32);
+  vtkOpenGLRenderer::SafeDownCast(scene.Renderer)->SetPass(fbPass);
+
+  SetPhase("render");
+  const double t0 = NowMs();
+  window->Render();
+  r.Info["frame_ms"] = NowMs() - t0;
+  SetPhase("capture");
+  r.Image = ReadFloatTexture(fbPass->GetColorTexture(), spec.Width, spec.Height, err);
+  if (!r.Image)
+  {
+    return 1;
+  }
+  // The window's own (8-bit) image, as a user would read it.
+  vtkNew<vtkHybridWindowCapture> capture;
+  capture->SetRenderWindow(window);
+  capture->ShouldRenderOff();
+  if (capture->Capture())
+  {
+    r.Window8 = capture->GetOutput();
   }
   else
   {
-    SetPhase("window");
-    auto window = vtkSmartPointer<vtkRenderWindow>::Take(
-      vtkHybridRenderWindowFactory::CreateRenderWindow(nullptr));
-    if (!window)
+    r.Info["window_capture_error"] = capture->GetErrorMessage();
+  }
+  if (vtkHybridVolumeRayCastMapper* hybrid = scene.Hybrid)
+  {
+    r.MapperError = !hybrid->GetLastError().empty();
+    r.MapperMessage = hybrid->GetLastError();
+    r.Info["stats"] = Json::parse(hybrid->GetFrameStatisticsJSON(), nullptr, false);
+    r.Info["missed_holes"] = hybrid->GetNumberOfMissedHoles();
+    r.Info["false_holes"] = hybrid->GetNumberOfFalseHoles();
+    if (spec.MaxSlabStepsAbs >= 0.0)
     {
-      const std::string why = vtkHybridRenderWindowFactory::GetLastError();
-      SetResult("status", "skip");
-      SetResult("message", "no headless OpenGL window: " + why);
-      WriteResult();
-      std::cout << "SKIP: no headless OpenGL window: " << why << "\n";
-      return 125;
+      SetPhase("render (SlabSteps 32)");
+      hybrid->SetSlabSteps(32);
+      window->Render();
+      std::string e2;
+      r.SlabSteps32 = ReadFloatTexture(fbPass->GetColorTexture(), spec.Width, spec.Height, e2);
+      hybrid->SetSlabSteps(spec.SlabSteps);
     }
-    window->SetSize(spec.Width, spec.Height);
-    window->SetMultiSamples(0);
-    window->SetAlphaBitPlanes(1);
-    window->AddRenderer(ren);
-    SetResult("window", vtkHybridRenderWindowFactory::GetLastBackendName());
-    SetResult("gl_renderer", vtkHybridRenderWindowFactory::GetLastRenderer());
+  }
+  SetPhase("release");
+  vtkOpenGLRenderer::SafeDownCast(scene.Renderer)->SetPass(nullptr);
+  fbPass->ReleaseGraphicsResources(window);
+  scene.Renderer->RemoveAllViewProps();
+  scene.Mapper->ReleaseGraphicsResources(window);
+  return 0;
+}
 
-    // Float32 framebuffer: what the mapper wrote, NaN and all.
-    vtkNew<vtkRenderStepsPass> steps;
-    vtkNew<vtkFramebufferPass> fbPass;
-    fbPass->SetDelegatePass(steps);
-    fbPass->SetColorFormat(vtkTextureObject::Float32);
-    // The depth format must match the window's 32-bit depth buffer: vtkGPUVolumeRayCastMapper
-    // blits the depth and draws nothing when the formats differ (measured with VTK 9.1).
-    fbPass->SetDepthFormat(vtkTextureObject::Fixed32);
-    vtkOpenGLRenderer::SafeDownCast(ren)->SetPass(fbPass);
+// The checks of the case's bound on the rendered image.
+struct Evaluation
+{
+  Json Out;
+  Json Checks = Json::array();
+  bool Pass = true;
+  bool Finite = false;
 
-    SetPhase("render");
-    const double t0 = NowMs();
-    window->Render();
-    mapperInfo["frame_ms"] = NowMs() - t0;
-    SetPhase("capture");
-    image = ReadFloatTexture(fbPass->GetColorTexture(), spec.Width, spec.Height, err);
-    if (!image)
+  bool Check(const std::string& what, double value, double bound)
+  {
+    const bool ok = value <= bound; // NaN fails
+    this->Checks.push_back({ { "check", what }, { "value", value }, { "bound", bound }, { "ok", ok } });
+    this->Pass = this->Pass && ok;
+    return ok;
+  }
+};
+
+void CheckAgainstExpected(const CaseSpec& spec, vtkImageData* image, vtkImageData* expected,
+  vtkOIIOImageCompare* cmp, Evaluation& e)
+{
+  if (!cmp->CompareImages(image, expected))
+  {
+    e.Out["compare_error"] = cmp->GetErrorMessage();
+    e.Pass = false;
+    return;
+  }
+  e.Out["metrics"] = Metrics(cmp);
+  if (spec.MaxRMSE >= 0.0)
+  {
+    e.Check("RMSE", cmp->GetRMSE(), spec.MaxRMSE);
+  }
+  if (spec.MaxAbs >= 0.0)
+  {
+    e.Check("max |d|", cmp->GetMaxAbsError(), spec.MaxAbs);
+  }
+  if (spec.MaxAlphaAbs >= 0.0)
+  {
+    e.Check("max |d alpha|", cmp->GetChannelMaxAbsError(3), spec.MaxAlphaAbs);
+  }
+  if (spec.MaxRelative >= 0.0)
+  {
+    const double rel = MaxRelativeError(cmp, spec.AnalyticRGBA);
+    e.Out["metrics"]["max_relative"] = rel;
+    e.Check("max relative error", rel, spec.MaxRelative);
+  }
+}
+
+// The hybrid mapper's own checks: no missed hole, the N = 32 image, the NaN/Inf convention.
+void CheckHybrid(CaseSpec& spec, CaseScene& scene, const Rendered& r, vtkOIIOImageCompare* cmp,
+  Evaluation& e)
+{
+  const long long missed = r.Info.value("missed_holes", 0LL);
+  e.Check("missed holes", static_cast<double>(missed), 0.0);
+  if (spec.MaxSlabStepsAbs >= 0.0)
+  {
+    if (!r.SlabSteps32 || !cmp->CompareImages(r.Image, r.SlabSteps32))
     {
-      SetResult("status", "error");
-      SetResult("message", err);
-      WriteResult();
-      std::cerr << "hybridvr-stability: " << err << "\n";
-      return isHybrid ? 1 : 0;
-    }
-    // The window's own (8-bit) image, as a user would read it.
-    vtkNew<vtkHybridWindowCapture> capture;
-    capture->SetRenderWindow(window);
-    capture->ShouldRenderOff();
-    if (capture->Capture())
-    {
-      window8 = capture->GetOutput();
+      e.Checks.push_back({ { "check", "SlabSteps 32 image" }, { "ok", false } });
+      e.Pass = false;
     }
     else
     {
-      mapperInfo["window_capture_error"] = capture->GetErrorMessage();
+      e.Out["metrics"]["max_abs_vs_slab_steps_32"] = cmp->GetMaxAbsError();
+      e.Check("max |d| vs SlabSteps 32", cmp->GetMaxAbsError(), spec.MaxSlabStepsAbs);
     }
-    if (hybrid)
+  }
+  if (spec.ConventionVolume)
+  {
+    // The same scene integrated on the volume with the hybrid mapper's replacement applied.
+    SetPhase("reference integration (convention)");
+    vtkNew<vtkHybridVolumeRayCastMapper> holder;
+    holder->SetInputData(spec.ConventionVolume);
+    vtkNew<vtkVolume> vol2;
+    vol2->SetProperty(spec.Property);
+    vol2->SetMapper(holder);
+    scene.Renderer->AddVolume(vol2);
+    Json info;
+    std::string e2;
+    auto conv = IntegrateReference(scene.Renderer, vol2, spec.Width, spec.Height, info, e2);
+    if (conv && cmp->CompareImages(r.Image, conv))
     {
-      mapperError = !hybrid->GetLastError().empty();
-      mapperMessage = hybrid->GetLastError();
-      mapperInfo["stats"] = Json::parse(hybrid->GetFrameStatisticsJSON(), nullptr, false);
-      mapperInfo["missed_holes"] = hybrid->GetNumberOfMissedHoles();
-      mapperInfo["false_holes"] = hybrid->GetNumberOfFalseHoles();
-      if (spec.MaxSlabStepsAbs >= 0.0)
+      e.Out["metrics"]["rmse_vs_hybrid_convention"] = cmp->GetRMSE();
+      e.Out["metrics"]["max_abs_vs_hybrid_convention"] = cmp->GetMaxAbsError();
+      if (spec.MaxConventionRMSE >= 0.0)
       {
-        SetPhase("render (SlabSteps 32)");
-        hybrid->SetSlabSteps(32);
-        window->Render();
-        std::string e2;
-        auto other = ReadFloatTexture(fbPass->GetColorTexture(), spec.Width, spec.Height, e2);
-        if (other)
-        {
-          extraImages.push_back(other);
-        }
-        hybrid->SetSlabSteps(spec.SlabSteps);
+        e.Check("RMSE vs reference of the hybrid convention", cmp->GetRMSE(), spec.MaxConventionRMSE);
       }
     }
-    SetPhase("release");
-    vtkOpenGLRenderer::SafeDownCast(ren)->SetPass(nullptr);
-    fbPass->ReleaseGraphicsResources(window);
-    ren->RemoveAllViewProps();
-    mapper->ReleaseGraphicsResources(window);
   }
+}
 
-  // Evaluate.
-  SetPhase("evaluate");
-  Json checks = Json::array();
-  bool pass = true;
-  auto check = [&](const std::string& what, double value, double bound) {
-    const bool ok = value <= bound; // NaN fails
-    checks.push_back({ { "check", what }, { "value", value }, { "bound", bound }, { "ok", ok } });
-    pass = pass && ok;
-    return ok;
-  };
-  long long nan = 0, inf = 0;
-  Json out;
-  if (image)
+// The 8-bit window image against the float one (clamped to [0, 1]): the blit is sane.
+void CompareWindowImage(const Rendered& r, Evaluation& e)
+{
+  vtkNew<vtkOIIOImageCompare> c8;
+  auto clamped = vtkSmartPointer<vtkImageData>::New();
+  clamped->DeepCopy(r.Image);
+  vtkFloatArray* a = vtkFloatArray::SafeDownCast(clamped->GetPointData()->GetScalars());
+  for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
   {
-    CountNonFinite(image, nan, inf);
-    out["nan"] = nan;
-    out["inf"] = inf;
+    const float v = a->GetValue(i);
+    a->SetValue(i, std::isnan(v) ? 0.0f : std::min(1.0f, std::max(0.0f, v)));
   }
-  const bool finite = image && nan == 0 && inf == 0;
-  if (image)
+  if (c8->CompareImages(r.Window8, clamped))
   {
-    out["coverage"] = Coverage(image);
+    e.Out["window_8bit_max_abs"] = c8->GetMaxAbsError();
+  }
+}
+
+Evaluation Evaluate(CaseSpec& spec, const Options& opt, CaseScene& scene, const Rendered& r,
+  vtkImageData* expected)
+{
+  SetPhase("evaluate");
+  const bool isReference = opt.Mapper == "reference";
+  Evaluation e;
+  long long nan = 0, inf = 0;
+  if (r.Image)
+  {
+    CountNonFinite(r.Image, nan, inf);
+    e.Out["nan"] = nan;
+    e.Out["inf"] = inf;
+  }
+  e.Finite = r.Image && nan == 0 && inf == 0;
+  if (r.Image)
+  {
+    e.Out["coverage"] = Coverage(r.Image);
   }
   if (expected)
   {
-    out["expected_coverage"] = Coverage(expected);
+    e.Out["expected_coverage"] = Coverage(expected);
   }
-  out["finite"] = finite;
-  pass = pass && finite;
-
-  std::string message = mapperMessage;
-  const std::string log = messages->GetOutput();
-  if (mapperError && spec.ErrorAllowed && finite)
+  e.Out["finite"] = e.Finite;
+  e.Pass = e.Pass && e.Finite;
+  if (r.MapperError && spec.ErrorAllowed && e.Finite)
   {
     // A clear error: the message names the problem; nothing (finite) drawn is then checked below.
-    out["accepted_error"] = mapperMessage;
+    e.Out["accepted_error"] = r.MapperMessage;
   }
-  else if (mapperError)
+  else if (r.MapperError)
   {
-    pass = false;
+    e.Pass = false;
   }
 
   vtkNew<vtkOIIOImageCompare> cmp;
@@ -1091,143 +1133,90 @@ int Run(const Options& opt)
   {
     long long enan = 0, einf = 0;
     CountNonFinite(expected, enan, einf);
-    out["expected_finite"] = enan == 0 && einf == 0;
+    e.Out["expected_finite"] = enan == 0 && einf == 0;
     if (enan || einf)
     {
       // Not the mapper's fault, but the case cannot be judged: say so.
-      check("expected image non-finite samples (reference bug)", static_cast<double>(enan + einf), 0.0);
+      e.Check("expected image non-finite samples (reference bug)", static_cast<double>(enan + einf), 0.0);
     }
   }
-  if (image && expected && !(isReference && spec.Expected == Expect::Reference))
+  if (r.Image && expected && !(isReference && spec.Expected == Expect::Reference))
   {
-    if (!cmp->CompareImages(image, expected))
-    {
-      out["compare_error"] = cmp->GetErrorMessage();
-      pass = false;
-    }
-    else
-    {
-      out["metrics"] = Metrics(cmp);
-      if (spec.MaxRMSE >= 0.0)
-      {
-        check("RMSE", cmp->GetRMSE(), spec.MaxRMSE);
-      }
-      if (spec.MaxAbs >= 0.0)
-      {
-        check("max |d|", cmp->GetMaxAbsError(), spec.MaxAbs);
-      }
-      if (spec.MaxAlphaAbs >= 0.0)
-      {
-        check("max |d alpha|", cmp->GetChannelMaxAbsError(3), spec.MaxAlphaAbs);
-      }
-      if (spec.MaxRelative >= 0.0)
-      {
-        const double rel = MaxRelativeError(cmp, spec.AnalyticRGBA);
-        out["metrics"]["max_relative"] = rel;
-        check("max relative error", rel, spec.MaxRelative);
-      }
-    }
+    CheckAgainstExpected(spec, r.Image, expected, cmp, e);
   }
-  if (isHybrid && image)
+  if (scene.Hybrid && r.Image)
   {
-    const long long missed = mapperInfo.value("missed_holes", 0LL);
-    check("missed holes", static_cast<double>(missed), 0.0);
-    if (spec.MaxSlabStepsAbs >= 0.0)
-    {
-      if (extraImages.empty() || !cmp->CompareImages(image, extraImages[0]))
-      {
-        checks.push_back({ { "check", "SlabSteps 32 image" }, { "ok", false } });
-        pass = false;
-      }
-      else
-      {
-        out["metrics"]["max_abs_vs_slab_steps_32"] = cmp->GetMaxAbsError();
-        check("max |d| vs SlabSteps 32", cmp->GetMaxAbsError(), spec.MaxSlabStepsAbs);
-      }
-    }
-    if (spec.ConventionVolume)
-    {
-      // The same scene integrated on the volume with the hybrid mapper's replacement applied.
-      SetPhase("reference integration (convention)");
-      vtkNew<vtkHybridVolumeRayCastMapper> holder;
-      holder->SetInputData(spec.ConventionVolume);
-      vtkNew<vtkVolume> vol2;
-      vol2->SetProperty(spec.Property);
-      vol2->SetMapper(holder);
-      ren->AddVolume(vol2);
-      Json info;
-      std::string e2;
-      auto conv = IntegrateReference(ren, vol2, spec.Width, spec.Height, info, e2);
-      if (conv && cmp->CompareImages(image, conv))
-      {
-        out["metrics"]["rmse_vs_hybrid_convention"] = cmp->GetRMSE();
-        out["metrics"]["max_abs_vs_hybrid_convention"] = cmp->GetMaxAbsError();
-        if (spec.MaxConventionRMSE >= 0.0)
-        {
-          check("RMSE vs reference of the hybrid convention", cmp->GetRMSE(), spec.MaxConventionRMSE);
-        }
-      }
-    }
+    CheckHybrid(spec, scene, r, cmp, e);
   }
-  if (image && window8)
+  if (r.Image && r.Window8)
   {
-    // The 8-bit window image against the float one (clamped to [0, 1]): the blit is sane.
-    vtkNew<vtkOIIOImageCompare> c8;
-    auto clamped = vtkSmartPointer<vtkImageData>::New();
-    clamped->DeepCopy(image);
-    vtkFloatArray* a = vtkFloatArray::SafeDownCast(clamped->GetPointData()->GetScalars());
-    for (vtkIdType i = 0; i < a->GetNumberOfValues(); ++i)
-    {
-      const float v = a->GetValue(i);
-      a->SetValue(i, std::isnan(v) ? 0.0f : std::min(1.0f, std::max(0.0f, v)));
-    }
-    if (c8->CompareImages(window8, clamped))
-    {
-      out["window_8bit_max_abs"] = c8->GetMaxAbsError();
-    }
+    CompareWindowImage(r, e);
   }
+  return e;
+}
 
-  if (!opt.WriteImage.empty() && image)
+void WriteCaseImage(const Options& opt, vtkImageData* image, Evaluation& e)
+{
+  if (opt.WriteImage.empty() || !image)
   {
-    vtkNew<vtkOIIOImageWriter> writer;
-    writer->SetInputData(image);
-    writer->SetFileName(opt.WriteImage.c_str());
-    writer->SetPixelTypeToFloat32();
-    writer->SetAttribute("hybridvr:case", opt.Case.c_str());
-    writer->SetAttribute("hybridvr:mapper", mapperName.c_str());
-    if (!writer->Write())
-    {
-      out["write_error"] = writer->GetErrorMessage();
-    }
+    return;
   }
+  vtkNew<vtkOIIOImageWriter> writer;
+  writer->SetInputData(image);
+  writer->SetFileName(opt.WriteImage.c_str());
+  writer->SetPixelTypeToFloat32();
+  writer->SetAttribute("hybridvr:case", opt.Case.c_str());
+  writer->SetAttribute("hybridvr:mapper", opt.Mapper.c_str());
+  if (!writer->Write())
+  {
+    e.Out["write_error"] = writer->GetErrorMessage();
+  }
+}
 
-  // The verdict: only the hybrid mapper's outcome (and the reference's finiteness) can fail.
-  // `pass` says whether the image met the case's bound; VTK's mappers are only recorded.
-  const bool vtkErrors = log.find("ERROR") != std::string::npos;
+// The first lines of VTK's messages, for the result.
+std::string FirstLines(const std::string& log, int count)
+{
+  std::string lines;
+  std::istringstream ls(log);
+  std::string line;
+  int n = 0;
+  while (std::getline(ls, line) && n < count)
+  {
+    if (line.find_first_not_of(" \t\r") == std::string::npos)
+    {
+      continue;
+    }
+    lines += (n ? "\n" : "") + line;
+    ++n;
+  }
+  return lines;
+}
+
+// The verdict: only the hybrid mapper's outcome (and the reference's finiteness) can fail;
+// `Pass` says whether the image met the case's bound; VTK's mappers are only recorded.
+int Finish(const Options& opt, const CaseSpec& spec, Evaluation& e, Rendered& r,
+  const Json& refInfo, vtkHybridOutputWindow* messages)
+{
+  const std::string log = messages->GetText();
+  std::string message = r.MapperMessage;
   std::string status;
   bool failed = false;
-  if (isHybrid)
+  if (opt.Mapper == "hybrid")
   {
-    failed = !pass;
-    status = pass ? "pass" : "fail";
+    failed = !e.Pass;
+    status = e.Pass ? "pass" : "fail";
   }
-  else if (isReference)
+  else if (opt.Mapper == "reference")
   {
-    failed = !(finite || (mapperError && spec.ErrorAllowed));
+    failed = !(e.Finite || (r.MapperError && spec.ErrorAllowed));
     status = failed ? "fail" : "pass";
   }
   else
   {
     status = "recorded";
-    if (vtkErrors && message.empty())
+    if (messages->GetNumberOfErrors() > 0 && message.empty())
     {
-      // The first error's text: "ERROR: In FILE, line N\nvtkClass (0x...): what".
-      std::istringstream ls(log.substr(log.find("ERROR")));
-      std::string line;
-      std::getline(ls, line);
-      std::getline(ls, line);
-      const size_t colon = line.find("): ");
-      message = "VTK error: " + (colon != std::string::npos ? line.substr(colon + 3) : line);
+      message = "VTK error: " + std::string(messages->GetFirstError());
       if (message.size() > 140)
       {
         message = message.substr(0, 137) + "...";
@@ -1236,39 +1225,26 @@ int Run(const Options& opt)
   }
   if (!log.empty())
   {
-    std::string firstLines;
-    std::istringstream ls(log);
-    std::string line;
-    int n = 0;
-    while (std::getline(ls, line) && n < 6)
-    {
-      if (line.find_first_not_of(" \t\r") == std::string::npos)
-      {
-        continue;
-      }
-      firstLines += (n ? "\n" : "") + line;
-      ++n;
-    }
-    mapperInfo["vtk_messages"] = firstLines;
+    r.Info["vtk_messages"] = FirstLines(log, 6);
   }
   {
     std::lock_guard<std::mutex> lock(ResultMutex);
     Result["status"] = status;
     Result["phase"] = "done";
-    Result["within_bound"] = pass;
-    Result["mapper_error"] = mapperError;
+    Result["within_bound"] = e.Pass;
+    Result["mapper_error"] = r.MapperError;
     Result["message"] = message;
-    Result["output"] = out;
-    Result["checks"] = checks;
+    Result["output"] = e.Out;
+    Result["checks"] = e.Checks;
     Result["reference"] = refInfo;
-    Result["mapper_info"] = mapperInfo;
+    Result["mapper_info"] = r.Info;
   }
   WriteResult();
 
-  std::cout << opt.Case << " / " << mapperName << ": " << status << ", "
-            << (pass ? "within" : "OUTSIDE") << " the bound (" << BoundText(spec) << ")\n";
-  std::cout << "  " << out.dump() << "\n";
-  for (const Json& c : checks)
+  std::cout << opt.Case << " / " << opt.Mapper << ": " << status << ", "
+            << (e.Pass ? "within" : "OUTSIDE") << " the bound (" << BoundText(spec) << ")\n";
+  std::cout << "  " << e.Out.dump() << "\n";
+  for (const Json& c : e.Checks)
   {
     std::cout << "  " << (c.value("ok", false) ? "ok" : "FAILED") << ": " << c.dump() << "\n";
   }
@@ -1282,11 +1258,128 @@ int Run(const Options& opt)
   }
   return failed ? 1 : 0;
 }
+
+// An error before anything could be judged (the expected image, the float framebuffer).
+int Abort(const std::string& status, const std::string& message, bool counts)
+{
+  SetResult("status", status);
+  SetResult("message", message);
+  WriteResult();
+  std::cerr << "hybridvr-stability: " << message << "\n";
+  return counts ? 1 : 0;
 }
 
-int main(int argc, char* argv[])
+int Run(const Options& opt)
 {
-  Options opt;
+  CaseSpec spec;
+  if (!BuildCase(opt.Case, spec))
+  {
+    return Usage(("unknown case '" + opt.Case + "' (see --list)").c_str());
+  }
+  if (opt.SlabSteps > 0)
+  {
+    spec.SlabSteps = opt.SlabSteps;
+  }
+  if (!vtkHybridRenderSetup::IsMapperName(opt.Mapper.c_str()))
+  {
+    return Usage(("unknown mapper '" + opt.Mapper + "'").c_str());
+  }
+  const bool isHybrid = opt.Mapper == "hybrid";
+  SetResult("case", opt.Case);
+  SetResult("mapper", opt.Mapper);
+  SetResult("status", "running");
+  SetResult("expected", ExpectName(spec.Expected));
+  SetResult("bound", BoundText(spec));
+  SetResult("width", spec.Width);
+  SetResult("height", spec.Height);
+  WriteResult();
+  StartWatchdog(opt.Timeout);
+
+  // VTK's errors and warnings are collected, reported in the result and echoed at the end.
+  vtkNew<vtkHybridOutputWindow> messages;
+  messages->Install();
+
+  CaseScene scene;
+  BuildScene(spec, opt.Mapper, scene);
+  Json refInfo;
+  std::string err;
+  vtkSmartPointer<vtkImageData> expected = ExpectedImage(spec, opt, scene, refInfo, err);
+  if (!err.empty())
+  {
+    return Abort("error", err, isHybrid);
+  }
+
+  Rendered r;
+  if (opt.Mapper == "reference")
+  {
+    SetPhase("reference integration");
+    r.Image = IntegrateCase(spec, scene, true, r.Info, err);
+    r.MapperError = !r.Image;
+    r.MapperMessage = err;
+    if (r.Image)
+    {
+      r.Info["frame_ms"] = r.Info["ms"];
+    }
+  }
+  else
+  {
+    const int rendered = RenderCase(spec, scene, r, err);
+    if (rendered == 125)
+    {
+      SetResult("status", "skip");
+      SetResult("message", "no headless OpenGL window: " + err);
+      WriteResult();
+      std::cout << "SKIP: no headless OpenGL window: " << err << "\n";
+      return 125;
+    }
+    if (rendered != 0)
+    {
+      return Abort("error", err, isHybrid);
+    }
+  }
+
+  Evaluation e = Evaluate(spec, opt, scene, r, expected);
+  WriteCaseImage(opt, r.Image, e);
+  return Finish(opt, spec, e, r, refInfo, messages);
+}
+
+void ListCases()
+{
+  for (const CaseEntry& e : Cases())
+  {
+    std::cout << e.Name << "\n";
+  }
+}
+
+void DescribeCases()
+{
+  std::cout << Json({ { "nominal_why", kNominalWhy } }).dump() << "\n";
+  for (const CaseEntry& e : Cases())
+  {
+    CaseSpec c;
+    BuildCase(e.Name, c);
+    if (c.Why.compare(0, std::strlen(kNominalWhy), kNominalWhy) == 0)
+    {
+      c.Why = "the nominal bound" + c.Why.substr(std::strlen(kNominalWhy));
+    }
+    Json d = { { "case", e.Name }, { "summary", c.Summary }, { "expected", ExpectName(c.Expected) },
+      { "bound", BoundText(c) }, { "why", c.Why }, { "width", c.Width }, { "height", c.Height },
+      { "sample_distance", c.SampleDistance }, { "slab_steps", c.SlabSteps } };
+    std::cout << d.dump() << "\n";
+  }
+}
+
+// The command line, in order: --list and --describe answer at once; else `opt` is filled.
+enum class Command
+{
+  Run,
+  List,
+  Describe,
+  Bad, // `bad` names the argument
+};
+
+Command ParseOptions(int argc, char* argv[], Options& opt, std::string& bad)
+{
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -1298,34 +1391,16 @@ int main(int argc, char* argv[])
       dst = argv[++i];
       return true;
     };
+    std::string v;
     if (a == "--list")
     {
-      for (const CaseEntry& e : Cases())
-      {
-        std::cout << e.Name << "\n";
-      }
-      return 0;
+      return Command::List;
     }
-    if (a == "--describe")
+    else if (a == "--describe")
     {
-      std::cout << Json({ { "nominal_why", kNominalWhy } }).dump() << "\n";
-      for (const CaseEntry& e : Cases())
-      {
-        CaseSpec c;
-        BuildCase(e.Name, c);
-        if (c.Why.compare(0, std::strlen(kNominalWhy), kNominalWhy) == 0)
-        {
-          c.Why = "the nominal bound" + c.Why.substr(std::strlen(kNominalWhy));
-        }
-        Json d = { { "case", e.Name }, { "summary", c.Summary }, { "expected", ExpectName(c.Expected) },
-          { "bound", BoundText(c) }, { "why", c.Why }, { "width", c.Width }, { "height", c.Height },
-          { "sample_distance", c.SampleDistance }, { "slab_steps", c.SlabSteps } };
-        std::cout << d.dump() << "\n";
-      }
-      return 0;
+      return Command::Describe;
     }
-    std::string v;
-    if (a == "--case" && value(v))
+    else if (a == "--case" && value(v))
     {
       opt.Case = v;
     }
@@ -1355,8 +1430,30 @@ int main(int argc, char* argv[])
     }
     else
     {
-      return Usage(("bad argument '" + a + "'").c_str());
+      bad = a;
+      return Command::Bad;
     }
+  }
+  return Command::Run;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  Options opt;
+  std::string bad;
+  switch (ParseOptions(argc, argv, opt, bad))
+  {
+    case Command::List:
+      ListCases();
+      return 0;
+    case Command::Describe:
+      DescribeCases();
+      return 0;
+    case Command::Bad:
+      return Usage(("bad argument '" + bad + "'").c_str());
+    case Command::Run:
+      break;
   }
   if (opt.Case.empty() || opt.Mapper.empty())
   {
