@@ -144,40 +144,34 @@ vtkSmartPointer<vtkAlgorithm> OpenXMLImage(const std::string& path, vtkHybridVol
   return reader;
 }
 
-vtkSmartPointer<vtkAlgorithm> OpenMetaImage(const std::string& path, vtkHybridVolumeReaderErrors* errors)
+// MetaImage, NIfTI, NRRD: the reader's CanReadFile() says whether the file is one.
+template <class Reader>
+vtkSmartPointer<vtkAlgorithm> OpenIfReadable(
+  const std::string& path, vtkHybridVolumeReaderErrors* errors, const char* notThisFormat)
 {
-  auto reader = vtkSmartPointer<vtkMetaImageReader>::New();
+  auto reader = vtkSmartPointer<Reader>::New();
   errors->Observe(reader);
   if (!reader->CanReadFile(path.c_str()))
   {
-    throw Unreadable("not a MetaImage file");
+    throw Unreadable(notThisFormat);
   }
   reader->SetFileName(path.c_str());
   return reader;
+}
+
+vtkSmartPointer<vtkAlgorithm> OpenMetaImage(const std::string& path, vtkHybridVolumeReaderErrors* errors)
+{
+  return OpenIfReadable<vtkMetaImageReader>(path, errors, "not a MetaImage file");
 }
 
 vtkSmartPointer<vtkAlgorithm> OpenNIfTI(const std::string& path, vtkHybridVolumeReaderErrors* errors)
 {
-  auto reader = vtkSmartPointer<vtkNIFTIImageReader>::New();
-  errors->Observe(reader);
-  if (!reader->CanReadFile(path.c_str()))
-  {
-    throw Unreadable("not a NIfTI file");
-  }
-  reader->SetFileName(path.c_str());
-  return reader;
+  return OpenIfReadable<vtkNIFTIImageReader>(path, errors, "not a NIfTI file");
 }
 
 vtkSmartPointer<vtkAlgorithm> OpenNrrd(const std::string& path, vtkHybridVolumeReaderErrors* errors)
 {
-  auto reader = vtkSmartPointer<vtkNrrdReader>::New();
-  errors->Observe(reader);
-  if (!reader->CanReadFile(path.c_str()))
-  {
-    throw Unreadable("not a NRRD file");
-  }
-  reader->SetFileName(path.c_str());
-  return reader;
+  return OpenIfReadable<vtkNrrdReader>(path, errors, "not a NRRD file");
 }
 
 vtkSmartPointer<vtkAlgorithm> OpenStructuredPoints(

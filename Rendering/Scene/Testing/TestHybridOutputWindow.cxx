@@ -3,6 +3,7 @@
 // once; the string helpers.
 
 #include "vtkHybridOutputWindow.h"
+#include "hybridSceneTestCheck.h"
 
 #include "vtkNew.h"
 #include "vtkObject.h"
@@ -17,18 +18,6 @@
 
 namespace
 {
-int Failures = 0;
-
-#define CHECK(cond)                                                                                \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::cerr << __FILE__ << ":" << __LINE__ << ": CHECK failed: " #cond << "\n";                \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
 // std::cerr goes to a buffer while it lives.
 class CerrCapture
 {

@@ -3,6 +3,7 @@
 // overflows the stack there).
 
 #include "vtkHybridSceneParser.h"
+#include "hybridSceneTestCheck.h"
 
 #include "vtkNew.h"
 #include "vtkVolumeMapper.h"
@@ -15,18 +16,6 @@
 
 namespace
 {
-int Failures = 0;
-
-#define CHECK(cond)                                                                                \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::cerr << __FILE__ << ":" << __LINE__ << ": CHECK failed: " #cond << "\n";                \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
 const std::string Minimal = R"({"volume": {"file": "head.vti"}})";
 
 std::string With(const std::string& rest)

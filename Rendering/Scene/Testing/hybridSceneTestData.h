@@ -1,9 +1,11 @@
-// Test data of the HybridVR::RenderingScene tests: a CHECK macro, a small sphere volume, and
+// Test data of the HybridVR::RenderingScene tests: a small sphere volume, and
 // the same volume written in every format the scene takes (plus broken files of each), in a
 // fresh folder under $HYBRIDVR_TEMP_DIR (or the system temp folder).
 
 #ifndef hybridSceneTestData_h
 #define hybridSceneTestData_h
+
+#include "hybridSceneTestCheck.h"
 
 #include "vtkCellData.h"
 #include "vtkFloatArray.h"
@@ -29,23 +31,6 @@
 namespace
 {
 namespace fs = std::filesystem;
-
-int Failures = 0;
-
-#define CHECK(cond)                                                                                \
-  do                                                                                               \
-  {                                                                                                \
-    if (!(cond))                                                                                   \
-    {                                                                                              \
-      std::cerr << __FILE__ << ":" << __LINE__ << ": CHECK failed: " #cond << "\n";                \
-      ++Failures;                                                                                  \
-    }                                                                                              \
-  } while (0)
-
-bool Near(double a, double b, double tol = 1e-9)
-{
-  return std::fabs(a - b) <= tol * std::max(1.0, std::fabs(b));
-}
 
 // A 16^3 float sphere field (1 at the center, 0 at radius 8 and beyond), spacing (0.5, 1, 2),
 // origin (1, 2, 3).
