@@ -51,7 +51,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <sys/stat.h>
@@ -330,14 +329,6 @@ void CheckWritable(const std::string& path, const char* what)
   }
   ::close(fd);
   ::unlink(probe.c_str());
-}
-
-std::string VectorText(const double* v)
-{
-  std::ostringstream os;
-  os.precision(9);
-  os << "[" << v[0] << ", " << v[1] << ", " << v[2] << "]";
-  return os.str();
 }
 
 Json CameraJson(vtkCamera* camera)

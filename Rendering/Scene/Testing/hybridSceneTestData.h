@@ -222,7 +222,7 @@ std::string TestDirectory(const std::string& name)
 // sphere.nhdr/.raw, dicom/), two_arrays.vti, vector.vti, cells.vti, direction.vti, and broken
 // files (garbage.*, truncated.vti, corrupt_raw.mhd, polydata.vtk, sphere.raw, empty_dir/,
 // not_dicom/).
-void WriteTestVolumes(const std::string& dir)
+inline void WriteTestVolumes(const std::string& dir)
 {
   // The volumes.
   vtkSmartPointer<vtkImageData> sphere = MakeSphere();
