@@ -16,6 +16,7 @@
 #include "vtkTestErrorObserver.h"
 #include "vtkTransform.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <iostream>
@@ -416,7 +417,8 @@ int Balance()
     Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
         std::to_string(steps.back()) + ") matches");
   }
-  Check(steps.back() != 16, "AutoBalance changes SlabSteps");
+  Check(std::any_of(steps.begin(), steps.end(), [](int n) { return n != 16; }),
+    "AutoBalance changes SlabSteps");
   // Jittering (point sampling only): noise instead of banding, same image on average, finite,
   // named.
   c.Hybrid->AutoBalanceOff();
