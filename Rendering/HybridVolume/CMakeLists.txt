@@ -15,10 +15,12 @@ set(nowrap_classes
 
 set(sources
   vtkHybridFrameStatistics.cxx
+  vtkHybridLighting.cxx
   vtkHybridShaderComposer.cxx)
 
 set(private_headers
   vtkHybridFrameStatistics.h
+  vtkHybridLighting.h
   vtkHybridRayTile.h
   vtkHybridShaderComposer.h)
 

@@ -3,6 +3,7 @@
 #include "vtkCamera.h"
 #include "vtkCommand.h"
 #include "vtkHybridHolePredictor.h"
+#include "vtkHybridLighting.h"
 #include "vtkHybridMacroCellGrid.h"
 #include "vtkHybridPreIntegrationTable.h"
 #include "vtkHybridRayCastPasses.h"
@@ -14,13 +15,10 @@
 #include "vtkHybridTileScheduler.h"
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkImageData.h"
-#include "vtkLight.h"
-#include "vtkLightCollection.h"
 #include "vtkMatrix3x3.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
-#include "vtkPiecewiseFunction.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPropCollection.h"
@@ -42,28 +40,6 @@ double Ms(Clock::time_point a, Clock::time_point b)
 {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
-// Gradient opacity that can change the image: on, and not the constant 1 that
-// vtkVolumeProperty creates as soon as anyone asks for the function.
-bool HasEffectiveGradientOpacity(vtkVolumeProperty* property)
-{
-  if (!property->HasGradientOpacity(0) || property->GetDisableGradientOpacity(0))
-  {
-    return false;
-  }
-  vtkPiecewiseFunction* go = property->GetGradientOpacity(0);
-  const int n = go->GetSize();
-  for (int i = 0; i < n; ++i)
-  {
-    double node[4];
-    go->GetNodeValue(i, node);
-    if (node[1] != 1.0)
-    {
-      return true;
-    }
-  }
-  return false;
-}
-
 void ToArray(vtkMatrix4x4* m, double out[16])
 {
   for (int r = 0; r < 4; ++r)
@@ -253,7 +229,7 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   features.BlendMode = f.Blend;
   features.Linear = f.Linear;
   features.Shading = composite && f.Property->GetShade(0) != 0;
-  features.GradientOpacity = composite && HasEffectiveGradientOpacity(f.Property);
+  features.GradientOpacity = composite && vtkHybridLighting::HasGradientOpacity(f.Property);
   // Pre-integration assumes the scalar varies linearly within a step: not with nearest
   // interpolation, where it jumps.
   features.PreIntegration = composite && this->PreIntegration && f.Linear;
@@ -311,7 +287,8 @@ bool vtkHybridVolumeRayCastMapper::ComputeGeometry(Frame& f)
   }
   if (f.Features.Shading || f.Features.GradientOpacity)
   {
-    this->ComputeShading(f.Renderer, f.Property, indexToWorld, f.Shading);
+    vtkHybridLighting::Compute(
+      f.Renderer, f.Property, indexToWorld, this->Volume->GetRange(), f.Shading);
   }
   indexToWorld->Invert();
   ToArray(indexToWorld, f.WorldToIndex);
@@ -993,118 +970,6 @@ bool vtkHybridVolumeRayCastMapper::ScreenRect(
   rect[2] = std::min(w, static_cast<int>(std::ceil((hi[0] + 1.0) * 0.5 * w)) + 1);
   rect[3] = std::min(h, static_cast<int>(std::ceil((hi[1] + 1.0) * 0.5 * h)) + 1);
   return rect[2] > rect[0] && rect[3] > rect[1];
-}
-
-//------------------------------------------------------------------------------
-void vtkHybridVolumeRayCastMapper::ComputeShading(vtkRenderer* ren, vtkVolumeProperty* property,
-  vtkMatrix4x4* indexToWorld, vtkHybridShadingParameters& sh) const
-{
-  // A: index -> world (linear part); gradients transform with A^-T.
-  vtkNew<vtkMatrix3x3> a, aInvT, view, tmp;
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      a->SetElement(r, c, indexToWorld->GetElement(r, c));
-    }
-  }
-  aInvT->DeepCopy(a);
-  aInvT->Invert();
-  aInvT->Transpose();
-  vtkMatrix4x4* viewMatrix = ren->GetActiveCamera()->GetViewTransformMatrix();
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      view->SetElement(r, c, viewMatrix->GetElement(r, c));
-    }
-  }
-  auto columnMajor = [](vtkMatrix3x3* m, double scale, float out[9]) {
-    for (int r = 0; r < 3; ++r)
-    {
-      for (int c = 0; c < 3; ++c)
-      {
-        out[3 * c + r] = static_cast<float>(scale * m->GetElement(r, c));
-      }
-    }
-  };
-  const double* range = this->Volume->GetRange();
-  columnMajor(aInvT, range[1] - range[0], sh.GradientToWorld);
-  vtkMatrix3x3::Multiply3x3(view, aInvT, tmp);
-  columnMajor(tmp, 1.0, sh.GradientToView);
-  vtkMatrix3x3::Multiply3x3(view, a, tmp);
-  columnMajor(tmp, 1.0, sh.IndexToView);
-
-  sh.Ambient = static_cast<float>(property->GetAmbient(0));
-  sh.Diffuse = static_cast<float>(property->GetDiffuse(0));
-  sh.Specular = static_cast<float>(property->GetSpecular(0));
-  sh.SpecularPower = static_cast<float>(property->GetSpecularPower(0));
-  sh.TwoSided = ren->GetTwoSidedLighting();
-  sh.LightCount = 0;
-  vtkLightCollection* lights = ren->GetLights();
-  vtkCollectionSimpleIterator it;
-  lights->InitTraversal(it);
-  while (vtkLight* light = lights->GetNextLight(it))
-  {
-    if (!light->GetSwitch() || sh.LightCount >= 8)
-    {
-      continue;
-    }
-    double l[3];
-    if (light->LightTypeIsHeadlight())
-    {
-      l[0] = 0.0;
-      l[1] = 0.0;
-      l[2] = 1.0;
-    }
-    else
-    {
-      double p[3], f[3], w[3];
-      light->GetTransformedPosition(p);
-      light->GetTransformedFocalPoint(f);
-      for (int c = 0; c < 3; ++c)
-      {
-        w[c] = p[c] - f[c];
-      }
-      view->MultiplyPoint(w, l);
-      const double len = std::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
-      for (double& c : l)
-      {
-        c = len > 0.0 ? c / len : 0.0;
-      }
-    }
-    const double intensity = light->GetIntensity();
-    double dc[3], sc[3];
-    light->GetDiffuseColor(dc);
-    light->GetSpecularColor(sc);
-    for (int c = 0; c < 3; ++c)
-    {
-      sh.LightDirection[3 * sh.LightCount + c] = static_cast<float>(l[c]);
-      sh.LightDiffuse[3 * sh.LightCount + c] = static_cast<float>(dc[c] * intensity);
-      sh.LightSpecular[3 * sh.LightCount + c] = static_cast<float>(sc[c] * intensity);
-    }
-    ++sh.LightCount;
-  }
-
-  if (HasEffectiveGradientOpacity(property))
-  {
-    vtkPiecewiseFunction* go = property->GetGradientOpacity(0);
-    double r[2];
-    go->GetRange(r);
-    if (!(r[1] > r[0]))
-    {
-      r[1] = r[0] + 1.0;
-    }
-    const int n = 1024;
-    sh.GradientTable.resize(n);
-    for (int i = 0; i < n; ++i)
-    {
-      const double v = go->GetValue(r[0] + (r[1] - r[0]) * i / (n - 1));
-      sh.GradientTable[i] = static_cast<float>(std::isfinite(v) ? std::min(std::max(v, 0.0), 1.0) : 0.0);
-    }
-    sh.GradientTableMap[0] = static_cast<float>((n - 1) / (r[1] - r[0]));
-    sh.GradientTableMap[1] = static_cast<float>(-r[0] * (n - 1) / (r[1] - r[0]));
-  }
 }
 
 //------------------------------------------------------------------------------

@@ -306,8 +306,6 @@ protected:
   bool ScreenRect(vtkRenderer* ren, vtkVolume* vol, int w, int h, int rect[4]) const;
   void ReportFrameCosts(vtkOpenGLRenderWindow* win);
   void Balance(long long frame, double ms);
-  void ComputeShading(vtkRenderer* ren, vtkVolumeProperty* property, vtkMatrix4x4* indexToWorld,
-    vtkHybridShadingParameters& shading) const;
 
   int SlabSteps = 128;
   int TileSize = 64;
