@@ -686,8 +686,8 @@ void vtkHybridRayCastPasses::SetRayUniforms(
 {
   const vtkHybridRayParameters& r = this->Rays;
   TileSlot& s = *this->Slots[slot];
-  p->SetUniformMatrix4x4("ndcToWorld", const_cast<float*>(r.NDCToWorld));
-  p->SetUniformMatrix4x4("worldToIndex", const_cast<float*>(r.WorldToIndex));
+  p->SetUniformMatrix4x4("ndcToIndex", const_cast<float*>(r.NDCToIndex));
+  p->SetUniformMatrix3x3("indexToWorld", const_cast<float*>(r.IndexToWorld));
   const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
   p->SetUniform2f("viewSize", size);
   p->SetUniformf("sampleDistance", r.SampleDistance);

@@ -65,12 +65,12 @@ struct vtkHybridShadingParameters
 /// What the GPU needs to build each pixel's ray (see hybridRay.glsl).
 struct vtkHybridRayParameters
 {
-  float NDCToWorld[16] = {};   ///< column-major
-  float WorldToIndex[16] = {}; ///< column-major
+  float NDCToIndex[16] = {};   ///< column-major
+  float IndexToWorld[9] = {};  ///< linear part, column-major
   float BoxMin[3] = { 0, 0, 0 };
   float BoxMax[3] = { 0, 0, 0 };
   float SampleDistance = 1.0f;
-  std::vector<float> Planes;   ///< 4 floats a plane (world: n.x + d >= 0 kept)
+  std::vector<float> Planes;   ///< 4 floats a plane (index space: n.q + d >= 0 kept)
   float CropLo[3] = { 0, 0, 0 };
   float CropHi[3] = { 0, 0, 0 };
   int CropRegions = 0;

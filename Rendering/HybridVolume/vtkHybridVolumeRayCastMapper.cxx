@@ -448,15 +448,35 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
     f.St.CPUFeatures.emplace_back("ray_packets_" + std::to_string(packet));
   }
 
-  // The same rays for the GPU (matrices column-major, as GLSL takes them).
+  // The same rays for the GPU (matrices column-major, as GLSL takes them): NDC straight to
+  // index space, the index-to-world linear part for lengths, planes moved to index space.
   vtkHybridRayParameters& rays = f.Rays;
+  double ndcToIndex[16], indexToWorld[16];
+  vtkMatrix4x4::Multiply4x4(f.WorldToIndex, f.NDCToWorld, ndcToIndex);
+  vtkMatrix4x4::Invert(f.WorldToIndex, indexToWorld);
   for (int r = 0; r < 4; ++r)
   {
     for (int c = 0; c < 4; ++c)
     {
-      rays.NDCToWorld[4 * c + r] = static_cast<float>(f.NDCToWorld[4 * r + c]);
-      rays.WorldToIndex[4 * c + r] = static_cast<float>(f.WorldToIndex[4 * r + c]);
+      rays.NDCToIndex[4 * c + r] = static_cast<float>(ndcToIndex[4 * r + c]);
+      if (r < 3 && c < 3)
+      {
+        rays.IndexToWorld[3 * c + r] = static_cast<float>(indexToWorld[4 * r + c]);
+      }
     }
+  }
+  rays.Planes.clear();
+  for (size_t k = 0; k + 3 < f.Planes.size(); k += 4)
+  {
+    // n.x + d with x = A q + b: (A^T n).q + (n.b + d).
+    const double* pl = &f.Planes[k];
+    for (int c = 0; c < 3; ++c)
+    {
+      rays.Planes.push_back(static_cast<float>(pl[0] * indexToWorld[c] +
+        pl[1] * indexToWorld[4 + c] + pl[2] * indexToWorld[8 + c]));
+    }
+    rays.Planes.push_back(static_cast<float>(pl[0] * indexToWorld[3] + pl[1] * indexToWorld[7] +
+      pl[2] * indexToWorld[11] + pl[3]));
   }
   for (int a = 0; a < 3; ++a)
   {
@@ -466,7 +486,6 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
     rays.CropHi[a] = static_cast<float>(std::max(f.CropPlanes[2 * a], f.CropPlanes[2 * a + 1]));
   }
   rays.SampleDistance = static_cast<float>(f.St.SampleDistance);
-  rays.Planes.assign(f.Planes.begin(), f.Planes.end());
   rays.CropRegions = this->CroppingRegionFlags;
   rays.Depth = f.Depth.empty() ? nullptr : f.Depth.data();
   f.TauMax = this->OpacityThreshold >= 1.0

@@ -2,8 +2,8 @@
 // PixelSegments build it on the CPU: from the near to the far plane (lambda 0 to 1), clipped to
 // the volume box, the clipping planes and the opaque geometry's depth, over the non-empty spans
 // the CPU found for the pixel's packet. Inserted at //HYBRID::Ray.
-uniform mat4 ndcToWorld;
-uniform mat4 worldToIndex;
+uniform mat4 ndcToIndex;          // NDC -> volume index space (the camera and the volume's matrix)
+uniform mat3 indexToWorld;        // linear part: world lengths of index-space vectors
 uniform vec2 viewSize;
 uniform float sampleDistance;     // world units
 uniform vec3 boxMin;              // the volume's box in index space (a sliver wider: see the mapper)
@@ -14,7 +14,7 @@ uniform samplerBuffer spanTex;    // (lambda0, lambda1) a span, minus the refere
 uniform int packetSize;
 uniform ivec2 tileOrigin;         // the tile's lower-left pixel in the viewport
 #ifdef HYBRID_PLANES
-uniform vec4 clipPlanes[HYBRID_PLANES]; // world space: n.x + d >= 0 is kept
+uniform vec4 clipPlanes[HYBRID_PLANES]; // in index space: n.q + d >= 0 is kept
 #endif
 #ifdef HYBRID_DEPTH
 uniform sampler2D depthTex;       // window depth of the viewport's opaque geometry
@@ -58,21 +58,19 @@ bool hybridRay(ivec2 pix, out HybridRay r)
     return false;
   }
   vec2 ndc = 2.0 * (vec2(pix) + vec2(0.5)) / viewSize - vec2(1.0);
-  vec4 hn = ndcToWorld * vec4(ndc, -1.0, 1.0);
-  vec4 hf = ndcToWorld * vec4(ndc, 1.0, 1.0);
-  vec3 pn = hn.xyz / hn.w;
-  vec3 dirWorld = hf.xyz / hf.w - pn;
-  r.far = length(dirWorld);
+  vec4 hn = ndcToIndex * vec4(ndc, -1.0, 1.0);
+  vec4 hf = ndcToIndex * vec4(ndc, 1.0, 1.0);
+  vec3 qn = hn.xyz / hn.w;
+  r.dq = hf.xyz / hf.w - qn;
+  r.far = length(indexToWorld * r.dq);
   // Lambda is measured from the packet's reference (near the volume), so that lengths come out
   // exact even when the volume is a small part of the near-far range.
   float reference = float(r.packet.w) * (1.0 / 16777216.0);
-  pn += reference * dirWorld;
-  r.qn = (worldToIndex * vec4(pn, 1.0)).xyz;
-  r.dq = (worldToIndex * vec4(dirWorld, 0.0)).xyz;
+  r.qn = qn + reference * r.dq;
   // The box, as slabs (a zero direction component becomes a tiny one: no 0 * inf).
-  vec3 d = mix(r.dq, vec3(1.0e-30), equal(r.dq, vec3(0.0)));
-  vec3 t0 = (boxMin - r.qn) / d;
-  vec3 t1 = (boxMax - r.qn) / d;
+  vec3 inv = 1.0 / mix(r.dq, vec3(1.0e-30), equal(r.dq, vec3(0.0)));
+  vec3 t0 = (boxMin - r.qn) * inv;
+  vec3 t1 = (boxMax - r.qn) * inv;
   vec3 tNear = min(t0, t1);
   vec3 tFar = max(t0, t1);
   r.lo = max(max(max(tNear.x, tNear.y), tNear.z), -reference);
@@ -80,8 +78,8 @@ bool hybridRay(ivec2 pix, out HybridRay r)
 #ifdef HYBRID_PLANES
   for (int i = 0; i < HYBRID_PLANES; ++i)
   {
-    float s0 = dot(clipPlanes[i].xyz, pn) + clipPlanes[i].w;
-    float ds = dot(clipPlanes[i].xyz, dirWorld);
+    float s0 = dot(clipPlanes[i].xyz, r.qn) + clipPlanes[i].w;
+    float ds = dot(clipPlanes[i].xyz, r.dq);
     if (ds == 0.0)
     {
       if (s0 < 0.0)
@@ -103,8 +101,8 @@ bool hybridRay(ivec2 pix, out HybridRay r)
   float z = texelFetch(depthTex, pix, 0).r;
   if (z < 1.0)
   {
-    vec4 h = ndcToWorld * vec4(ndc, 2.0 * z - 1.0, 1.0);
-    r.hi = min(r.hi, dot(h.xyz / h.w - pn, dirWorld) / (r.far * r.far));
+    vec4 h = ndcToIndex * vec4(ndc, 2.0 * z - 1.0, 1.0);
+    r.hi = min(r.hi, dot(h.xyz / h.w - r.qn, r.dq) / dot(r.dq, r.dq));
   }
 #endif
 #if defined(HYBRID_COMPOSITE) && defined(HYBRID_PREINTEGRATED)
