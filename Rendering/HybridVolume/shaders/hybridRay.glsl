@@ -60,8 +60,8 @@ bool hybridRay(ivec2 pix, out HybridRay r)
   vec2 ndc = 2.0 * (vec2(pix) + vec2(0.5)) / viewSize - vec2(1.0);
   vec4 hn = ndcToIndex * vec4(ndc, -1.0, 1.0);
   vec4 hf = ndcToIndex * vec4(ndc, 1.0, 1.0);
-  vec3 qn = hn.xyz / hn.w;
-  r.dq = hf.xyz / hf.w - qn;
+  vec3 qn = hn.xyz * (1.0 / hn.w); // one division each, not three
+  r.dq = hf.xyz * (1.0 / hf.w) - qn;
   r.far = length(indexToWorld * r.dq);
   // Lambda is measured from the packet's reference (near the volume), so that lengths come out
   // exact even when the volume is a small part of the near-far range.
