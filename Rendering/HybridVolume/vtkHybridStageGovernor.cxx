@@ -162,6 +162,12 @@ void vtkHybridStageGovernor::FinishExploration()
     if (other < current * (1.0 - this->Margin))
     {
       k.Choice = !k.Choice;
+      k.Backoff = 1;
+    }
+    else if (other > current * 1.25)
+    {
+      // A clear loss for the other arm: look again less often (up to 8 times the period).
+      k.Backoff = std::min(8, 2 * k.Backoff);
     }
   }
   else
@@ -170,7 +176,7 @@ void vtkHybridStageGovernor::FinishExploration()
   }
   // The exploration counts as recent use of the knob's arm: exploit for a while.
   long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-  k.ExploitUntil = last + this->ExploitationFrames;
+  k.ExploitUntil = last + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
   k.NeedsExploration = false; // without measurements: retry after ExploitationFrames
   this->Exploring = -1;
 }
@@ -181,6 +187,7 @@ void vtkHybridStageGovernor::Invalidate()
   for (Knob& k : this->Knobs)
   {
     k.NeedsExploration = true;
+    k.Backoff = 1;
   }
   const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
   this->QuietUntil = last + 1 + this->SettlingFrames;

@@ -15,8 +15,9 @@
  *   current one by Margin to take over. An exploration whose arms scatter more than they
  *   differ is noise (another process, a shader compile) and is repeated instead of decided
  *   on; nothing is measured in the first SettlingFrames frames after a change.
- * - Between explorations the chosen arm runs for ExploitationFrames frames; then the next
- *   eligible knob is explored again. Camera motion does not reset anything; a scene change
+ * - Between explorations the chosen arm runs for ExploitationFrames frames (twice as many after
+ *   each exploration the other arm clearly lost, up to eight times); then the next eligible
+ *   knob is explored again. Camera motion does not reset anything; a scene change
  *   that can change a knob's worth (transfer function, data, viewport size, mapper settings)
  *   calls Invalidate(), which schedules a new exploration of every knob at once.
  * - A knob that does not apply to a frame (Eligible false) is off for that frame and is not
@@ -102,6 +103,7 @@ protected:
     int Explorations = 0;
     double Gain = 0.0; // median(on) - median(off) of the last exploration
     bool HasGain = false;
+    int Backoff = 1; // ExploitationFrames times this between explorations
   };
   struct FrameRecord
   {

@@ -126,6 +126,17 @@ int main()
         std::to_string(g->GetNumberOfExplorations(0)) + ")");
   }
   {
+    // An arm that loses clearly is looked at less and less often.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("bad", false);
+    g->SetExploitationFrames(10);
+    long long id = 0;
+    Run(g, id, 150, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 20.0 : 10.0; });
+    std::cout << "  a clear loser explored " << g->GetNumberOfExplorations(0) << " times in 150 frames\n";
+    Check(!g->GetChoice(0) && g->GetNumberOfExplorations(0) >= 2 && g->GetNumberOfExplorations(0) <= 5,
+      "explorations of a clear loser back off (" + std::to_string(g->GetNumberOfExplorations(0)) + ")");
+  }
+  {
     // A knob that does not apply is off and not explored; costs that never arrive do not
     // decide anything.
     vtkNew<vtkHybridStageGovernor> g;
