@@ -49,6 +49,18 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
   {
     this->Exploring = -1; // the scene no longer has that stage: drop this exploration
   }
+  if (this->Exploring >= 0 && this->FailedFast)
+  {
+    Knob& k = this->Knobs[this->Exploring];
+    ++k.Explorations;
+    k.Gain = this->FailedFastGain;
+    k.HasGain = true;
+    k.NeedsExploration = false;
+    k.Backoff = std::min(8, 2 * k.Backoff);
+    k.ExploitUntil = id + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
+    this->Exploring = -1;
+  }
+  this->FailedFast = false;
   // Finish an exploration whose frames have all been issued once every cost is in; when some
   // never arrive (no timer, a lost query), drop it and try again later.
   if (this->Exploring >= 0 && this->ExplorationStep >= 2 * this->ExplorationPairs)
@@ -77,6 +89,7 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
         this->ExplorationStep = 0;
         this->Costs[0].clear();
         this->Costs[1].clear();
+        this->FailedFast = false;
         this->NextKnob = (k + 1) % n;
       }
     }
@@ -120,14 +133,37 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
   }
   for (const FrameRecord& r : this->Recent)
   {
-    if (r.Id == id)
+    if (r.Id != id)
     {
-      if (r.Explored >= 0 && r.Explored == this->Exploring)
-      {
-        this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
-      }
-      return;
+      continue;
     }
+    if (r.Explored < 0)
+    {
+      // A frame of the chosen arms: the baseline an expensive alternative is judged against.
+      this->Baseline.push_back(milliseconds);
+      if (this->Baseline.size() > 8)
+      {
+        this->Baseline.pop_front();
+      }
+    }
+    else if (r.Explored == this->Exploring)
+    {
+      this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
+      // Fail fast: an alternative that costs more than twice the usual frame has lost; no
+      // need to render its other frames.
+      const Knob& k = this->Knobs[r.Explored];
+      if (r.Arm != k.Choice && this->Baseline.size() >= 3)
+      {
+        std::vector<double> base(this->Baseline.begin(), this->Baseline.end());
+        const double usual = Median(base);
+        if (milliseconds > 2.0 * usual + 1.0)
+        {
+          this->FailedFast = true;
+          this->FailedFastGain = (r.Arm ? 1.0 : -1.0) * (milliseconds - usual);
+        }
+      }
+    }
+    return;
   }
 }
 
@@ -192,6 +228,7 @@ void vtkHybridStageGovernor::Invalidate()
   const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
   this->QuietUntil = last + 1 + this->SettlingFrames;
   this->Exploring = -1;
+  this->Baseline.clear(); // the frames of the old scene say nothing about the new one
 }
 
 //------------------------------------------------------------------------------

@@ -14,7 +14,9 @@
  *   alike; the arm with the lower median frame cost wins, and the other arm must beat the
  *   current one by Margin to take over. An exploration whose arms scatter more than they
  *   differ is noise (another process, a shader compile) and is repeated instead of decided
- *   on; nothing is measured in the first SettlingFrames frames after a change.
+ *   on; nothing is measured in the first SettlingFrames frames after a change. An alternative
+ *   frame that costs more than twice the usual frame ends its exploration at once (the
+ *   alternative lost): an expensive arm costs one frame, not ExplorationPairs.
  * - Between explorations the chosen arm runs for ExploitationFrames frames (twice as many after
  *   each exploration the other arm clearly lost, up to eight times); then the next eligible
  *   knob is explored again. Camera motion does not reset anything; a scene change
@@ -118,6 +120,9 @@ protected:
   int Exploring = -1;          // knob under exploration
   int ExplorationStep = 0;     // frames of it issued
   std::vector<double> Costs[2]; // measured costs of its off / on frames
+  std::deque<double> Baseline;  // costs of recent frames of the chosen arms
+  bool FailedFast = false;      // the alternative of this exploration cost twice the usual
+  double FailedFastGain = 0.0;
   int NextKnob = 0;
   int ExplorationPairs = 3;
   int SettlingFrames = 3;

@@ -137,6 +137,22 @@ int main()
       "explorations of a clear loser back off (" + std::to_string(g->GetNumberOfExplorations(0)) + ")");
   }
   {
+    // An alternative that costs ten times the usual frame is dropped after its first frame.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("expensive", false);
+    long long id = 0;
+    std::vector<std::vector<bool>> h;
+    Run(g, id, 30, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 100.0 : 10.0; },
+      2, &h);
+    int expensive = 0;
+    for (const auto& a : h)
+    {
+      expensive += a[0] ? 1 : 0;
+    }
+    Check(!g->GetChoice(0) && expensive == 1,
+      "an expensive alternative costs one frame (" + std::to_string(expensive) + ")");
+  }
+  {
     // A knob that does not apply is off and not explored; costs that never arrive do not
     // decide anything.
     vtkNew<vtkHybridStageGovernor> g;
