@@ -38,6 +38,9 @@ set(HYBRIDVR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "Where Utili
 file(GLOB _hybridvr_module_files
   "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/*/vtk.module"
   "${CMAKE_CURRENT_SOURCE_DIR}/Testing/*/vtk.module")
+# The object-factory plugin's classes (Plugin/VTK); the ParaView plugin's modules need ParaView
+# and are built by a configuration of their own (Plugin/ParaView).
+list(APPEND _hybridvr_module_files "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/VTK/vtk.module")
 
 vtk_module_scan(
   MODULE_FILES        ${_hybridvr_module_files}

@@ -14,6 +14,7 @@ _MODULES = (
     "hybridvrRenderingHybridVolume",
     "hybridvrRenderingReference",
     "hybridvrRenderingScene",
+    "hybridvrPluginVTK",
 )
 
 for _name in _MODULES:
