@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <unistd.h> // getpid
 
 vtkStandardNewMacro(vtkHybridGPUVolumeRayCastMapper);
 
@@ -210,6 +211,10 @@ vtkMTimeType vtkHybridGPUVolumeRayCastMapper::GetStateTime(vtkVolume* vol)
 void vtkHybridGPUVolumeRayCastMapper::FinishFrame(const std::string& reason)
 {
   this->Rendered = true;
+  if (vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0)))
+  {
+    input->GetExtent(this->LastInputExtent);
+  }
   this->LastFrameWasHybrid = reason.empty();
   this->FallbackReason = reason;
   if (!reason.empty() && !this->ForceFallback && reason != this->WarnedReason)
@@ -222,7 +227,13 @@ void vtkHybridGPUVolumeRayCastMapper::FinishFrame(const std::string& reason)
   const char* log = std::getenv("HYBRIDVR_FRAME_LOG");
   if (log && *log)
   {
-    std::ofstream out(log, std::ios::app);
+    std::string path = log;
+    const size_t p = path.find("%p");
+    if (p != std::string::npos)
+    {
+      path.replace(p, 2, std::to_string(static_cast<long>(getpid())));
+    }
+    std::ofstream out(path, std::ios::app);
     out << this->GetFrameStatisticsJSON() << "\n";
   }
 }
@@ -234,11 +245,26 @@ std::string vtkHybridGPUVolumeRayCastMapper::GetFrameStatisticsJSON() const
   {
     return "{}";
   }
+  std::ostringstream extent;
+  extent << "\"input_extent\": [";
+  for (int i = 0; i < 6; ++i)
+  {
+    extent << (i ? ", " : "") << this->LastInputExtent[i];
+  }
+  extent << "]";
   if (this->LastFrameWasHybrid)
   {
-    return this->Hybrid->GetFrameStatisticsJSON();
+    // The hybrid mapper's object, with the extent it rendered added at the end.
+    std::string json = this->Hybrid->GetFrameStatisticsJSON();
+    const size_t close = json.rfind('}');
+    if (close != std::string::npos)
+    {
+      json.insert(close, ", " + extent.str());
+    }
+    return json;
   }
-  return "{\"mapper\": \"vtk-gpu\", \"fallback\": " + JSONString(this->FallbackReason) + "}";
+  return "{\"mapper\": \"vtk-gpu\", \"fallback\": " + JSONString(this->FallbackReason) + ", " +
+    extent.str() + "}";
 }
 
 //------------------------------------------------------------------------------

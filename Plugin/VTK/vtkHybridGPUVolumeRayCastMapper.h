@@ -28,8 +28,9 @@
  * and its frame statistics are reached through GetHybridMapper().
  *
  * When the environment variable HYBRIDVR_FRAME_LOG names a file, every frame appends one line
- * of JSON to it: the hybrid mapper's statistics, or {"mapper": "vtk-gpu", "fallback": reason}.
- * It lets a user (and the tests) see which mapper rendered an unmodified program's frames.
+ * of JSON to it, GetFrameStatisticsJSON(); "%p" in the name becomes the process id (one file
+ * per rank of a parallel run). It lets a user (and the tests) see which mapper rendered an
+ * unmodified program's frames, and which piece of the data each process rendered.
  *
  * @sa vtkHybridVolumeObjectFactory vtkHybridVolumeCompatibility vtkHybridVolumeRayCastMapper
  */
@@ -81,7 +82,8 @@ public:
 
   /**
    * The last frame as one JSON object: the hybrid mapper's statistics when it rendered, else
-   * {"mapper": "vtk-gpu", "fallback": "<reason>"}; "{}" before the first frame.
+   * {"mapper": "vtk-gpu", "fallback": "<reason>"}; both with "input_extent", the extent of the
+   * image data rendered (a piece's, in a distributed run). "{}" before the first frame.
    */
   std::string GetFrameStatisticsJSON() const;
 
@@ -109,6 +111,7 @@ protected:
   bool ForceFallback = false;
   bool LastFrameWasHybrid = false;
   bool Rendered = false;
+  int LastInputExtent[6] = { 0, -1, 0, -1, 0, -1 };
   std::string FallbackReason;
   std::string WarnedReason;
   int NumberOfFallbackWarnings = 0;

@@ -4,9 +4,12 @@
 #include "vtkDataArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationObjectBaseVectorKey.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkObjectFactory.h"
+#include "vtkOpenGLRenderPass.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkRenderer.h"
@@ -186,9 +189,20 @@ std::string vtkHybridVolumeCompatibility::Check(
   {
     return "FinalColorWindow/FinalColorLevel";
   }
-  if (renderer->GetUseDepthPeeling() && renderer->GetUseDepthPeelingForVolumes())
+  // A render pass that changes the volume's shaders (dual depth peeling with translucent
+  // geometry) or reads IDs back (hardware selection) needs VTK's own shaders.
+  vtkInformation* keys = volume->GetPropertyKeys();
+  if (keys && keys->Has(vtkOpenGLRenderPass::RenderPasses()) &&
+    keys->Length(vtkOpenGLRenderPass::RenderPasses()) > 0)
   {
-    return "depth peeling of volumes";
+    vtkObjectBase* pass = keys->Get(
+      vtkOpenGLRenderPass::RenderPasses(), keys->Length(vtkOpenGLRenderPass::RenderPasses()) - 1);
+    return std::string("a render pass that changes the volume's shaders (") +
+      (pass ? pass->GetClassName() : "vtkOpenGLRenderPass") + ")";
+  }
+  if (renderer->GetSelector())
+  {
+    return "hardware selection (picking)";
   }
 #if VTK_VERSION_NUMBER >= VTK_VERSION_CHECK(9, 2, 0)
   if (mapper->GetVolumetricScatteringBlending() > 0.0f)

@@ -20,7 +20,8 @@
  * - shading lit by a positional or spot light (the hybrid mapper treats lights as directional);
  * - custom shader code or replacements on the volume (vtkShaderProperty);
  * - RenderToImage, UseDepthPass, FinalColorWindow/Level other than 1/0.5;
- * - depth peeling of volumes (vtkRenderer::UseDepthPeelingForVolumes);
+ * - a render pass that changes the volume's shaders (vtkOpenGLRenderPass keys on the volume:
+ *   dual depth peeling of volumes among translucent geometry), hardware selection (picking);
  * - volumetric scattering (VTK 9.2's VolumetricScatteringBlending > 0).
  * Settings with no effect on the picture the hybrid mapper renders at full quality anyway
  * (ImageSampleDistance, MaxMemoryInBytes, ReportProgress, partitions) are not reasons.

@@ -6,7 +6,7 @@ foreach (_case IN LISTS _plugin_cases)
     ARGS ${_case}
     SOURCES Cxx/TestHybridGPUVolumeRayCastMapper.cxx
     LIBRARIES HybridVR::PluginVTK HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless
-      HybridVR::IOOIIO VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
+      HybridVR::IOOIIO VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::FiltersSources VTK::vtksys
     LABELS plugin)
 endforeach ()
 
@@ -26,5 +26,8 @@ hybridvr_add_python_test(NAME PythonVTKObjectFactoryPlugin
 if (TEST PythonVTKObjectFactoryPlugin)
   set_property(TEST PythonVTKObjectFactoryPlugin APPEND PROPERTY ENVIRONMENT
     "HYBRIDVR_VTK_PLUGIN_DIR=${HYBRIDVR_VTK_PLUGIN_DIR}"
-    "HYBRIDVR_VTK_PLUGIN_PROGRAM=$<TARGET_FILE:VolumeRenderingProgram>")
+    "HYBRIDVR_VTK_PLUGIN_PROGRAM=$<TARGET_FILE:VolumeRenderingProgram>"
+    "PYTEST_ADDOPTS=-s") # the measured numbers in the log, passed or not
+  # pytest exits 0 when it skips; ctest must say "skipped".
+  set_property(TEST PythonVTKObjectFactoryPlugin PROPERTY SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
 endif ()

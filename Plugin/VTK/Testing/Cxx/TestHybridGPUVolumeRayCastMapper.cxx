@@ -11,6 +11,8 @@
 //               and no error, is not retried until the input changes, then the hybrid renders
 //   brainsmall  the real MRI head through the hybrid-backed mapper against its baseline and
 //               against VTK's own mapper
+#include "vtkActor.h"
+#include "vtkActorCollection.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
@@ -35,10 +37,13 @@
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
+#include "vtkPolyDataMapper.h"
+#include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkSmartVolumeMapper.h"
+#include "vtkSphereSource.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 #include "vtkXMLImageDataReader.h"
@@ -437,6 +442,24 @@ int TestFallback()
         light->SetFocalPoint(0, 0, 0);
         light->SetConeAngle(60);
         s.Renderer->AddLight(light);
+      } },
+    { "depth peeling among translucent geometry", "a render pass that changes the volume's shaders",
+      [](Scene& s, vtkGPUVolumeRayCastMapper* m) {
+        m->SetInputData(Blob());
+        if (s.Renderer->GetActors()->GetNumberOfItems() == 0)
+        {
+          vtkNew<vtkSphereSource> sphere;
+          sphere->SetRadius(12);
+          sphere->SetCenter(6, -10, 4);
+          vtkNew<vtkPolyDataMapper> pm;
+          pm->SetInputConnection(sphere->GetOutputPort());
+          vtkNew<vtkActor> actor;
+          actor->SetMapper(pm);
+          actor->GetProperty()->SetOpacity(0.4);
+          s.Renderer->AddActor(actor);
+        }
+        s.Renderer->UseDepthPeelingOn();
+        s.Renderer->UseDepthPeelingForVolumesOn();
       } },
     { "forced", "ForceFallback is on",
       [](Scene&, vtkGPUVolumeRayCastMapper* m) {
