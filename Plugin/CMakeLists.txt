@@ -17,7 +17,11 @@ install(TARGETS hybridvrVTKPlugin
   LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/hybridvr-vtk-plugin")
 message(STATUS "hybridvr: VTK object-factory plugin: VTK_AUTOLOAD_PATH=${HYBRIDVR_VTK_PLUGIN_DIR}")
 
+# --- ParaView plugin ----------------------------------------------------------------------
+include(ParaView/hybridvrParaView.cmake) # sets HYBRIDVR_PARAVIEW_PLUGIN_BUILT, says why not
+
 if (BUILD_TESTING)
   include("${HYBRIDVR_SOURCE_DIR}/Testing/CMake/hybridvrTesting.cmake")
   add_subdirectory(VTK/Testing "${CMAKE_BINARY_DIR}/Testing/Plugins/VTK")
+  add_subdirectory(ParaView/HybridRayCast/Testing "${CMAKE_BINARY_DIR}/Testing/Plugins/ParaView")
 endif ()

@@ -18,7 +18,10 @@ def xvfb(screen="1280x1024x24"):
         raise FileNotFoundError("Xvfb is not installed (Debian: apt-get install xvfb)")
     read_fd, write_fd = os.pipe()
     server = subprocess.Popen(
-        [executable, "-displayfd", str(write_fd), "-screen", "0", screen, "-nolisten", "tcp"],
+        # -noreset: an X server resets when its last client disconnects, and a program that
+        # connects again meanwhile (pvbatch does) gets "bad X server connection".
+        [executable, "-displayfd", str(write_fd), "-screen", "0", screen, "-nolisten", "tcp",
+         "-noreset"],
         pass_fds=(write_fd,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     os.close(write_fd)
     try:

@@ -1,0 +1,74 @@
+"""The HybridRayCast ParaView plugin under pvbatch (one process).
+
+hybrid_ray_cast.py loads the plugin, opens brainsmall.vti with ParaView's reader, shows it as
+"Hybrid Ray Cast" with a transfer function and saves a screenshot, changes the plugin's
+settings and saves another, then shows the same data on the same view as ParaView's own
+"Volume". The hybrid image must match its baseline, ParaView's image within a stated RMSE, and
+the other settings' image; the frame statistics must be readable from Python and show the
+settings; every hybrid frame must come from the hybrid mapper.
+"""
+import pytest
+
+from paraview_testing import BASELINES, pvbatch, require
+from plugin_testing import xvfb
+
+import hybridvr
+from hybridvr.testing import compare_to_baseline, file_metrics
+
+
+@pytest.fixture(scope="module")
+def serial():
+    require()
+    try:
+        with xvfb() as env:
+            yield pvbatch("serial", env)
+    except FileNotFoundError as err:
+        pytest.skip(str(err))
+
+
+def read_png(path):
+    reader = hybridvr.vtkOIIOImageReader()
+    reader.SetFileName(str(path))
+    reader.Update()
+    return reader.GetOutput()
+
+
+def test_statistics_reach_python(serial):
+    _, result, _ = serial
+    stats = result["statistics"]
+    print(stats)
+    assert result["ranks"] == 1
+    assert stats["mapper"] == "hybrid", stats
+    assert stats["rays"] > 0 and stats["gpu_samples"] > 0
+    assert "slab" in stats["passes"] and stats["slab_steps"] == 32
+    assert stats["input_extent"] == result["extent"]
+
+
+def test_settings_reach_the_mapper(serial):
+    out, result, _ = serial
+    stats = result["statistics_settings"]
+    assert stats["mapper"] == "hybrid", stats
+    assert stats["slab_steps"] == 7
+    assert stats["tiles"] > result["statistics"]["tiles"]  # 32-pixel tiles, not 64
+    assert "hole_prediction" not in stats["passes"]
+    metrics = file_metrics(out / "hybrid_settings.png", out / "hybrid.png")
+    print("other settings against the defaults:", metrics["summary"])
+    assert metrics["rmse"] < 0.003
+
+
+def test_only_the_hybrid_mapper_drew_hybrid_frames(serial):
+    _, _, logs = serial
+    assert len(logs) == 1, logs.keys()
+    frames = next(iter(logs.values()))
+    assert len(frames) >= 2
+    assert all(frame["mapper"] == "hybrid" for frame in frames), frames
+
+
+def test_image_against_baseline_and_paraview_volume(serial):
+    out, _, _ = serial
+    print(compare_to_baseline(read_png(out / "hybrid.png"), "ParaViewHybridRayCast_brainsmall",
+                              0.01, baseline_dir=BASELINES))
+    metrics = file_metrics(out / "hybrid.png", out / "volume.png")
+    print("against ParaView's Volume representation:", metrics["summary"])
+    assert metrics["rmse"] < 0.02
+    assert metrics["rmse"] > 0.0  # a different mapper drew it
