@@ -10,6 +10,9 @@ PKGS=(
   nlohmann-json3-dev                # scene-file parsing
   python3-numpy python3-pytest python3-matplotlib
   libvolpack1-dev mricron-data      # real volumes (brainsmall, Colin27)
+  paraview paraview-dev openmpi-bin # the ParaView plugin and its distributed test; never with
+                                    # recommends: they pull python3-paraview, which removes
+                                    # python3-vtk9 (the build unpacks it privately instead)
   python3-pip
 )
 missing=()

@@ -18,6 +18,9 @@ if (NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif ()
 include(GNUInstallDirs)
 set(BUILD_SHARED_LIBS ON)
+# The plugin folder (the plugin and its module libraries) can be copied anywhere, e.g. to the
+# nodes of a cluster: the libraries find each other through $ORIGIN.
+set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 
 # ParaView's VTK::Python target links Python3::Module, whatever the plugin uses.
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development)

@@ -25,7 +25,7 @@ from paraview import servermanager
 from paraview.simple import (ColorBy, GetActiveCamera, GetColorTransferFunction,
                              GetOpacityTransferFunction, GhostCellsGenerator, LoadPlugin,
                              OpenDataFile, Render, SaveScreenshot, Show, UpdatePipeline,
-                             CreateView)
+                             CreateView, _DisableFirstRenderCameraReset)
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--plugin", required=True)
@@ -69,10 +69,15 @@ opacity.AllowDuplicateScalars = 1
 info = source.GetDataInformation()
 bounds = info.GetBounds()
 center = [0.5 * (bounds[2 * a] + bounds[2 * a + 1]) for a in range(3)]
+# A three-quarter view of the face (brainsmall's head points to -y, its face to -x), kept:
+# paraview.simple would otherwise reset the camera at the first render after Show().
+_DisableFirstRenderCameraReset()
 camera = GetActiveCamera()
+direction = [-0.8, -0.25, 0.55]
+norm = sum(d * d for d in direction) ** 0.5
 camera.SetFocalPoint(*center)
-camera.SetPosition(center[0] + 55, center[1] - 180, center[2] + 85)
-camera.SetViewUp(0, 0, 1)
+camera.SetPosition(*[center[a] + 230.0 * direction[a] / norm for a in range(3)])
+camera.SetViewUp(0, -1, 0)
 camera.SetViewAngle(30)
 view.CenterOfRotation = center
 
