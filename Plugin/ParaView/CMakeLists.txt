@@ -5,7 +5,8 @@
 #   cmake -S Plugin/ParaView -B build-paraview -G Ninja \
 #     -DParaView_DIR=/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11 \
 #     -DVTK_DIR=/usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk \
-#     -DCMAKE_PROJECT_INCLUDE_BEFORE=$PWD/Plugin/ParaView/cmake/hybridvrParaViewNoPython.cmake
+#     -DCMAKE_PROJECT_INCLUDE_BEFORE=$PWD/Utilities/paraview-nopython-stub.cmake \
+#     -DHYBRIDVR_PARAVIEW_PYTHON_ROOT=<python3-paraview unpacked: unpack-python3-paraview.sh DIR>
 #   cmake --build build-paraview
 # The plugin is then build-paraview/lib/paraview-5.11/plugins/HybridRayCast/HybridRayCast.so.
 cmake_minimum_required(VERSION 3.16)

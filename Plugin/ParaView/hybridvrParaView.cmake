@@ -56,7 +56,7 @@ ExternalProject_Add(hybridvr-paraview-plugin
     "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
     "-DParaView_DIR=${HYBRIDVR_PARAVIEW_DIR}"
     "-DVTK_DIR=${HYBRIDVR_PARAVIEW_DIR}/vtk"
-    "-DCMAKE_PROJECT_INCLUDE_BEFORE=${CMAKE_CURRENT_LIST_DIR}/cmake/hybridvrParaViewNoPython.cmake"
+    "-DCMAKE_PROJECT_INCLUDE_BEFORE=${HYBRIDVR_SOURCE_DIR}/Utilities/paraview-nopython-stub.cmake"
     "-DHYBRIDVR_PARAVIEW_PYTHON_ROOT=${HYBRIDVR_PARAVIEW_PYTHON_ROOT}"
     "-DPython3_EXECUTABLE=${Python3_EXECUTABLE}"
   BUILD_COMMAND "${CMAKE_COMMAND}" --build "${HYBRIDVR_PARAVIEW_BUILD_DIR}" --parallel ${_hybridvr_cores}

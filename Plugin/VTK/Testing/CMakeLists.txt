@@ -9,6 +9,9 @@ foreach (_case IN LISTS _plugin_cases)
       HybridVR::IOOIIO VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::FiltersSources VTK::vtksys
     LABELS plugin)
 endforeach ()
+# The mapper tests' headless scene (hybridTestUtilities.h).
+target_include_directories(TestHybridGPUVolumeRayCastMapper PRIVATE
+  "${HYBRIDVR_SOURCE_DIR}/Rendering/HybridVolume/Testing")
 
 # The unmodified C++ program: VTK only, no hybridvr module.
 add_executable(VolumeRenderingProgram Cxx/VolumeRenderingProgram.cxx)

@@ -13,6 +13,8 @@
 //               against VTK's own mapper
 #include "vtkActor.h"
 #include "vtkActorCollection.h"
+#include "hybridTestUtilities.h"
+
 #include "vtkCallbackCommand.h"
 #include "vtkCamera.h"
 #include "vtkCellData.h"
@@ -49,10 +51,6 @@
 #include "vtkXMLImageDataReader.h"
 #include "vtksys/SystemTools.hxx"
 
-#include "vtkAutoInit.h"
-VTK_MODULE_INIT(vtkRenderingOpenGL2);
-VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -62,6 +60,9 @@ VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
 #include <map>
 #include <string>
 #include <vector>
+
+using hybridtest::MaxAbs;
+using hybridtest::RMSE;
 
 namespace
 {
@@ -98,77 +99,23 @@ vtkSmartPointer<vtkImageData> Blob(int components = 1, const char* name = "densi
   return img;
 }
 
-// One renderer in a headless window; Render() returns float RGBA (row 0 bottom).
-struct Scene
+// The mapper tests' headless scene, with a transfer function for Blob() and a camera on it.
+struct Scene : hybridtest::Scene
 {
-  vtkSmartPointer<vtkRenderWindow> Window;
-  vtkNew<vtkRenderer> Renderer;
-  vtkNew<vtkVolume> Volume;
-  vtkNew<vtkVolumeProperty> Property;
-  vtkNew<vtkColorTransferFunction> Color;
-  vtkNew<vtkPiecewiseFunction> Opacity;
-
-  bool Init(int size, double hi = 1.0, double opacity = 0.6)
+  bool Init(int size)
   {
-    this->Window = vtkSmartPointer<vtkRenderWindow>::Take(
-      vtkHybridRenderWindowFactory::CreateRenderWindow(nullptr));
-    if (!this->Window)
-    {
-      std::printf("SKIP: no headless OpenGL window: %s\n", vtkHybridRenderWindowFactory::GetLastError());
+    if (!this->hybridtest::Scene::Init(size, size))
       return false;
-    }
-    this->Window->SetSize(size, size);
-    this->Window->SetAlphaBitPlanes(1);
-    this->Window->SetMultiSamples(0);
-    this->Window->AddRenderer(this->Renderer);
-    this->Renderer->SetBackgroundAlpha(0.0);
     this->Color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
-    this->Color->AddRGBPoint(0.5 * hi, 1.0, 0.4, 0.2);
-    this->Color->AddRGBPoint(hi, 1.0, 1.0, 0.7);
+    this->Color->AddRGBPoint(0.5, 1.0, 0.4, 0.2);
+    this->Color->AddRGBPoint(1.0, 1.0, 1.0, 0.7);
     this->Opacity->AddPoint(0.0, 0.0);
-    this->Opacity->AddPoint(0.1 * hi, 0.0);
-    this->Opacity->AddPoint(hi, opacity);
-    this->Property->SetColor(this->Color);
-    this->Property->SetScalarOpacity(this->Opacity);
-    this->Property->SetInterpolationTypeToLinear();
-    this->Volume->SetProperty(this->Property);
-    this->Renderer->AddVolume(this->Volume);
-    vtkCamera* cam = this->Renderer->GetActiveCamera();
-    cam->SetFocalPoint(0, 0, 0);
-    cam->SetPosition(30, -110, 40);
-    cam->SetViewUp(0, 0, 1);
+    this->Opacity->AddPoint(0.1, 0.0);
+    this->Opacity->AddPoint(1.0, 0.6);
+    this->LookFrom(30, -110, 40);
     return true;
   }
-
-  std::vector<float> Render(vtkVolumeMapper* mapper)
-  {
-    this->Volume->SetMapper(mapper);
-    this->Renderer->ResetCameraClippingRange();
-    this->Window->Render();
-    const int* size = this->Window->GetSize();
-    vtkNew<vtkFloatArray> px;
-    this->Window->GetRGBAPixelData(0, 0, size[0] - 1, size[1] - 1, 0, px);
-    return std::vector<float>(px->GetPointer(0), px->GetPointer(0) + 4 * size[0] * size[1]);
-  }
 };
-
-double MaxAbs(const std::vector<float>& a, const std::vector<float>& b)
-{
-  if (a.size() != b.size())
-    return 1e30;
-  double m = 0.0;
-  for (size_t i = 0; i < a.size(); ++i)
-    m = std::max(m, static_cast<double>(std::fabs(a[i] - b[i])));
-  return m;
-}
-
-double RMSE(const std::vector<float>& a, const std::vector<float>& b)
-{
-  double s = 0.0;
-  for (size_t i = 0; i < a.size() && i < b.size(); ++i)
-    s += (a[i] - b[i]) * (a[i] - b[i]);
-  return a.empty() ? 0.0 : std::sqrt(s / a.size());
-}
 
 // Alpha above 2 % somewhere: something was drawn.
 bool Drawn(const std::vector<float>& a)
