@@ -9,6 +9,8 @@
 //               vtkOpenGLGPUVolumeRayCastMapper's image, with one warning naming the reason
 //   failure     a hybrid failure (a volume without finite values) falls back with one warning
 //               and no error, is not retried until the input changes, then the hybrid renders
+//   picking     hardware selection renders the volume through VTK's mapper, the next frame
+//               through the hybrid one again
 //   brainsmall  the real MRI head through the hybrid-backed mapper against its baseline and
 //               against VTK's own mapper
 #include "vtkActor.h"
@@ -23,6 +25,7 @@
 #include "vtkContourValues.h"
 #include "vtkFloatArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHardwareSelector.h"
 #include "vtkHybridGPUVolumeRayCastMapper.h"
 #include "vtkHybridImageRegression.h"
 #include "vtkHybridRenderWindowFactory.h"
@@ -43,6 +46,7 @@
 #include "vtkProperty.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
+#include "vtkSelection.h"
 #include "vtkSmartPointer.h"
 #include "vtkSmartVolumeMapper.h"
 #include "vtkSphereSource.h"
@@ -491,6 +495,31 @@ int TestFailure()
 }
 
 //------------------------------------------------------------------------------
+int TestPicking()
+{
+  Scene s;
+  if (!s.Init(64))
+    return 125;
+  vtkNew<vtkHybridGPUVolumeRayCastMapper> glue;
+  glue->SetInputData(Blob());
+  MessageCounter messages;
+  messages.Watch(glue);
+  s.Render(glue);
+  Check(glue->GetLastFrameWasHybrid(), "a frame before picking is hybrid");
+  vtkNew<vtkHardwareSelector> selector;
+  selector->SetRenderer(s.Renderer);
+  selector->SetArea(0, 0, 63, 63);
+  vtkSmartPointer<vtkSelection> picked = vtk::TakeSmartPointer(selector->Select());
+  Check(std::string(glue->GetFallbackReason()) == "hardware selection (picking)",
+    std::string("the selection render falls back: \"") + glue->GetFallbackReason() + "\"");
+  Check(picked && picked->GetNumberOfNodes() > 0, "and picks the volume");
+  Check(messages.Warnings.size() == 1, "one warning");
+  s.Render(glue);
+  Check(glue->GetLastFrameWasHybrid(), "the next frame is hybrid again");
+  return 0;
+}
+
+//------------------------------------------------------------------------------
 int TestBrainsmall()
 {
   const char* dataDir = std::getenv("HYBRIDVR_DATA_DIR");
@@ -552,7 +581,7 @@ int main(int argc, char* argv[])
   const std::string which = argc > 1 ? argv[1] : "factory";
   const std::map<std::string, std::function<int()>> cases = { { "factory", TestFactory },
     { "forwarding", TestForwarding }, { "fallback", TestFallback }, { "failure", TestFailure },
-    { "brainsmall", TestBrainsmall } };
+    { "picking", TestPicking }, { "brainsmall", TestBrainsmall } };
   auto it = cases.find(which);
   if (it == cases.end())
   {
