@@ -6,6 +6,7 @@ display on the same view to ParaView's own "Volume" representation and saves ano
 
     <out>/hybrid.png   the plugin's image         <out>/volume.png   ParaView's Volume image
     <out>/hybrid_settings.png  the plugin's image with SlabSteps 7, TileSize 32, no prediction
+    <out>/hybrid_shaded.png, volume_shaded.png  both again with shading on
     <out>/run.json     ranks, the data's extent and cell arrays, the hybrid frame statistics
                        of both settings (read from Python through the representation)
 
@@ -109,6 +110,15 @@ display.SetRepresentationType("Volume")
 Render(view)
 SaveScreenshot(os.path.join(args.out, "volume.png"), view, ImageResolution=list(args.size))
 
+# Shaded, both representations: gradients near a piece's boundary need the next piece's voxels.
+display.Shade = 1
+Render(view)
+SaveScreenshot(os.path.join(args.out, "volume_shaded.png"), view, ImageResolution=list(args.size))
+display.SetRepresentationType("Hybrid Ray Cast")
+Render(view)
+SaveScreenshot(os.path.join(args.out, "hybrid_shaded.png"), view, ImageResolution=list(args.size))
+statistics_shaded = frame_statistics()
+
 process_module = servermanager.vtkProcessModule.GetProcessModule()
 with open(os.path.join(args.out, "run.json"), "w") as out:
     json.dump({
@@ -118,4 +128,5 @@ with open(os.path.join(args.out, "run.json"), "w") as out:
         "cell_arrays": list(source.CellData.keys()),
         "statistics": statistics,
         "statistics_settings": statistics_settings,
+        "statistics_shaded": statistics_shaded,
     }, out, indent=1)

@@ -6,7 +6,8 @@ pieces carry a layer of ghost cells. Each rank's hybrid mapper must render its o
 frame logs, one file per process, name the extent each one rendered: two different pieces that
 share one plane of points and together make the whole volume, also with ghost cells, which the
 representation crops away), and the composited image must equal the one-rank image within a
-stated RMSE; ParaView's own Volume representation is measured the same way, for comparison.
+stated RMSE, unshaded and shaded (gradients at a piece's boundary); ParaView's own Volume
+representation is measured the same way, for comparison.
 """
 import pytest
 
@@ -62,15 +63,16 @@ def check_pieces(logs, whole):
     assert low[2 * axis] == whole[2 * axis] and high[2 * axis + 1] == whole[2 * axis + 1]
 
 
-def compare(runs, name):
+def compare(runs, name, suffix=""):
     one, two = runs["one"][0], runs[name][0]
-    hybrid = file_metrics(two / "hybrid.png", one / "hybrid.png")
-    volume = file_metrics(two / "volume.png", one / "volume.png")
-    print(f"hybrid, 2 ranks ({name}) against 1:", hybrid["summary"])
-    print(f"ParaView's Volume, 2 ranks ({name}) against 1:", volume["summary"])
+    label = f"2 ranks ({name}{', shaded' if suffix else ''})"
+    hybrid = file_metrics(two / f"hybrid{suffix}.png", one / f"hybrid{suffix}.png")
+    volume = file_metrics(two / f"volume{suffix}.png", one / f"volume{suffix}.png")
+    print(f"hybrid, {label} against 1:", hybrid["summary"])
+    print(f"ParaView's Volume, {label} against 1:", volume["summary"])
     assert hybrid["rmse"] < TOLERANCE
-    against_volume = file_metrics(two / "hybrid.png", two / "volume.png")
-    print(f"hybrid against ParaView's Volume, 2 ranks ({name}):", against_volume["summary"])
+    against_volume = file_metrics(two / f"hybrid{suffix}.png", two / f"volume{suffix}.png")
+    print(f"hybrid against ParaView's Volume, {label}:", against_volume["summary"])
     assert against_volume["rmse"] < 0.02
 
 
@@ -82,6 +84,12 @@ def test_each_rank_renders_its_piece(runs):
 
 def test_two_ranks_equal_one(runs):
     compare(runs, "two")
+
+
+def test_two_ranks_equal_one_shaded(runs):
+    assert runs["two"][1]["statistics_shaded"]["mapper"] == "hybrid"
+    assert "shading" in runs["two"][1]["statistics_shaded"]["shader_features"]
+    compare(runs, "two", "_shaded")
 
 
 def test_ghost_cells_are_not_rendered_twice(runs):

@@ -68,7 +68,8 @@ def test_image_against_baseline_and_paraview_volume(serial):
     out, _, _ = serial
     print(compare_to_baseline(read_png(out / "hybrid.png"), "ParaViewHybridRayCast_brainsmall",
                               0.01, baseline_dir=BASELINES))
-    metrics = file_metrics(out / "hybrid.png", out / "volume.png")
-    print("against ParaView's Volume representation:", metrics["summary"])
-    assert metrics["rmse"] < 0.02
-    assert metrics["rmse"] > 0.0  # a different mapper drew it
+    for suffix in ("", "_shaded"):
+        metrics = file_metrics(out / f"hybrid{suffix}.png", out / f"volume{suffix}.png")
+        print(f"against ParaView's Volume representation{suffix}:", metrics["summary"])
+        assert metrics["rmse"] < 0.02
+        assert metrics["rmse"] > 0.0  # a different mapper drew it
