@@ -245,26 +245,32 @@ std::string vtkHybridGPUVolumeRayCastMapper::GetFrameStatisticsJSON() const
   {
     return "{}";
   }
-  std::ostringstream extent;
-  extent << "\"input_extent\": [";
+  // What this class adds: the extent rendered and the hybrid mapper's settings.
+  vtkHybridVolumeRayCastMapper* h = this->Hybrid;
+  std::ostringstream added;
+  added << "\"input_extent\": [";
   for (int i = 0; i < 6; ++i)
   {
-    extent << (i ? ", " : "") << this->LastInputExtent[i];
+    added << (i ? ", " : "") << this->LastInputExtent[i];
   }
-  extent << "]";
+  added << "], \"settings\": {\"slab_steps\": " << h->GetSlabSteps()
+        << ", \"tile_size\": " << h->GetTileSize()
+        << ", \"auto_balance\": " << (h->GetAutoBalance() ? "true" : "false")
+        << ", \"hole_prediction\": " << (h->GetHolePrediction() ? "true" : "false")
+        << ", \"sample_distance\": " << h->GetSampleDistance() << "}";
   if (this->LastFrameWasHybrid)
   {
-    // The hybrid mapper's object, with the extent it rendered added at the end.
-    std::string json = this->Hybrid->GetFrameStatisticsJSON();
+    // The hybrid mapper's object, with those added at the end.
+    std::string json = h->GetFrameStatisticsJSON();
     const size_t close = json.rfind('}');
     if (close != std::string::npos)
     {
-      json.insert(close, ", " + extent.str());
+      json.insert(close, ", " + added.str());
     }
     return json;
   }
   return "{\"mapper\": \"vtk-gpu\", \"fallback\": " + JSONString(this->FallbackReason) + ", " +
-    extent.str() + "}";
+    added.str() + "}";
 }
 
 //------------------------------------------------------------------------------

@@ -83,7 +83,9 @@ public:
   /**
    * The last frame as one JSON object: the hybrid mapper's statistics when it rendered, else
    * {"mapper": "vtk-gpu", "fallback": "<reason>"}; both with "input_extent", the extent of the
-   * image data rendered (a piece's, in a distributed run). "{}" before the first frame.
+   * image data rendered (a piece's, in a distributed run), and "settings", the hybrid mapper's
+   * SlabSteps, TileSize, AutoBalance, HolePrediction and SampleDistance at the end of the frame.
+   * "{}" before the first frame.
    */
   std::string GetFrameStatisticsJSON() const;
 

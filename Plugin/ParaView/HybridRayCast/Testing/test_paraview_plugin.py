@@ -40,7 +40,9 @@ def test_statistics_reach_python(serial):
     assert result["ranks"] == 1
     assert stats["mapper"] == "hybrid", stats
     assert stats["rays"] > 0 and stats["gpu_samples"] > 0
-    assert "slab" in stats["passes"] and stats["slab_steps"] == 32
+    assert "slab" in stats["passes"]
+    assert stats["settings"] == {"slab_steps": 32, "tile_size": 64, "auto_balance": False,
+                                 "hole_prediction": True, "sample_distance": 1}
     assert stats["input_extent"] == result["extent"]
 
 
@@ -48,8 +50,9 @@ def test_settings_reach_the_mapper(serial):
     out, result, _ = serial
     stats = result["statistics_settings"]
     assert stats["mapper"] == "hybrid", stats
-    assert stats["slab_steps"] == 7
-    assert stats["tiles"] > result["statistics"]["tiles"]  # 32-pixel tiles, not 64
+    assert stats["settings"]["slab_steps"] == 7
+    assert stats["settings"]["tile_size"] == 32
+    assert stats["settings"]["hole_prediction"] is False
     assert "hole_prediction" not in stats["passes"]
     metrics = file_metrics(out / "hybrid_settings.png", out / "hybrid.png")
     print("other settings against the defaults:", metrics["summary"])
