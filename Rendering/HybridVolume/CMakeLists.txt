@@ -2,19 +2,25 @@ set(classes
   vtkHybridVolumeRayCastMapper)
 
 set(nowrap_classes
+  vtkHybridFrameTimer
   vtkHybridHolePredictor
   vtkHybridMacroCellGrid
+  vtkHybridPreIntegrationTable
   vtkHybridRayCastPasses
   vtkHybridRayGenerator
   vtkHybridScalarVolume
+  vtkHybridStageGovernor
+  vtkHybridTileScheduler
   vtkHybridTransferFunctionTable)
 
 set(sources
   vtkHybridFrameStatistics.cxx
+  vtkHybridLighting.cxx
   vtkHybridShaderComposer.cxx)
 
 set(private_headers
   vtkHybridFrameStatistics.h
+  vtkHybridLighting.h
   vtkHybridRayTile.h
   vtkHybridShaderComposer.h)
 
@@ -26,6 +32,7 @@ set(shader_files
   shaders/hybridHoleFS.glsl
   shaders/hybridHoleVS.glsl
   shaders/hybridIntegrate.glsl
+  shaders/hybridRay.glsl
   shaders/hybridSlabFS.glsl)
 
 set(shader_sources)

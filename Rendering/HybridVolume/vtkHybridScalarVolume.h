@@ -19,9 +19,11 @@
 
 #include <algorithm> // for std::min
 #include <cmath>     // for std::floor
+#include <cstdint>   // for uint8_t, uint16_t
 #include <string>    // for std::string
 #include <vector>    // for std::vector
 
+class vtkDataArray;
 class vtkImageData;
 
 class HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridScalarVolume : public vtkObject
@@ -44,6 +46,18 @@ public:
   const float* GetData() const { return this->Data.data(); }
   /// Number of non-finite voxels that were replaced.
   vtkIdType GetNumberOfNonFiniteVoxels() const { return this->NonFinite; }
+  ///@{
+  /**
+   * What the GPU gets: GetGPUData() holds GetGPUType() voxels (VTK_UNSIGNED_SHORT for 8- and
+   * 16-bit scalars, as normalized integers; else the floats of GetData()); a fetched value v in
+   * [0, 1] is the normalized scalar v * GetGPUScale() + GetGPUBias().
+   */
+  const void* GetGPUData() const;
+  int GetGPUType() const { return this->GPUType; }
+  double GetGPUScale() const { return this->GPUScale; }
+  double GetGPUBias() const { return this->GPUBias; }
+  ///@}
+
   /// Time of the last conversion (the 3D texture and macro cells rebuild after it).
   vtkMTimeType GetBuildTime() const { return this->BuildTime; }
 
@@ -57,31 +71,38 @@ public:
    * the (up to) 8 voxels around q for linear interpolation, the nearest voxel for nearest. Any
    * convex weighting (whatever the GPU's filter precision) stays inside it.
    */
-  void ValueBounds(const float q[3], bool linear, float& lo, float& hi) const
+  void ValueBounds(const float q[3], bool linear, float& lo, float& hi, float tolerance = 0.0f) const
   {
+    // Every voxel any position within `tolerance` (per axis) of q may read.
     int i0[3], i1[3];
     for (int a = 0; a < 3; ++a)
     {
       const int last = this->Dimensions[a] - 1;
-      float x = q[a] < 0.0f ? 0.0f : (q[a] > last ? static_cast<float>(last) : q[a]);
+      const float x0 = std::min(std::max(q[a] - tolerance, 0.0f), static_cast<float>(last));
+      const float x1 = std::min(std::max(q[a] + tolerance, 0.0f), static_cast<float>(last));
       if (linear)
       {
-        i0[a] = static_cast<int>(std::floor(x));
-        i1[a] = std::min(i0[a] + 1, last);
+        i0[a] = static_cast<int>(std::floor(x0));
+        i1[a] = std::min(static_cast<int>(std::floor(x1)) + 1, last);
       }
       else
       {
-        i0[a] = i1[a] = static_cast<int>(std::floor(x + 0.5f)) > last
-          ? last
-          : static_cast<int>(std::floor(x + 0.5f));
+        i0[a] = std::min(static_cast<int>(std::floor(x0 + 0.5f)), last);
+        i1[a] = std::min(static_cast<int>(std::floor(x1 + 0.5f)), last);
       }
     }
     lo = hi = this->At(i0[0], i0[1], i0[2]);
-    for (int c = 1; c < 8; ++c)
+    for (int k = i0[2]; k <= i1[2]; ++k)
     {
-      const float v = this->At(c & 1 ? i1[0] : i0[0], c & 2 ? i1[1] : i0[1], c & 4 ? i1[2] : i0[2]);
-      lo = v < lo ? v : lo;
-      hi = v > hi ? v : hi;
+      for (int j = i0[1]; j <= i1[1]; ++j)
+      {
+        for (int i = i0[0]; i <= i1[0]; ++i)
+        {
+          const float v = this->At(i, j, k);
+          lo = v < lo ? v : lo;
+          hi = v > hi ? v : hi;
+        }
+      }
     }
   }
 
@@ -89,7 +110,13 @@ protected:
   vtkHybridScalarVolume();
   ~vtkHybridScalarVolume() override;
 
+  void BuildGPUData(vtkDataArray* scalars);
+
   std::vector<float> Data;
+  std::vector<uint16_t> GPUData16;
+  int GPUType = VTK_FLOAT;
+  double GPUScale = 1.0;
+  double GPUBias = 0.0;
   int Dimensions[3] = { 0, 0, 0 };
   double Range[2] = { 0.0, 1.0 };
   vtkIdType NonFinite = 0;

@@ -1,22 +1,34 @@
 //VTK::System::Dec
-// hybridvr slab pass: every ray advances up to N samples from its entry point (CPU-determined,
-// empty space already skipped) and stores its accumulated state.
+// hybridvr slab pass: every ray advances up to N steps over the non-empty spans of its packet
+// (CPU-determined, empty space already skipped, gaps between spans crossed for free) and stores
+// its accumulated state.
 //HYBRID::Features
-uniform sampler2D entryTex;      // this tile's rays: xyz first sample (index space), w samples
-uniform sampler2D directionTex;  // xyz: index-space step, w: world step length
-uniform ivec2 tileOrigin;        // the tile's lower-left pixel in the viewport
-uniform vec2 viewSize;
+uniform int slabSteps;           // N
 in vec2 texCoord;                // full-viewport quad: pixel centers
 //VTK::Output::Dec
 //HYBRID::Integrate
+//HYBRID::Ray
 
 void main()
 {
-  ivec2 pix = ivec2(texCoord * viewSize) - tileOrigin;
-  vec4 entry = texelFetch(entryTex, pix, 0);
-  vec4 dir = texelFetch(directionTex, pix, 0);
+  ivec2 pix = ivec2(texCoord * viewSize);
+  HybridRay ray;
+  if (!hybridRay(pix, ray))
+  {
+    discard; // no ray: the cleared state stays
+  }
   vec4 acc = vec4(0.0);
   vec4 comp = vec4(0.0);
-  hybridIntegrate(entry.xyz, dir.xyz, dir.w, int(entry.w), acc, comp);
+  hybridIntegrateRay(ray, 0, slabSteps, acc, comp);
+#ifdef HYBRID_DIRECT
+  // The whole ray in this pass (no hole can follow): premultiplied color and opacity, blended
+  // over the window's framebuffer at once (no state texture, no composite pass).
+  if (acc.w <= 0.0)
+  {
+    discard;
+  }
+  gl_FragData[0] = vec4(acc.rgb, hybridAlpha(acc.w));
+#else
   gl_FragData[0] = acc;
+#endif
 }

@@ -1,0 +1,222 @@
+#include "vtkHybridStageGovernor.h"
+
+#include "vtkObjectFactory.h"
+
+#include <algorithm>
+#include <cmath>
+
+vtkStandardNewMacro(vtkHybridStageGovernor);
+
+vtkHybridStageGovernor::vtkHybridStageGovernor() = default;
+vtkHybridStageGovernor::~vtkHybridStageGovernor() = default;
+
+namespace
+{
+double Median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// ABBA order over pairs: the alternative arm first in every other pair (AB BA AB ...).
+bool AlternativeFirst(int pair)
+{
+  return pair % 2 == 0;
+}
+}
+
+//------------------------------------------------------------------------------
+int vtkHybridStageGovernor::AddKnob(const char* name, bool initial)
+{
+  Knob k;
+  k.Name = name;
+  k.Choice = initial;
+  this->Knobs.push_back(k);
+  return static_cast<int>(this->Knobs.size()) - 1;
+}
+
+//------------------------------------------------------------------------------
+std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector<bool>& eligible)
+{
+  const int n = this->GetNumberOfKnobs();
+  if (this->QuietUntil < 0)
+  {
+    this->QuietUntil = id + this->SettlingFrames; // the first frames compile and upload
+  }
+  auto canExplore = [&](int k) { return k < static_cast<int>(eligible.size()) && eligible[k]; };
+  if (this->Exploring >= 0 && !canExplore(this->Exploring))
+  {
+    this->Exploring = -1; // the scene no longer has that stage: drop this exploration
+  }
+  // Finish an exploration whose frames have all been issued once every cost is in; when some
+  // never arrive (no timer, a lost query), drop it and try again later.
+  if (this->Exploring >= 0 && this->ExplorationStep >= 2 * this->ExplorationPairs)
+  {
+    const size_t pairs = static_cast<size_t>(this->ExplorationPairs);
+    if (this->Costs[0].size() >= pairs && this->Costs[1].size() >= pairs)
+    {
+      this->FinishExploration();
+    }
+    else if (this->ExplorationStep >= 2 * this->ExplorationPairs + 8)
+    {
+      Knob& k = this->Knobs[this->Exploring];
+      k.ExploitUntil = id + this->ExploitationFrames;
+      this->Exploring = -1;
+    }
+  }
+  // No exploration while the first frames after a change still compile shaders and upload.
+  if (this->Exploring < 0 && id >= this->QuietUntil)
+  {
+    for (int i = 0; i < n && this->Exploring < 0; ++i)
+    {
+      const int k = (this->NextKnob + i) % n;
+      if (canExplore(k) && (this->Knobs[k].NeedsExploration || id >= this->Knobs[k].ExploitUntil))
+      {
+        this->Exploring = k;
+        this->ExplorationStep = 0;
+        this->Costs[0].clear();
+        this->Costs[1].clear();
+        this->NextKnob = (k + 1) % n;
+      }
+    }
+  }
+
+  std::vector<bool> arms(n, false);
+  FrameRecord record;
+  record.Id = id;
+  for (int k = 0; k < n; ++k)
+  {
+    arms[k] = canExplore(k) && this->Knobs[k].Choice;
+  }
+  if (this->Exploring >= 0 && this->ExplorationStep < 2 * this->ExplorationPairs)
+  {
+    const int k = this->Exploring;
+    const int pair = this->ExplorationStep / 2;
+    const bool firstOfPair = this->ExplorationStep % 2 == 0;
+    const bool alternative = firstOfPair == AlternativeFirst(pair);
+    arms[k] = alternative ? !this->Knobs[k].Choice : this->Knobs[k].Choice;
+    record.Explored = k;
+    record.Arm = arms[k];
+  }
+  if (this->Exploring >= 0)
+  {
+    ++this->ExplorationStep;
+  }
+  this->Recent.push_back(record);
+  while (this->Recent.size() > 64)
+  {
+    this->Recent.pop_front();
+  }
+  return arms;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::Report(long long id, double milliseconds)
+{
+  if (!(milliseconds >= 0.0) || !std::isfinite(milliseconds))
+  {
+    return;
+  }
+  for (const FrameRecord& r : this->Recent)
+  {
+    if (r.Id == id)
+    {
+      if (r.Explored >= 0 && r.Explored == this->Exploring)
+      {
+        this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
+      }
+      return;
+    }
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::FinishExploration()
+{
+  Knob& k = this->Knobs[this->Exploring];
+  k.NeedsExploration = false;
+  if (!this->Costs[0].empty() && !this->Costs[1].empty())
+  {
+    const double off = Median(this->Costs[0]);
+    const double on = Median(this->Costs[1]);
+    // A spread within an arm larger than the difference between the arms is noise (another
+    // process, a shader compile): measure again soon rather than decide on it.
+    auto spread = [](const std::vector<double>& v) {
+      return *std::max_element(v.begin(), v.end()) - *std::min_element(v.begin(), v.end());
+    };
+    const double noise = std::max(spread(this->Costs[0]), spread(this->Costs[1]));
+    if (noise > 2.0 * std::fabs(on - off) && noise > 0.5 * std::min(on, off))
+    {
+      k.NeedsExploration = true;
+      this->Exploring = -1;
+      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+      this->QuietUntil = last + 1 + this->SettlingFrames;
+      return;
+    }
+    ++k.Explorations;
+    k.Gain = on - off;
+    k.HasGain = true;
+    const double current = k.Choice ? on : off;
+    const double other = k.Choice ? off : on;
+    if (other < current * (1.0 - this->Margin))
+    {
+      k.Choice = !k.Choice;
+      k.Backoff = 1;
+    }
+    else if (other > current * 1.25)
+    {
+      // A clear loss for the other arm: look again less often (up to 8 times the period).
+      k.Backoff = std::min(8, 2 * k.Backoff);
+    }
+  }
+  else
+  {
+    k.NeedsExploration = true; // no measurements (no timer): try again later
+  }
+  // The exploration counts as recent use of the knob's arm: exploit for a while.
+  long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+  k.ExploitUntil = last + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
+  k.NeedsExploration = false; // without measurements: retry after ExploitationFrames
+  this->Exploring = -1;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::Invalidate()
+{
+  for (Knob& k : this->Knobs)
+  {
+    k.NeedsExploration = true;
+    k.Backoff = 1;
+  }
+  const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+  this->QuietUntil = last + 1 + this->SettlingFrames;
+  this->Exploring = -1;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridStageGovernor::IsExploring(int knob) const
+{
+  return this->Exploring == knob;
+}
+
+//------------------------------------------------------------------------------
+double vtkHybridStageGovernor::GetMeasuredGain(int knob) const
+{
+  const Knob& k = this->Knobs[knob];
+  return k.HasGain ? k.Gain : std::nan("");
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "ExplorationPairs: " << this->ExplorationPairs << "\n";
+  os << indent << "ExploitationFrames: " << this->ExploitationFrames << "\n";
+  os << indent << "Margin: " << this->Margin << "\n";
+  for (const Knob& k : this->Knobs)
+  {
+    os << indent << k.Name << ": " << (k.Choice ? "on" : "off") << ", explorations "
+       << k.Explorations << ", gain " << (k.HasGain ? k.Gain : std::nan("")) << " ms\n";
+  }
+}
