@@ -52,6 +52,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles << ", \"packets\": " << this->Packets
     << ", \"refused_packets\": " << this->RefusedPackets
     << ", \"longest_ray\": " << Number(this->LongestRay) << ", \"slab_steps\": " << this->SlabSteps
+    << ", \"slab_steps_used\": " << this->SlabStepsUsed
     << ", \"sample_distance\": " << Number(this->SampleDistance)
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
     << ", \"shader_features\": " << List(this->ShaderFeatures)

@@ -53,7 +53,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   long long Packets = 0;        ///< ray packets with non-empty space (one traversal each)
   long long RefusedPackets = 0; ///< packets too wide for one traversal (not skipped)
   double LongestRay = 0; ///< most steps of any ray
-  int SlabSteps = 0;
+  int SlabSteps = 0;     ///< the mapper's SlabSteps (N)
+  int SlabStepsUsed = 0; ///< this frame's N (MaximumSamplesPerRay: one pass, no split)
   double SampleDistance = 0.0;
   int Width = 0, Height = 0;
   std::vector<std::string> ShaderFeatures;

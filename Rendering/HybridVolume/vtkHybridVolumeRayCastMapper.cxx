@@ -153,6 +153,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   f.Renderer = ren;
   f.Volume = vol;
   f.St.FrameId = ++this->FrameCount;
+  f.St.SlabSteps = this->SlabSteps;
   bool ok = this->ValidateInputs(f) && (f.Done || this->ComputeGeometry(f));
   if (ok && !f.Done)
   {
@@ -552,7 +553,7 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   f.Predict = arms[this->PredictionKnob] && f.Split;
   f.Tile = arms[this->TilingKnob];
   f.SlabSteps = f.Split ? this->SlabSteps : static_cast<int>(this->MaximumSamplesPerRay);
-  f.St.SlabSteps = f.SlabSteps;
+  f.St.SlabStepsUsed = f.SlabSteps;
   this->Generator->SetSlabSteps(f.SlabSteps);
   this->Predictor->SetSlabSteps(f.SlabSteps);
   // Spans from the dilated grid are trimmed on the GPU to each ray's own macro cells, unless

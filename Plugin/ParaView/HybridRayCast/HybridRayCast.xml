@@ -55,6 +55,18 @@
           they get no hole-filling work. It never changes the image.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="AdaptiveStages"
+                         command="SetAdaptiveStages"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool" />
+        <Documentation>
+          Decide per frame, from measured frame costs, whether the rays are split into slab and
+          hole passes, and whether hole prediction, tiling and span trimming run; each stays
+          only while it makes frames cheaper. Off: every stage that applies runs.
+        </Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="HybridFrameStatistics"
                             command="GetFrameStatisticsJSON"
                             information_only="1"
@@ -88,6 +100,7 @@
             <Property name="TileSize" panel_visibility="advanced" />
             <Property name="AutoBalance" panel_visibility="advanced" />
             <Property name="HolePrediction" panel_visibility="advanced" />
+            <Property name="AdaptiveStages" panel_visibility="advanced" />
             <Property name="HybridFrameStatistics" panel_visibility="never" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"

@@ -62,6 +62,16 @@ bool vtkHybridImageVolumeRepresentation::GetHolePrediction()
   return this->HybridVolumeMapper->GetHybridMapper()->GetHolePrediction();
 }
 
+void vtkHybridImageVolumeRepresentation::SetAdaptiveStages(bool on)
+{
+  this->HybridVolumeMapper->GetHybridMapper()->SetAdaptiveStages(on);
+}
+
+bool vtkHybridImageVolumeRepresentation::GetAdaptiveStages()
+{
+  return this->HybridVolumeMapper->GetHybridMapper()->GetAdaptiveStages();
+}
+
 //------------------------------------------------------------------------------
 const char* vtkHybridImageVolumeRepresentation::GetFrameStatisticsJSON()
 {

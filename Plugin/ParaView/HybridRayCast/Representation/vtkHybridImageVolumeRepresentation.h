@@ -53,6 +53,8 @@ public:
   bool GetAutoBalance();
   void SetHolePrediction(bool on);
   bool GetHolePrediction();
+  void SetAdaptiveStages(bool on);
+  bool GetAdaptiveStages();
   ///@}
 
   /**
