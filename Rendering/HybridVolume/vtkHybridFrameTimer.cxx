@@ -67,6 +67,9 @@ void vtkHybridFrameTimer::End(vtkOpenGLRenderWindow* win)
     return; // the GPU is more than RingSize frames behind: leave this frame unmeasured
   }
   glQueryCounter(s.Query, GL_TIMESTAMP);
+  // Submit now: a renderer that batches commands (llvmpipe) resolves the timestamp when the
+  // batch completes, and what the application queues after the frame must not count.
+  glFlush();
   s.Frame = this->BeginFrame;
   s.Begin = this->BeginTime;
   s.Pending = true;

@@ -34,3 +34,9 @@ foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable Te
     LIBRARIES HybridVR::RenderingHybridVolume VTK::RenderingCore VTK::CommonDataModel
     LABELS mapper unit)
 endforeach ()
+
+hybridvr_add_cxx_test(NAME TestHybridFrameTimer
+  SOURCES TestHybridFrameTimer.cxx
+  LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless
+    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::glew VTK::opengl
+  LABELS mapper)
