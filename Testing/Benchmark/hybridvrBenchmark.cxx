@@ -1,116 +1,97 @@
-// hybridvr-benchmark: error against run time for one scene and a list of mapper configurations.
+// hybridvr-benchmark: frame time and error of mapper configurations on one scene, with the
+// camera moving as a user moves it.
 //
 //   hybridvr-benchmark SCENE.json [--config CONFIG.json] [--run SPEC]... [--output ROWS.jsonl]
-//                      [--csv ROWS.csv] [--cache DIR] [--images DIR] [--width W --height H]
-//                      [--warmup N] [--frames K] [--rounds R] [--time-budget SECONDS]
-//                      [--reference-tolerance T] [--window NAME] [--verbose]
+//                      [--cache DIR] [--probe-dir DIR] [--images DIR] [--export PEER.json]
+//                      [--width W --height H] [--warmup N] [--frames K] [--rounds R]
+//                      [--probes P] [--path auto|orbit|fly|static] [--step S] [--swing DEG]
+//                      [--reference-tolerance T] [--window NAME] [--interleave] [--verbose]
 //
-// In one process and one window it
-//   1. renders the scene's reference image once with vtkHybridReferenceIntegrator (adaptive,
-//      continuous emission-absorption model), or reads it from the cache:
-//      DIR/reference-<scene>-<hash>.exr, the hash covering the scene file's bytes, the volume
-//      file's bytes, the image size, the reference tolerance and the bytes of the library that
-//      holds vtkHybridReferenceIntegrator, so reruns of an unchanged scene skip it;
-//   2. for every configuration: creates the mapper, renders `warmup` frames, then up to `frames`
-//      timed frames (each = vtkRenderWindow::Render() + WaitForCompletion(), i.e. glFinish, so the
-//      GPU work is inside the time), captures the last frame (float RGBA) and compares it with the
-//      reference through vtkOIIOImageCompare (RMSE, max abs, PSNR over R, G, B, A). With
-//      --rounds R the list is run R times (a new mapper each time, warm-up included) and the
-//      timed frames of all rounds are pooled: a slow spell of a shared machine then spreads
-//      over every configuration; the image of the last round is the one compared;
-//   3. writes one JSON object per configuration (one line each) to --output (default stdout),
-//      and optionally the same rows flattened as CSV.
-// Progress goes to stderr.
+// In one process and one window:
+//   1. The camera path (hybridvrBenchmarkPath.h): warmup + frames poses, an orbit around the
+//      volume or a fly-through when the camera is inside it; frame k of every round of every
+//      configuration is at pose k. P probe frames (default 3, static path 1) are spread over the
+//      timed frames: frame warmup + floor((i + 0.5) * frames / P), i < P.
+//   2. The reference integrator's image of every probe pose, from the cache or rendered now
+//      (hybridvrBenchmarkImages.h).
+//   3. With --export, the peer's scene file (hybridvrBenchmarkScene.h): all a VTK of another
+//      version needs to render the same frames in a process of its own (benchmark/peer_vtk.py).
+//   4. R rounds; in each, every configuration: a new mapper, then frames 0 .. warmup+frames-1,
+//      the camera moved to the frame's pose before it, each timed as vtkRenderWindow::Render()
+//      + WaitForCompletion() (glFinish: the GPU work is inside the time). In the last round the
+//      probe frames are also read back (float RGBA, outside the time) and written raw to
+//      --probe-dir. One row per configuration and round goes to --output as a JSON line:
+//      times_ms (the timed frames), warmup_ms, probes [{frame, image, reference}], the hybrid
+//      mapper's statistics of every timed frame (frame_stats) and its knobs.
+//   With --interleave the program says "ready" on stdout once set up, then runs one round per
+//   line read from stdin and answers "done R" after each (EOF or "quit" ends it), so that a
+//   driver (benchmark.py) can interleave the rounds of several processes.
+// No error is computed here: benchmark.py scores every probe image of every process with one
+// function (probe_error). Progress goes to stderr.
 //
-// A configuration (JSON object in CONFIG.json's "configs", or --run "key=value,key=value"):
-//   mapper                hybrid | vtk-gpu | vtk-cpu                        (required)
-//   label                 free text for tables (default: made from the keys)
-//   sample_distance (sd)  world units; or
-//   sample_distance_factor (sdf)  times the smallest voxel spacing of the volume
-//                         (neither given: the scene's sampling.sample_distance)
-//   hybrid only: slab_steps (n), tile_size (tile), hole_prediction (hp), empty_space_skipping
-//   (ess), auto_balance (ab), hole_fill (points|pixels), macro_cell_size (mcs),
-//   opacity_threshold, synchronize_stages (sync); booleans as true/false/1/0/on/off.
-// CONFIG.json may also give "warmup", "frames", "rounds", "time_budget_s" (command-line options
-// win). The time budget (seconds per configuration, all rounds together) stops starting new
-// timed frames once spent; every configuration gets at least one timed frame per round.
+// Configurations: hybridvrBenchmarkConfig.h. CONFIG.json may also give "warmup", "frames",
+// "rounds", "probes" (command-line options win).
 //
 // Exit status: 0 when every configuration rendered, 1 when one or more failed (their rows say
 // "status": "failed" with the reason), 2 for a bad command line or configuration, 3 when no
 // OpenGL window could be created, 4 when the scene or the reference failed.
 
-#include "vtkHybridReferenceIntegrator.h"
+#include "hybridvrBenchmarkConfig.h"
+#include "hybridvrBenchmarkImages.h"
+#include "hybridvrBenchmarkPath.h"
+#include "hybridvrBenchmarkScene.h"
+
 #include "vtkHybridRenderWindowFactory.h"
 #include "vtkHybridScene.h"
 #include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkHybridWindowCapture.h"
-#include "vtkOIIOImageCompare.h"
-#include "vtkOIIOImageReader.h"
-#include "vtkOIIOImageWriter.h"
 
 #include "vtkCamera.h"
-#include "vtkColorTransferFunction.h"
-#include "vtkPiecewiseFunction.h"
-#include "vtkVolumeProperty.h"
-#include "vtkDataArray.h"
 #include "vtkFixedPointVolumeRayCastMapper.h"
 #include "vtkGPUVolumeRayCastMapper.h"
-#include "vtkImageData.h"
 #include "vtkLogger.h"
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkOutputWindow.h"
-#include "vtkPointData.h"
 #include "vtkRenderWindow.h"
 #include "vtkRenderer.h"
 #include "vtkSmartPointer.h"
 #include "vtkVersion.h"
 #include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
 
 #include "vtk_glew.h"
-
-#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
-#include <stdexcept>
 #include <string>
 #include <thread>
-#include <dlfcn.h>
 #include <unistd.h>
 #include <vector>
 
 namespace
 {
 namespace fs = std::filesystem;
-using Json = nlohmann::ordered_json;
+using namespace hybridvr::bench;
 using Clock = std::chrono::steady_clock;
-
-// Bump when the reference's model or its settings change, so old cache entries are not used.
-const char* const ReferenceCacheVersion = "hybridvr-reference-cache-v1";
 
 const char* const Usage =
   "usage: hybridvr-benchmark SCENE.json [--config CONFIG.json] [--run SPEC]...\n"
-  "         [--output ROWS.jsonl] [--csv ROWS.csv] [--cache DIR] [--images DIR]\n"
-  "         [--width W] [--height H] [--warmup N] [--frames K] [--rounds R]\n"
-  "         [--time-budget SECONDS]\n"
-  "         [--reference-tolerance T] [--window NAME] [--verbose]\n"
-  "  SPEC: mapper=hybrid|vtk-gpu|vtk-cpu[,sd=WORLD|sdf=FACTOR][,n=N][,tile=T][,hp=0|1]\n"
-  "        [,ess=0|1][,ab=0|1][,hole_fill=points|pixels][,mcs=M][,sync=0|1][,label=TEXT]\n";
-
-struct UsageError : public std::runtime_error
-{
-  using std::runtime_error::runtime_error;
-};
+  "         [--output ROWS.jsonl] [--cache DIR] [--probe-dir DIR] [--images DIR]\n"
+  "         [--export PEER.json] [--width W --height H] [--warmup N] [--frames K]\n"
+  "         [--rounds R] [--probes P] [--path auto|orbit|fly|static] [--step S]\n"
+  "         [--swing DEG] [--reference-tolerance T] [--window NAME] [--interleave]\n"
+  "         [--verbose]\n"
+  "  SPEC: mapper=hybrid|vtk-gpu|vtk-cpu[,sd=WORLD|sdf=FACTOR][,label=TEXT][,KNOB=VALUE]...\n"
+  "  KNOB (hybrid): n, tile, hp, ess, ab, mcs, ot, jitter, sync, verify, hole_fill (or the\n"
+  "        long keys of hybridvrBenchmarkConfig.cxx)\n";
 
 //------------------------------------------------------------------------------
 // VTK's error messages are collected per configuration; warnings go to stderr with --verbose.
@@ -149,205 +130,15 @@ vtkStandardNewMacro(vtkBenchmarkOutputWindow);
 //------------------------------------------------------------------------------
 struct Options
 {
-  std::string Scene;
-  std::string Config;
+  std::string Scene, Config, Output, Cache, ProbeDir, Images, Export, Window;
   std::vector<std::string> Runs;
-  std::string Output;
-  std::string Csv;
-  std::string Cache;
-  std::string Images;
-  std::string Window;
   int Width = 0, Height = 0;
-  int Warmup = -1, Frames = -1, Rounds = -1;
-  double TimeBudget = -1.0;
+  int Warmup = -1, Frames = -1, Rounds = -1, Probes = -1;
+  PathSpec Path;
   double ReferenceTolerance = 1e-4;
+  bool Interleave = false;
   bool Verbose = false;
 };
-
-struct Config
-{
-  std::string Mapper;
-  std::string Label;
-  double SampleDistance = -1.0;       // world units; < 0: not given
-  double SampleDistanceFactor = -1.0; // x smallest spacing; < 0: not given
-  int SlabSteps = -1;                 // < 0: the scene's
-  int TileSize = 64;
-  bool HolePrediction = true;
-  bool EmptySpaceSkipping = true;
-  bool AutoBalance = false;
-  int HoleFill = -1; // -1 mapper default, 0 points, 1 pixels
-  int MacroCellSize = 8;
-  double OpacityThreshold = -1.0;
-  bool SynchronizeStages = false;
-  Json Given; // the keys as given, for the output rows
-};
-
-std::string Lower(std::string s)
-{
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-  return s;
-}
-
-bool ParseBool(const std::string& key, const Json& v)
-{
-  if (v.is_boolean())
-  {
-    return v.get<bool>();
-  }
-  if (v.is_number_integer() && (v.get<int>() == 0 || v.get<int>() == 1))
-  {
-    return v.get<int>() == 1;
-  }
-  if (v.is_string())
-  {
-    const std::string s = Lower(v.get<std::string>());
-    if (s == "1" || s == "true" || s == "on" || s == "yes")
-      return true;
-    if (s == "0" || s == "false" || s == "off" || s == "no")
-      return false;
-  }
-  throw UsageError("configuration key \"" + key + "\" must be a boolean, got " + v.dump());
-}
-
-double ParseNumber(const std::string& key, const Json& v, double lo, double hi)
-{
-  double d = 0.0;
-  if (v.is_number())
-  {
-    d = v.get<double>();
-  }
-  else if (v.is_string())
-  {
-    const std::string s = v.get<std::string>();
-    char* end = nullptr;
-    d = std::strtod(s.c_str(), &end);
-    if (s.empty() || *end != '\0')
-    {
-      throw UsageError("configuration key \"" + key + "\" must be a number, got \"" + s + "\"");
-    }
-  }
-  else
-  {
-    throw UsageError("configuration key \"" + key + "\" must be a number, got " + v.dump());
-  }
-  if (!(d >= lo && d <= hi))
-  {
-    std::ostringstream os;
-    os << "configuration key \"" << key << "\" must be in [" << lo << ", " << hi << "], got " << d;
-    throw UsageError(os.str());
-  }
-  return d;
-}
-
-int ParseInt(const std::string& key, const Json& v, int lo, int hi)
-{
-  const double d = ParseNumber(key, v, lo, hi);
-  if (d != std::floor(d))
-  {
-    throw UsageError("configuration key \"" + key + "\" must be an integer, got " + v.dump());
-  }
-  return static_cast<int>(d);
-}
-
-Config ParseConfig(const Json& object)
-{
-  if (!object.is_object())
-  {
-    throw UsageError("a configuration must be a JSON object, got " + object.dump());
-  }
-  Config c;
-  for (auto it = object.begin(); it != object.end(); ++it)
-  {
-    const std::string key = it.key();
-    const Json& v = it.value();
-    if (key == "mapper")
-    {
-      c.Mapper = v.is_string() ? v.get<std::string>() : "";
-      if (c.Mapper != "hybrid" && c.Mapper != "vtk-gpu" && c.Mapper != "vtk-cpu")
-      {
-        throw UsageError("unknown mapper " + v.dump() + "; choose hybrid, vtk-gpu or vtk-cpu");
-      }
-    }
-    else if (key == "label")
-      c.Label = v.is_string() ? v.get<std::string>() : v.dump();
-    else if (key == "sample_distance" || key == "sd")
-      c.SampleDistance = ParseNumber(key, v, 1e-30, 1e30);
-    else if (key == "sample_distance_factor" || key == "sdf")
-      c.SampleDistanceFactor = ParseNumber(key, v, 1e-6, 1e6);
-    else if (key == "slab_steps" || key == "n")
-      c.SlabSteps = ParseInt(key, v, 1, 1 << 20);
-    else if (key == "tile_size" || key == "tile")
-      c.TileSize = ParseInt(key, v, 8, 4096);
-    else if (key == "hole_prediction" || key == "hp")
-      c.HolePrediction = ParseBool(key, v);
-    else if (key == "empty_space_skipping" || key == "ess")
-      c.EmptySpaceSkipping = ParseBool(key, v);
-    else if (key == "auto_balance" || key == "ab")
-      c.AutoBalance = ParseBool(key, v);
-    else if (key == "synchronize_stages" || key == "sync")
-      c.SynchronizeStages = ParseBool(key, v);
-    else if (key == "macro_cell_size" || key == "mcs")
-      c.MacroCellSize = ParseInt(key, v, 1, 256);
-    else if (key == "opacity_threshold")
-      c.OpacityThreshold = ParseNumber(key, v, 0.0, 1.0);
-    else if (key == "hole_fill")
-    {
-      const std::string s = v.is_string() ? Lower(v.get<std::string>()) : "";
-      if (s != "points" && s != "pixels")
-      {
-        throw UsageError("configuration key \"hole_fill\" must be \"points\" or \"pixels\", got " +
-          v.dump());
-      }
-      c.HoleFill = s == "points" ? 0 : 1;
-    }
-    else
-    {
-      throw UsageError("unknown configuration key \"" + key + "\"");
-    }
-  }
-  if (c.Mapper.empty())
-  {
-    throw UsageError("a configuration has no \"mapper\": " + object.dump());
-  }
-  if (c.SampleDistance > 0 && c.SampleDistanceFactor > 0)
-  {
-    throw UsageError("a configuration gives both sample_distance and sample_distance_factor: " +
-      object.dump());
-  }
-  c.Given = object;
-  return c;
-}
-
-// "mapper=hybrid,n=32,sdf=0.5" -> a JSON object of strings (ParseConfig converts).
-Json ParseSpec(const std::string& spec)
-{
-  Json object = Json::object();
-  std::stringstream ss(spec);
-  std::string item;
-  while (std::getline(ss, item, ','))
-  {
-    if (item.empty())
-      continue;
-    const size_t eq = item.find('=');
-    if (eq == std::string::npos || eq == 0)
-    {
-      throw UsageError("bad --run item \"" + item + "\" (expected key=value)");
-    }
-    const std::string key = item.substr(0, eq);
-    if (object.contains(key))
-    {
-      throw UsageError("--run gives \"" + key + "\" twice: " + spec);
-    }
-    const std::string value = item.substr(eq + 1);
-    char* end = nullptr;
-    const double d = std::strtod(value.c_str(), &end);
-    if (!value.empty() && *end == '\0' && key != "label")
-      object[key] = d;
-    else
-      object[key] = value;
-  }
-  return object;
-}
 
 Options ParseOptions(int argc, char* argv[])
 {
@@ -361,14 +152,8 @@ Options ParseOptions(int argc, char* argv[])
         throw UsageError(a + " needs a value");
       return args[++i];
     };
-    auto number = [&](double lo, double hi) {
-      const std::string s = value();
-      char* end = nullptr;
-      const double d = std::strtod(s.c_str(), &end);
-      if (s.empty() || *end != '\0' || !(d >= lo && d <= hi))
-        throw UsageError(a + " needs a number in range, got \"" + s + "\"");
-      return d;
-    };
+    auto number = [&](double lo, double hi) { return ParseNumber(a, Json(value()), lo, hi); };
+    auto integer = [&](int lo, int hi) { return ParseInt(a, Json(value()), lo, hi); };
     if (a == "-h" || a == "--help")
     {
       std::cout << Usage;
@@ -380,28 +165,38 @@ Options ParseOptions(int argc, char* argv[])
       o.Runs.push_back(value());
     else if (a == "--output" || a == "-o")
       o.Output = value();
-    else if (a == "--csv")
-      o.Csv = value();
     else if (a == "--cache")
       o.Cache = value();
+    else if (a == "--probe-dir")
+      o.ProbeDir = value();
     else if (a == "--images")
       o.Images = value();
+    else if (a == "--export")
+      o.Export = value();
     else if (a == "--window")
       o.Window = value();
     else if (a == "--width")
-      o.Width = static_cast<int>(number(1, 16384));
+      o.Width = integer(1, 16384);
     else if (a == "--height")
-      o.Height = static_cast<int>(number(1, 16384));
+      o.Height = integer(1, 16384);
     else if (a == "--warmup")
-      o.Warmup = static_cast<int>(number(0, 1000));
-    else if (a == "--rounds")
-      o.Rounds = static_cast<int>(number(1, 1000));
+      o.Warmup = integer(0, 1000);
     else if (a == "--frames")
-      o.Frames = static_cast<int>(number(1, 100000));
-    else if (a == "--time-budget")
-      o.TimeBudget = number(0, 1e9);
+      o.Frames = integer(1, 100000);
+    else if (a == "--rounds")
+      o.Rounds = integer(1, 1000);
+    else if (a == "--probes")
+      o.Probes = integer(1, 1000);
+    else if (a == "--path")
+      o.Path.Kind = value();
+    else if (a == "--step")
+      o.Path.Step = number(0, 1e6);
+    else if (a == "--swing")
+      o.Path.Swing = number(0, 80);
     else if (a == "--reference-tolerance")
       o.ReferenceTolerance = number(1e-12, 1.0);
+    else if (a == "--interleave")
+      o.Interleave = true;
     else if (a == "-v" || a == "--verbose")
       o.Verbose = true;
     else if (!a.empty() && a[0] == '-')
@@ -417,95 +212,55 @@ Options ParseOptions(int argc, char* argv[])
     throw UsageError("--width and --height go together");
   if (o.Config.empty() && o.Runs.empty())
     throw UsageError("no configuration: give --config FILE or --run SPEC");
+  if (o.Interleave && o.Output.empty())
+    throw UsageError("--interleave needs --output (stdout answers the driver)");
   return o;
 }
 
+// The configurations and the schedule: CONFIG.json, then --run specs; options win.
+std::vector<Config> ReadConfigs(const Options& o, Schedule& schedule, int& probes)
+{
+  std::vector<Config> configs;
+  if (!o.Config.empty())
+  {
+    Json doc;
+    try
+    {
+      doc = Json::parse(ReadText(o.Config));
+    }
+    catch (const Json::exception& e)
+    {
+      throw UsageError(o.Config + ": not JSON: " + e.what());
+    }
+    if (!doc.is_object() || !doc.contains("configs") || !doc["configs"].is_array())
+      throw UsageError(o.Config + ": expected an object with a \"configs\" array");
+    for (auto it = doc.begin(); it != doc.end(); ++it)
+    {
+      const std::string& key = it.key();
+      if (key == "warmup")
+        schedule.Warmup = ParseInt(key, it.value(), 0, 1000);
+      else if (key == "frames")
+        schedule.Frames = ParseInt(key, it.value(), 1, 100000);
+      else if (key == "rounds")
+        schedule.Rounds = ParseInt(key, it.value(), 1, 1000);
+      else if (key == "probes")
+        probes = ParseInt(key, it.value(), 1, 1000);
+      else if (key != "configs" && key != "comment")
+        throw UsageError(o.Config + ": unknown key \"" + key + "\"");
+    }
+    for (const Json& c : doc["configs"])
+      configs.push_back(ParseConfig(c));
+  }
+  for (const std::string& spec : o.Runs)
+    configs.push_back(ParseConfig(ParseSpec(spec)));
+  schedule.Warmup = o.Warmup >= 0 ? o.Warmup : schedule.Warmup;
+  schedule.Frames = o.Frames > 0 ? o.Frames : schedule.Frames;
+  schedule.Rounds = o.Rounds > 0 ? o.Rounds : schedule.Rounds;
+  probes = o.Probes > 0 ? o.Probes : probes;
+  return configs;
+}
+
 //------------------------------------------------------------------------------
-// FNV-1a 64: a content hash for the reference cache (not a security measure).
-struct Hasher
-{
-  uint64_t H = 1469598103934665603ULL;
-  void Add(const void* data, size_t n)
-  {
-    const unsigned char* p = static_cast<const unsigned char*>(data);
-    for (size_t i = 0; i < n; ++i)
-    {
-      this->H ^= p[i];
-      this->H *= 1099511628211ULL;
-    }
-  }
-  void Add(const std::string& s)
-  {
-    this->Add(s.data(), s.size());
-    this->Add("\0", 1);
-  }
-  bool AddFile(const fs::path& path)
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-      return false;
-    std::vector<char> buffer(1 << 20);
-    while (in)
-    {
-      in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-      this->Add(buffer.data(), static_cast<size_t>(in.gcount()));
-    }
-    return true;
-  }
-  std::string Hex() const
-  {
-    std::ostringstream os;
-    os << std::hex << std::setw(16) << std::setfill('0') << this->H;
-    return os.str();
-  }
-};
-
-std::string ReadText(const std::string& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw std::runtime_error("cannot read " + path);
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
-}
-
-std::string SceneHash(const Options& o, vtkHybridScene* scene, int w, int h)
-{
-  Hasher hash;
-  hash.Add(ReferenceCacheVersion);
-  hash.Add(ReadText(o.Scene));
-  const fs::path volume = scene->GetVolumeFileName();
-  std::error_code ec;
-  if (fs::is_directory(volume, ec))
-  {
-    std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(volume, ec))
-      files.push_back(e.path());
-    std::sort(files.begin(), files.end());
-    for (const auto& f : files)
-    {
-      hash.Add(f.filename().string());
-      hash.AddFile(f);
-    }
-  }
-  else
-  {
-    hash.AddFile(volume);
-  }
-  std::ostringstream os;
-  os.precision(17);
-  os << w << "x" << h << " tol=" << o.ReferenceTolerance << " vtk=" << vtkVersion::GetVTKVersion();
-  hash.Add(os.str());
-  // The integrator's own code: a rebuilt reference library invalidates the cache.
-  Dl_info info;
-  if (dladdr(reinterpret_cast<void*>(&vtkHybridReferenceIntegrator::New), &info) && info.dli_fname)
-  {
-    hash.AddFile(info.dli_fname);
-  }
-  return hash.Hex();
-}
-
 double Median(std::vector<double> v)
 {
   if (v.empty())
@@ -518,6 +273,12 @@ double Median(std::vector<double> v)
 double MsSince(Clock::time_point t)
 {
   return std::chrono::duration<double, std::milli>(Clock::now() - t).count();
+}
+
+// A NaN or infinity in JSON is null.
+Json Num(double v)
+{
+  return std::isfinite(v) ? Json(v) : Json(nullptr);
 }
 
 std::string Machine()
@@ -540,6 +301,14 @@ std::string Machine()
   os << host << ", " << (cpu.empty() ? "unknown CPU" : cpu) << ", "
      << std::thread::hardware_concurrency() << " hardware threads";
   return os.str();
+}
+
+double LoadAverage()
+{
+  std::ifstream loadavg("/proc/loadavg");
+  double l1 = std::nan("");
+  loadavg >> l1;
+  return l1;
 }
 
 // VTK sets GL_(UN)PACK_ALIGNMENT to 1 when it creates a context and relies on it (its volume
@@ -566,617 +335,404 @@ std::string CheckPixelStore(vtkRenderWindow* window)
   return leaks;
 }
 
-// A property of its own for every configuration, sharing the scene's transfer functions.
-// Mappers change the property they render: vtkVolumeProperty::GetGradientOpacity() creates a
-// default (constant 1) gradient opacity function, after which HasGradientOpacity() is true;
-// VTK's mappers call it, so without this a configuration would see what the ones before it did.
-vtkSmartPointer<vtkVolumeProperty> FreshProperty(vtkVolumeProperty* p)
+// Probe frames: P frames spread over the timed frames.
+std::vector<int> ProbeFrames(const Schedule& s, int probes)
 {
-  auto q = vtkSmartPointer<vtkVolumeProperty>::New();
-  q->SetIndependentComponents(p->GetIndependentComponents());
-  q->SetInterpolationType(p->GetInterpolationType());
-  if (p->GetColorChannels(0) == 1)
-    q->SetColor(0, p->GetGrayTransferFunction(0));
-  else
-    q->SetColor(0, p->GetRGBTransferFunction(0));
-  q->SetScalarOpacity(0, p->GetScalarOpacity(0));
-  q->SetScalarOpacityUnitDistance(0, p->GetScalarOpacityUnitDistance(0));
-  if (p->HasGradientOpacity(0))
-  {
-    q->SetGradientOpacity(0, p->GetStoredGradientOpacity(0));
-    q->SetDisableGradientOpacity(0, p->GetDisableGradientOpacity(0));
-  }
-  q->SetShade(0, p->GetShade(0));
-  q->SetAmbient(0, p->GetAmbient(0));
-  q->SetDiffuse(0, p->GetDiffuse(0));
-  q->SetSpecular(0, p->GetSpecular(0));
-  q->SetSpecularPower(0, p->GetSpecularPower(0));
-  return q;
+  std::vector<int> frames;
+  const int p = std::min(probes, s.Frames);
+  for (int i = 0; i < p; ++i)
+    frames.push_back(s.Warmup + static_cast<int>(std::floor((i + 0.5) * s.Frames / p)));
+  return frames;
 }
-
-std::string AutoLabel(const Config& c, double sd, int sceneSlabSteps)
-{
-  std::ostringstream os;
-  os.precision(4);
-  os << c.Mapper;
-  if (c.Mapper == "hybrid")
-  {
-    if (c.AutoBalance)
-      os << " N=auto";
-    else
-      os << " N=" << (c.SlabSteps > 0 ? c.SlabSteps : sceneSlabSteps);
-    os << " tile=" << c.TileSize;
-    if (!c.HolePrediction)
-      os << " noHP";
-    if (!c.EmptySpaceSkipping)
-      os << " noESS";
-    if (c.HoleFill == 0)
-      os << " points";
-    if (c.HoleFill == 1)
-      os << " pixels";
-    if (c.SynchronizeStages)
-      os << " sync";
-  }
-  if (c.SampleDistanceFactor > 0)
-    os << " sd=" << c.SampleDistanceFactor << "vox";
-  else
-    os << " sd=" << sd;
-  return os.str();
-}
-
-// A NaN or infinity in JSON is null.
-Json Num(double v)
-{
-  return std::isfinite(v) ? Json(v) : Json(nullptr);
-}
-
-std::string CsvField(const Json& v)
-{
-  std::string s = v.is_string() ? v.get<std::string>() : (v.is_null() ? "" : v.dump());
-  if (s.find_first_of(",\"\n") != std::string::npos)
-  {
-    std::string q = "\"";
-    for (char ch : s)
-    {
-      q += ch;
-      if (ch == '"')
-        q += '"';
-    }
-    return q + "\"";
-  }
-  return s;
-}
-
-const std::vector<std::string> CsvColumns = { "scene", "index", "label", "mapper",
-  "sample_distance", "sample_distance_factor", "slab_steps", "tile_size", "hole_prediction",
-  "empty_space_skipping", "auto_balance", "hole_fill", "status", "frames", "warmup_ms",
-  "median_ms", "min_ms", "mean_ms", "rmse", "max_abs", "psnr", "rmse_8bit_reference", "rays", "hole_rays",
-  "gpu_samples", "skipped_samples", "error" };
 
 //------------------------------------------------------------------------------
-int Run(const Options& o)
+// One configuration's mapper in the window.
+struct Instance
 {
-  vtkNew<vtkBenchmarkOutputWindow> messages;
-  messages->Verbose = o.Verbose;
-  vtkOutputWindow::SetInstance(messages);
-  if (!o.Verbose)
+  vtkSmartPointer<vtkVolumeMapper> Mapper;
+  vtkHybridVolumeRayCastMapper* Hybrid = nullptr;
+  vtkSmartPointer<vtkVolume> Volume;
+  std::string Error;
+};
+
+// What one configuration did in one round.
+struct FrameLog
+{
+  std::vector<double> WarmupMs, TimesMs;
+  std::vector<Json> Stats;
+  Json Probes = Json::array();
+};
+
+class Benchmark
+{
+public:
+  explicit Benchmark(const Options& o)
+    : O(o)
   {
+  }
+  int Setup();
+  int GetRounds() const { return this->Plan.Rounds; }
+  void RunRound(int round);
+  int Finish();
+
+private:
+  int OpenWindow();
+  void PrepareProbes();
+  Json RowHead(size_t index, int round, double sd) const;
+  Instance Create(const Config& c, double sd);
+  void Remove(Instance& m);
+  bool Check(Instance& m);
+  FrameLog RunFrames(Instance& m, size_t index, bool probeRound);
+  Json CaptureProbe(size_t index, const Probe& probe, std::string& error);
+  void AddStatistics(Json& row, const FrameLog& log, Instance& m) const;
+  void WriteRow(const Json& row);
+
+  const Options& O;
+  vtkNew<vtkBenchmarkOutputWindow> Messages;
+  vtkNew<vtkHybridScene> Scene;
+  vtkSmartPointer<vtkVolumeProperty> Pristine;
+  vtkSmartPointer<vtkRenderWindow> Window;
+  vtkNew<vtkRenderer> Renderer;
+  vtkNew<vtkHybridWindowCapture> Capture;
+  std::vector<Config> Configs;
+  Schedule Plan;
+  int NumberOfProbes = 3;
+  Path CameraPath;
+  std::vector<Probe> Probes;
+  std::string SceneName, SceneHash, GLRenderer, WindowDescription, CacheDir, ProbeDir;
+  std::string MachineName;
+  int Width = 0, Height = 0;
+  double MinSpacing = 1.0;
+  std::ofstream RowsFile;
+  int Failed = 0;
+  bool WarnedLeak = false;
+};
+
+int Benchmark::Setup()
+{
+  this->Messages->Verbose = this->O.Verbose;
+  vtkOutputWindow::SetInstance(this->Messages);
+  if (!this->O.Verbose)
     vtkLogger::SetStderrVerbosity(vtkLogger::VERBOSITY_OFF);
-  }
-
   // Configurations first: a bad one is found before any work.
-  std::vector<Config> configs;
-  int warmup = 2, frames = 5, rounds = 1;
-  double budget = 30.0;
-  if (!o.Config.empty())
+  this->Configs = ReadConfigs(this->O, this->Plan, this->NumberOfProbes);
+  if (!this->Scene->LoadFile(this->O.Scene.c_str()))
   {
-    Json doc;
-    try
-    {
-      doc = Json::parse(ReadText(o.Config));
-    }
-    catch (const Json::exception& e)
-    {
-      throw UsageError(o.Config + ": not JSON: " + e.what());
-    }
-    if (!doc.is_object() || !doc.contains("configs") || !doc["configs"].is_array())
-    {
-      throw UsageError(o.Config + ": expected an object with a \"configs\" array");
-    }
-    for (auto it = doc.begin(); it != doc.end(); ++it)
-    {
-      if (it.key() == "warmup")
-        warmup = ParseInt("warmup", it.value(), 0, 1000);
-      else if (it.key() == "frames")
-        frames = ParseInt("frames", it.value(), 1, 100000);
-      else if (it.key() == "rounds")
-        rounds = ParseInt("rounds", it.value(), 1, 1000);
-      else if (it.key() == "time_budget_s")
-        budget = ParseNumber("time_budget_s", it.value(), 0, 1e9);
-      else if (it.key() != "configs" && it.key() != "comment")
-        throw UsageError(o.Config + ": unknown key \"" + it.key() + "\"");
-    }
-    for (const Json& c : doc["configs"])
-      configs.push_back(ParseConfig(c));
-  }
-  for (const std::string& spec : o.Runs)
-    configs.push_back(ParseConfig(ParseSpec(spec)));
-  if (o.Warmup >= 0)
-    warmup = o.Warmup;
-  if (o.Frames > 0)
-    frames = o.Frames;
-  if (o.TimeBudget >= 0)
-    budget = o.TimeBudget;
-  if (o.Rounds > 0)
-    rounds = o.Rounds;
-
-  // The scene.
-  vtkNew<vtkHybridScene> scene;
-  if (!scene->LoadFile(o.Scene.c_str()))
-  {
-    std::cerr << "hybridvr-benchmark: error: " << scene->GetErrorMessage() << "\n";
+    std::cerr << "hybridvr-benchmark: error: " << this->Scene->GetErrorMessage() << "\n";
     return 4;
   }
-  messages->Errors.clear();
   // The property as the scene file made it, before any mapper touched it.
-  vtkSmartPointer<vtkVolumeProperty> pristine = FreshProperty(scene->GetVolumeProperty());
-  const int w = o.Width > 0 ? o.Width : scene->GetImageWidth();
-  const int h = o.Height > 0 ? o.Height : scene->GetImageHeight();
-  double spacing[3];
-  scene->GetVolumeData()->GetSpacing(spacing);
-  const double minSpacing =
-    std::min({ std::fabs(spacing[0]), std::fabs(spacing[1]), std::fabs(spacing[2]) });
-  const std::string sceneName = fs::path(o.Scene).stem().string();
+  this->Pristine = FreshProperty(this->Scene->GetVolumeProperty());
+  this->Width = this->O.Width > 0 ? this->O.Width : this->Scene->GetImageWidth();
+  this->Height = this->O.Height > 0 ? this->O.Height : this->Scene->GetImageHeight();
+  this->MinSpacing = hybridvr::bench::MinSpacing(this->Scene);
+  this->SceneName = fs::path(this->O.Scene).stem().string();
+  this->MachineName = Machine();
+  if (int status = this->OpenWindow())
+    return status;
+  this->CameraPath = MakePath(
+    this->Scene, this->Renderer, this->O.Path, this->Plan.Warmup + this->Plan.Frames);
+  if (this->CameraPath.Kind == "static" && this->O.Probes <= 0)
+    this->NumberOfProbes = 1; // every pose is the same
+  this->PrepareProbes();
+  this->Messages->Errors.clear();
+  if (!this->O.Export.empty())
+  {
+    ExportPeerScene(this->O.Export, this->CacheDir, this->O.Scene, this->Scene, this->Pristine,
+      this->Width, this->Height, this->Plan, this->CameraPath, this->Probes);
+  }
+  if (!this->O.Output.empty())
+  {
+    this->RowsFile.open(this->O.Output + ".part", std::ios::trunc);
+    if (!this->RowsFile)
+      throw UsageError("cannot write " + this->O.Output);
+  }
+  return 0;
+}
 
-  // The window: one for every configuration.
-  vtkSmartPointer<vtkRenderWindow> window =
-    vtkSmartPointer<vtkRenderWindow>::Take(vtkHybridRenderWindowFactory::CreateRenderWindow(
-      o.Window.empty() ? nullptr : o.Window.c_str()));
-  if (!window)
+int Benchmark::OpenWindow()
+{
+  this->Window = vtkSmartPointer<vtkRenderWindow>::Take(
+    vtkHybridRenderWindowFactory::CreateRenderWindow(
+      this->O.Window.empty() ? nullptr : this->O.Window.c_str()));
+  if (!this->Window)
   {
     std::cerr << "hybridvr-benchmark: error: no OpenGL window: "
               << vtkHybridRenderWindowFactory::GetLastError() << "\n";
     return 3;
   }
-  messages->Errors.clear();
-  const std::string glRenderer = vtkHybridRenderWindowFactory::GetLastRenderer();
-  const std::string windowDescription = vtkHybridRenderWindowFactory::GetLastDescription();
-  window->SetSize(w, h);
-  window->SetAlphaBitPlanes(1);
-  window->SetMultiSamples(0);
-  vtkNew<vtkRenderer> renderer;
-  window->AddRenderer(renderer);
-  scene->ConfigureRenderer(renderer);
+  this->GLRenderer = vtkHybridRenderWindowFactory::GetLastRenderer();
+  this->WindowDescription = vtkHybridRenderWindowFactory::GetLastDescription();
+  this->Window->SetSize(this->Width, this->Height);
+  this->Window->SetAlphaBitPlanes(1);
+  this->Window->SetMultiSamples(0);
+  this->Window->AddRenderer(this->Renderer);
+  this->Scene->ConfigureRenderer(this->Renderer);
+  this->Capture->SetRenderWindow(this->Window);
+  this->Capture->SetShouldRender(false);
+  return 0;
+}
 
-  // Outputs, once the scene and the window work: written as NAME.part, renamed at the end.
-  std::ofstream rowsFile, csvFile;
-  if (!o.Output.empty())
-  {
-    rowsFile.open(o.Output + ".part", std::ios::trunc);
-    if (!rowsFile)
-      throw UsageError("cannot write " + o.Output);
-  }
-  std::ostream& rows = o.Output.empty() ? std::cout : rowsFile;
-  if (!o.Csv.empty())
-  {
-    csvFile.open(o.Csv + ".part", std::ios::trunc);
-    if (!csvFile)
-      throw UsageError("cannot write " + o.Csv);
-    for (size_t i = 0; i < CsvColumns.size(); ++i)
-      csvFile << (i ? "," : "") << CsvColumns[i];
-    csvFile << "\n";
-  }
-  if (!o.Images.empty())
-  {
-    std::error_code ec;
-    fs::create_directories(o.Images, ec);
-  }
-
-  // 1. The reference, from the cache when the scene did not change.
-  const std::string hash = SceneHash(o, scene, w, h);
-  fs::path cacheDir = !o.Cache.empty() ? fs::path(o.Cache)
-    : !o.Output.empty()               ? fs::absolute(o.Output).parent_path()
-                                      : fs::current_path();
+// The probe frames and the reference image of each, from the cache or rendered now.
+void Benchmark::PrepareProbes()
+{
+  this->CacheDir = !this->O.Cache.empty() ? this->O.Cache
+    : !this->O.Output.empty() ? fs::absolute(this->O.Output).parent_path().string()
+                              : fs::current_path().string();
+  this->CacheDir = fs::absolute(this->CacheDir).lexically_normal().string();
+  const std::string& cache = this->CacheDir;
+  // Absolute paths in the rows: the scorer may run elsewhere.
+  this->ProbeDir = fs::absolute(!this->O.ProbeDir.empty() ? fs::path(this->O.ProbeDir)
+                                                          : fs::path(cache) / "probes")
+                     .lexically_normal()
+                     .string();
   std::error_code ec;
-  fs::create_directories(cacheDir, ec);
-  const fs::path cacheFile = cacheDir / ("reference-" + sceneName + "-" + hash + ".exr");
-  vtkSmartPointer<vtkImageData> reference;
-  bool cached = false;
-  double referenceMs = 0.0;
-  double referenceMaxError = std::nan("");
-  if (fs::exists(cacheFile, ec))
+  fs::create_directories(this->ProbeDir, ec);
+  if (!this->O.Images.empty())
+    fs::create_directories(this->O.Images, ec);
+  ReferenceCache references(this->Scene, this->Pristine, this->O.Scene, cache, this->Width,
+    this->Height, this->O.ReferenceTolerance);
+  this->SceneHash = references.GetBaseHash();
+  std::string images = this->O.Images;
+  int cachedCount = 0;
+  for (int frame : ProbeFrames(this->Plan, this->NumberOfProbes))
   {
-    vtkNew<vtkOIIOImageReader> reader;
-    reader->SetFileName(cacheFile.string().c_str());
-    reader->Update();
-    vtkImageData* img = reader->GetOutput();
-    int dims[3] = { 0, 0, 0 };
-    img->GetDimensions(dims);
-    if (!*reader->GetErrorMessage() && dims[0] == w && dims[1] == h && img->GetPointData()->GetScalars() &&
-      img->GetPointData()->GetScalars()->GetNumberOfComponents() == 4)
-    {
-      reference = vtkSmartPointer<vtkImageData>::New();
-      reference->DeepCopy(img);
-      cached = true;
-      std::cerr << "[" << sceneName << "] reference: cached " << cacheFile.string() << "\n";
-    }
-    messages->Errors.clear();
+    bool cached = false;
+    Probe probe;
+    probe.Frame = frame;
+    probe.Reference = references.Ensure(
+      this->CameraPath.Poses[frame], cached, images.empty() ? nullptr : &images);
+    cachedCount += cached ? 1 : 0;
+    this->Probes.push_back(probe);
   }
-  if (!reference)
+  std::cerr << "[" << this->SceneName << " " << this->Width << "x" << this->Height << "] path "
+            << this->CameraPath.Kind << ", " << this->Probes.size() << " probe frames, "
+            << cachedCount << " references cached in " << cache << "\n";
+}
+
+void Benchmark::RunRound(int round)
+{
+  for (size_t index = 0; index < this->Configs.size(); ++index)
   {
-    std::cerr << "[" << sceneName << "] reference: integrating " << w << "x" << h << " ...\n";
-    vtkNew<vtkHybridReferenceIntegrator> integrator;
-    integrator->SetInputData(scene->GetVolumeData());
-    integrator->SetVolumeProperty(FreshProperty(pristine));
-    integrator->SetVolumeMatrix(scene->GetVolumeMatrix());
-    integrator->SetCamera(renderer->GetActiveCamera());
-    integrator->SetSize(w, h);
-    integrator->SetBackground(scene->GetBackground());
-    integrator->SetBlendMode(scene->GetBlendMode());
-    integrator->SetSampleDistance(scene->GetSampleDistance());
-    integrator->SetTolerance(o.ReferenceTolerance);
-    const Clock::time_point t0 = Clock::now();
-    if (!integrator->Render())
+    const Config& c = this->Configs[index];
+    const double sd = c.ResolveSampleDistance(this->MinSpacing, this->Scene->GetSampleDistance());
+    Json row = this->RowHead(index, round, sd);
+    Instance m = this->Create(c, sd);
+    const FrameLog log = this->RunFrames(m, index, round + 1 == this->Plan.Rounds);
+    this->AddStatistics(row, log, m);
+    this->Remove(m);
+    row["gl_state_leak"] = CheckPixelStore(this->Window);
+    if (!row["gl_state_leak"].get<std::string>().empty() && !this->WarnedLeak)
     {
-      std::cerr << "hybridvr-benchmark: error: the reference integrator failed"
-                << (messages->Errors.empty() ? "" : ": " + messages->Errors.front()) << "\n";
-      return 4;
+      std::cerr << "[" << this->SceneName << "] warning: " << row["label"].get<std::string>()
+                << " left " << row["gl_state_leak"].get<std::string>()
+                << " (VTK expects 1); restored after every configuration, see gl_state_leak\n";
+      this->WarnedLeak = true;
     }
-    referenceMs = MsSince(t0);
-    referenceMaxError = integrator->GetMaxEstimatedError();
-    reference = vtkSmartPointer<vtkImageData>::New();
-    reference->DeepCopy(integrator->GetOutput());
-    vtkNew<vtkOIIOImageWriter> writer;
-    writer->SetInputData(reference);
-    writer->SetFileName(cacheFile.string().c_str());
-    writer->SetAttribute("hybridvr:scene", fs::absolute(o.Scene).string().c_str());
-    writer->SetAttribute("hybridvr:scene_hash", hash.c_str());
-    writer->SetAttribute("hybridvr:reference_ms", referenceMs);
-    writer->SetAttribute("hybridvr:max_estimated_error", referenceMaxError);
-    if (!writer->Write())
-    {
-      std::cerr << "[" << sceneName << "] warning: cannot cache the reference: "
-                << writer->GetErrorMessage() << "\n";
-    }
-    std::cerr << "[" << sceneName << "] reference: " << std::fixed << std::setprecision(0)
-              << referenceMs << " ms, max estimated error " << std::scientific
-              << std::setprecision(2) << referenceMaxError << std::defaultfloat << "\n";
-    messages->Errors.clear();
+    row["status"] = m.Error.empty() ? "ok" : "failed";
+    row["error"] = m.Error;
+    this->Failed += m.Error.empty() ? 0 : 1;
+    this->WriteRow(row);
+    std::cerr << "[" << this->SceneName << " " << this->Width << "x" << this->Height << " round "
+              << round + 1 << "/" << this->Plan.Rounds << ", " << index + 1 << "/"
+              << this->Configs.size() << "] " << row["label"].get<std::string>() << ": "
+              << (m.Error.empty() ? std::to_string(std::lround(Median(log.TimesMs))) + " ms median"
+                                  : "FAILED: " + m.Error)
+              << std::endl;
   }
+}
 
-  // The window's framebuffer holds 8 bits per channel: even an exact mapper differs from the
-  // float reference by its rounding (RMSE about 1 / (255 sqrt(12)) = 1.1e-3 on smooth images).
-  // The reference rounded to 8 bits is what an exact mapper would show: the second error.
-  auto reference8 = vtkSmartPointer<vtkImageData>::New();
-  reference8->DeepCopy(reference);
+Json Benchmark::RowHead(size_t index, int round, double sd) const
+{
+  const Config& c = this->Configs[index];
+  Json row;
+  row["scene"] = this->SceneName;
+  row["width"] = this->Width;
+  row["height"] = this->Height;
+  row["process"] = "hybridvr-benchmark";
+  row["index"] = static_cast<int>(index);
+  row["label"] = c.MakeLabel(sd);
+  row["mapper"] = c.Mapper;
+  row["vtk_version"] = vtkVersion::GetVTKVersion();
+  row["sample_distance"] = sd;
+  row["sample_distance_factor"] = sd / this->MinSpacing;
+  row["config"] = c.Given;
+  row["round"] = round;
+  row["rounds"] = this->Plan.Rounds;
+  row["path"] = this->CameraPath.Describe();
+  row["warmup_frames"] = this->Plan.Warmup;
+  row["frames"] = this->Plan.Frames;
+  return row;
+}
+
+Instance Benchmark::Create(const Config& c, double sd)
+{
+  Instance m;
+  if (c.Mapper == "hybrid")
   {
-    vtkDataArray* px = reference8->GetPointData()->GetScalars();
-    for (vtkIdType i = 0; i < px->GetNumberOfTuples(); ++i)
-    {
-      for (int ch = 0; ch < px->GetNumberOfComponents(); ++ch)
-      {
-        const double v = std::min(1.0, std::max(0.0, px->GetComponent(i, ch)));
-        px->SetComponent(i, ch, std::round(v * 255.0) / 255.0);
-      }
-    }
+    auto hybrid = vtkSmartPointer<vtkHybridVolumeRayCastMapper>::New();
+    m.Hybrid = hybrid;
+    m.Mapper = hybrid;
   }
-
-  // 2. The configurations.
-  int failed = 0;
-  bool warnedLeak = false;
-  vtkNew<vtkHybridWindowCapture> capture;
-  capture->SetRenderWindow(window);
-  capture->SetShouldRender(false);
-  // Rounds: every configuration renders once per round, so that a slow spell of a shared
-  // machine spreads over all of them instead of hitting a few; times of all rounds are pooled.
-  std::vector<std::vector<double>> allTimes(configs.size());
-  std::vector<std::vector<Json>> allStats(configs.size());
-  std::vector<double> allWarmupMs(configs.size(), 0.0);
-  std::vector<std::string> allErrors(configs.size());
-  for (int round = 0; round < rounds; ++round)
-  for (size_t index = 0; index < configs.size(); ++index)
+  else if (c.Mapper == "vtk-gpu")
+    m.Mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+  else
+    m.Mapper = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
+  // NewVolume configures VTK's mappers fairly (automatic sample distances off, image sample
+  // distance 1, the fixed-point mapper's interactive sample distance = its sample distance);
+  // the sample distance is then the configuration's.
+  m.Volume = vtkSmartPointer<vtkVolume>::Take(this->Scene->NewVolume(m.Mapper));
+  m.Volume->SetProperty(FreshProperty(this->Pristine));
+  if (m.Hybrid)
   {
-    const bool lastRound = round + 1 == rounds;
-    const Config& c = configs[index];
-    const double sd = c.SampleDistance > 0 ? c.SampleDistance
-      : c.SampleDistanceFactor > 0         ? c.SampleDistanceFactor * minSpacing
-                                           : scene->GetSampleDistance();
-    const std::string label = c.Label.empty() ? AutoLabel(c, sd, scene->GetSlabSteps()) : c.Label;
-    Json row;
-    row["scene"] = sceneName;
-    row["index"] = static_cast<int>(index);
-    row["label"] = label;
-    row["mapper"] = c.Mapper;
-    row["sample_distance"] = sd;
-    row["sample_distance_factor"] = sd / minSpacing;
-    const bool hybridConfig = c.Mapper == "hybrid";
-    row["slab_steps"] =
-      hybridConfig ? Json(c.SlabSteps > 0 ? c.SlabSteps : scene->GetSlabSteps()) : Json(nullptr);
-    row["tile_size"] = hybridConfig ? Json(c.TileSize) : Json(nullptr);
-    row["hole_prediction"] = hybridConfig ? Json(c.HolePrediction) : Json(nullptr);
-    row["empty_space_skipping"] = hybridConfig ? Json(c.EmptySpaceSkipping) : Json(nullptr);
-    row["auto_balance"] = hybridConfig ? Json(c.AutoBalance) : Json(nullptr);
-    row["hole_fill"] = !hybridConfig ? Json(nullptr)
-      : c.HoleFill == 0              ? Json("points")
-      : c.HoleFill == 1              ? Json("pixels")
-                                     : Json("default");
-    row["synchronize_stages"] = hybridConfig ? Json(c.SynchronizeStages) : Json(nullptr);
-    row["config"] = c.Given;
-
-    vtkSmartPointer<vtkVolumeMapper> mapper;
-    vtkHybridVolumeRayCastMapper* hybrid = nullptr;
-    if (c.Mapper == "hybrid")
-    {
-      auto m = vtkSmartPointer<vtkHybridVolumeRayCastMapper>::New();
-      m->SetSlabSteps(c.SlabSteps > 0 ? c.SlabSteps : scene->GetSlabSteps());
-      m->SetTileSize(c.TileSize);
-      m->SetHolePrediction(c.HolePrediction);
-      m->SetEmptySpaceSkipping(c.EmptySpaceSkipping);
-      m->SetAutoBalance(c.AutoBalance);
-      m->SetMacroCellSize(c.MacroCellSize);
-      m->SetSynchronizeStages(c.SynchronizeStages);
-      if (c.HoleFill >= 0)
-        m->SetHoleFillMode(c.HoleFill);
-      if (c.OpacityThreshold >= 0)
-        m->SetOpacityThreshold(c.OpacityThreshold);
-      m->SetAutoAdjustSampleDistances(false);
-      hybrid = m;
-      mapper = m;
-    }
-    else if (c.Mapper == "vtk-gpu")
-      mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
-    else
-      mapper = vtkSmartPointer<vtkFixedPointVolumeRayCastMapper>::New();
-
-    vtkSmartPointer<vtkVolume> volume = vtkSmartPointer<vtkVolume>::Take(scene->NewVolume(mapper));
-    volume->SetProperty(FreshProperty(pristine));
-    // ConfigureMapper (inside NewVolume) sets the scene's sample distance: ours replaces it.
-    if (hybrid)
-      hybrid->SetSampleDistance(sd);
-    else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
-      gpu->SetSampleDistance(static_cast<float>(sd));
-    else if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(mapper))
-    {
-      cpu->SetSampleDistance(static_cast<float>(sd));
-      cpu->SetInteractiveSampleDistance(static_cast<float>(sd));
-    }
-    renderer->AddVolume(volume);
-    messages->Errors.clear();
-
-    std::string& error = allErrors[index];
-    if (error.empty() && !scene->SupportsBlendMode(mapper))
-      error = std::string("blend mode ") + scene->GetBlendModeName() + " not supported";
-    auto check = [&]() {
-      if (error.empty() && hybrid && !hybrid->GetLastError().empty())
-        error = hybrid->GetLastError();
-      if (error.empty() && !messages->Errors.empty())
-        error = messages->Errors.front();
-      return error.empty();
-    };
-
-    std::vector<double>& times = allTimes[index];
-    std::vector<Json>& stats = allStats[index];
-    double& warmupMs = allWarmupMs[index];
-    const size_t timedBefore = times.size();
-    const Clock::time_point configStart = Clock::now();
-    for (int i = 0; i < warmup && check(); ++i)
-    {
-      const Clock::time_point t = Clock::now();
-      window->Render();
-      window->WaitForCompletion();
-      warmupMs += MsSince(t);
-    }
-    for (int i = 0; i < frames && check(); ++i)
-    {
-      if (i > 0 && budget > 0 &&
-        std::chrono::duration<double>(Clock::now() - configStart).count() > budget / rounds)
-      {
-        break; // enough: at least one timed frame, then the time budget rules
-      }
-      const Clock::time_point t = Clock::now();
-      window->Render();
-      window->WaitForCompletion();
-      times.push_back(MsSince(t));
-      if (hybrid)
-      {
-        try
-        {
-          stats.push_back(Json::parse(hybrid->GetFrameStatisticsJSON()));
-        }
-        catch (const Json::exception& e)
-        {
-          error = std::string("statistics are not JSON: ") + e.what();
-        }
-      }
-    }
-    check();
-    if (!lastRound)
-    {
-      std::cerr << "[" << sceneName << " round " << round + 1 << "/" << rounds << ", " << index + 1
-                << "/" << configs.size() << "] " << label << ": "
-                << (error.empty() ? std::to_string(static_cast<int>(std::lround(
-                                      Median(std::vector<double>(times.begin() + timedBefore, times.end()))))) + " ms"
-                                  : "FAILED: " + error)
-                << std::endl;
-      renderer->RemoveVolume(volume);
-      mapper->ReleaseGraphicsResources(window);
-      CheckPixelStore(window);
-      continue;
-    }
-
-    double rmse = std::nan(""), maxAbs = std::nan(""), psnr = std::nan("");
-    if (error.empty())
-    {
-      if (!capture->Capture())
-        error = std::string("capture failed: ") + capture->GetErrorMessage();
-      else
-      {
-        vtkNew<vtkOIIOImageCompare> compare;
-        if (!compare->CompareImages(capture->GetOutput(), reference))
-          error = std::string("comparison failed: ") + compare->GetErrorMessage();
-        else
-        {
-          rmse = compare->GetRMSE();
-          maxAbs = compare->GetMaxAbsError();
-          psnr = compare->GetPSNR();
-          Json channels = Json::array();
-          for (int ch = 0; ch < compare->GetNumberOfChannels(); ++ch)
-            channels.push_back(Num(compare->GetChannelRMSE(ch)));
-          row["rmse_rgba"] = channels;
-          row["pixels_above_1_255"] = static_cast<long long>(compare->GetNumberOfPixelsAboveThreshold());
-          if (compare->CompareImages(capture->GetOutput(), reference8))
-          {
-            row["rmse_8bit_reference"] = Num(compare->GetRMSE());
-            row["max_abs_8bit_reference"] = Num(compare->GetMaxAbsError());
-          }
-        }
-        if (!o.Images.empty())
-        {
-          std::ostringstream name;
-          name << sceneName << "-" << std::setw(2) << std::setfill('0') << index << ".png";
-          vtkNew<vtkOIIOImageWriter> writer;
-          writer->SetInputData(capture->GetOutput());
-          writer->SetFileName((fs::path(o.Images) / name.str()).string().c_str());
-          writer->SetAttribute("hybridvr:label", label.c_str());
-          writer->Write();
-          row["image"] = (fs::path(o.Images) / name.str()).string();
-        }
-      }
-    }
-
-    // What the mapper left in the GL state that VTK relies on (restored here).
-    const std::string leak = CheckPixelStore(window);
-    row["gl_state_leak"] = leak;
-    if (!leak.empty() && !warnedLeak)
-    {
-      std::cerr << "[" << sceneName << "] warning: " << label << " left " << leak
-                << " (VTK expects 1: a later VTK volume upload of odd-width 8-bit data reads "
-                   "past its buffer); restored after every configuration, see gl_state_leak\n";
-      warnedLeak = true;
-    }
-
-    row["status"] = error.empty() ? "ok" : "failed";
-    row["frames"] = static_cast<int>(times.size());
-    row["warmup_frames"] = warmup * rounds;
-    row["rounds"] = rounds;
-    row["warmup_ms"] = warmupMs;
-    row["times_ms"] = times;
-    row["median_ms"] = Num(Median(times));
-    row["min_ms"] = Num(times.empty() ? std::nan("") : *std::min_element(times.begin(), times.end()));
-    double mean = 0.0;
-    for (double t : times)
-      mean += t;
-    row["mean_ms"] = Num(times.empty() ? std::nan("") : mean / times.size());
-    row["rmse"] = Num(rmse);
-    row["max_abs"] = Num(maxAbs);
-    row["psnr"] = Num(psnr);
-    if (!stats.empty())
-    {
-      const Json& last = stats.back();
-      for (const char* key : { "rays", "hole_rays", "gpu_samples", "skipped_samples",
-             "hole_candidates", "predicted_saturated", "slab_samples", "hole_samples", "tiles",
-             "tiles_drawn", "slab_steps_used" })
-      {
-        if (last.contains(key))
-          row[key] = last[key];
-      }
-      if (last.contains("slab_steps"))
-        row["slab_steps_used"] = last["slab_steps"];
-      // Median over the timed frames of every stage time and GPU timer.
-      for (const char* group : { "stages_ms", "gpu_timer_ms" })
-      {
-        if (!last.contains(group) || !last[group].is_object())
-          continue;
-        Json medians = Json::object();
-        for (auto it = last[group].begin(); it != last[group].end(); ++it)
-        {
-          std::vector<double> v;
-          for (const Json& s : stats)
-            if (s.contains(group) && s[group].contains(it.key()) && s[group][it.key()].is_number())
-              v.push_back(s[group][it.key()].get<double>());
-          medians[it.key()] = Num(Median(v));
-        }
-        row[group] = medians;
-      }
-      std::vector<double> mapperMs;
-      for (const Json& s : stats)
-        if (s.contains("frame_ms") && s["frame_ms"].is_number())
-          mapperMs.push_back(s["frame_ms"].get<double>());
-      row["mapper_frame_ms"] = Num(Median(mapperMs));
-      Json steps = Json::array();
-      for (const Json& st : stats)
-        steps.push_back(st.contains("slab_steps") ? st["slab_steps"] : Json());
-      row["slab_steps_per_frame"] = steps;
-      if (last.contains("shader_features"))
-        row["shader_features"] = last["shader_features"];
-      if (last.contains("passes"))
-        row["passes"] = last["passes"];
-      row["hybrid_stats"] = last;
-    }
-    row["error"] = error;
-    row["reference_cached"] = cached;
-    row["reference_ms"] = referenceMs;
-    row["reference_file"] = cacheFile.string();
-    row["scene_hash"] = hash;
-    row["scene_file"] = fs::absolute(o.Scene).lexically_normal().string();
-    row["width"] = w;
-    row["height"] = h;
-    row["gl_renderer"] = glRenderer;
-    row["window"] = windowDescription;
-    row["vtk_version"] = vtkVersion::GetVTKVersion();
-    row["machine"] = Machine();
-    {
-      std::ifstream loadavg("/proc/loadavg");
-      double l1 = std::nan("");
-      loadavg >> l1;
-      row["load_average_1min"] = Num(l1); // a shared machine: how busy it was
-    }
-    rows << row.dump() << "\n";
-    rows.flush();
-    if (csvFile)
-    {
-      for (size_t i = 0; i < CsvColumns.size(); ++i)
-        csvFile << (i ? "," : "") << CsvField(row.contains(CsvColumns[i]) ? row[CsvColumns[i]] : Json());
-      csvFile << "\n";
-      csvFile.flush();
-    }
-
-    std::ostringstream line;
-    line << "[" << sceneName << " " << index + 1 << "/" << configs.size() << "] " << label << ": ";
-    if (error.empty())
-    {
-      line << std::fixed << std::setprecision(1) << Median(times) << " ms median ("
-           << times.size() << " frames), RMSE " << std::scientific << std::setprecision(3) << rmse
-           << ", max " << std::defaultfloat << std::setprecision(3) << maxAbs << ", PSNR "
-           << std::fixed << std::setprecision(1) << psnr << " dB";
-      if (!stats.empty() && stats.back().contains("gpu_samples"))
-        line << ", gpu_samples " << stats.back()["gpu_samples"].dump();
-    }
-    else
-    {
-      line << "FAILED: " << error;
-      ++failed;
-    }
-    std::cerr << line.str() << std::endl;
-
-    renderer->RemoveVolume(volume);
-    mapper->ReleaseGraphicsResources(window);
-
+    c.Apply(m.Hybrid, this->Scene->GetSlabSteps(), this->Scene->GetJitter());
+    m.Hybrid->SetSampleDistance(sd);
   }
+  else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(m.Mapper))
+    gpu->SetSampleDistance(static_cast<float>(sd));
+  else if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(m.Mapper))
+  {
+    cpu->SetSampleDistance(static_cast<float>(sd));
+    cpu->SetInteractiveSampleDistance(static_cast<float>(sd));
+  }
+  this->Renderer->AddVolume(m.Volume);
+  this->Messages->Errors.clear();
+  if (!this->Scene->SupportsBlendMode(m.Mapper))
+    m.Error = std::string("blend mode ") + this->Scene->GetBlendModeName() + " not supported";
+  return m;
+}
+
+void Benchmark::Remove(Instance& m)
+{
+  this->Check(m);
+  this->Renderer->RemoveVolume(m.Volume);
+  m.Mapper->ReleaseGraphicsResources(this->Window);
+}
+
+bool Benchmark::Check(Instance& m)
+{
+  if (m.Error.empty() && m.Hybrid && !m.Hybrid->GetLastError().empty())
+    m.Error = m.Hybrid->GetLastError();
+  if (m.Error.empty() && !this->Messages->Errors.empty())
+    m.Error = this->Messages->Errors.front();
+  return m.Error.empty();
+}
+
+FrameLog Benchmark::RunFrames(Instance& m, size_t index, bool probeRound)
+{
+  FrameLog log;
+  vtkCamera* camera = this->Renderer->GetActiveCamera();
+  auto probe = this->Probes.begin();
+  const int count = static_cast<int>(this->CameraPath.Poses.size());
+  for (int k = 0; k < count && this->Check(m); ++k)
+  {
+    this->CameraPath.Poses[k].ApplyTo(camera);
+    const Clock::time_point t = Clock::now();
+    this->Window->Render();
+    this->Window->WaitForCompletion();
+    const double ms = MsSince(t);
+    (k < this->Plan.Warmup ? log.WarmupMs : log.TimesMs).push_back(ms);
+    if (m.Hybrid && k >= this->Plan.Warmup)
+    {
+      try
+      {
+        log.Stats.push_back(Json::parse(m.Hybrid->GetFrameStatisticsJSON()));
+      }
+      catch (const Json::exception& e)
+      {
+        m.Error = std::string("statistics are not JSON: ") + e.what();
+      }
+    }
+    if (probeRound && probe != this->Probes.end() && probe->Frame == k && this->Check(m))
+    {
+      log.Probes.push_back(this->CaptureProbe(index, *probe, m.Error));
+      ++probe;
+    }
+  }
+  return log;
+}
+
+Json Benchmark::CaptureProbe(size_t index, const Probe& probe, std::string& error)
+{
+  std::ostringstream name;
+  name << this->SceneName << "-" << this->Width << "x" << this->Height << "-cxx-c"
+       << std::setw(2) << std::setfill('0') << index << "-f" << std::setw(3) << probe.Frame;
+  const std::string file = (fs::path(this->ProbeDir) / (name.str() + ".f32")).string();
+  if (!this->Capture->Capture())
+    error = std::string("capture failed: ") + this->Capture->GetErrorMessage();
+  else
+    error = WriteRawRGBA(this->Capture->GetOutput(), file);
+  if (error.empty() && !this->O.Images.empty())
+    WritePreview(this->Capture->GetOutput(),
+      (fs::path(this->O.Images) / (name.str() + ".png")).string(), name.str());
+  return Json{ { "frame", probe.Frame }, { "image", file }, { "reference", probe.Reference } };
+}
+
+void Benchmark::AddStatistics(Json& row, const FrameLog& log, Instance& m) const
+{
+  row["knobs"] = m.Hybrid ? Config::EffectiveKnobs(m.Hybrid) : Json(nullptr);
+  row["warmup_ms"] = log.WarmupMs;
+  row["times_ms"] = log.TimesMs;
+  row["median_ms"] = Num(Median(log.TimesMs));
+  row["probes"] = log.Probes;
+  if (!log.Stats.empty())
+    row["frame_stats"] = log.Stats;
+  row["gl_renderer"] = this->GLRenderer;
+  row["window"] = this->WindowDescription;
+  row["machine"] = this->MachineName;
+  row["scene_file"] = fs::absolute(this->O.Scene).lexically_normal().string();
+  row["scene_hash"] = this->SceneHash;
+  row["load_average_1min"] = Num(LoadAverage()); // a shared machine: how busy it was
+}
+
+void Benchmark::WriteRow(const Json& row)
+{
+  std::ostream& out = this->O.Output.empty() ? std::cout : this->RowsFile;
+  out << row.dump() << "\n";
+  out.flush();
+}
+
+int Benchmark::Finish()
+{
   vtkOutputWindow::SetInstance(nullptr);
-  for (auto& f : { std::make_pair(&rowsFile, o.Output), std::make_pair(&csvFile, o.Csv) })
+  if (!this->O.Output.empty())
   {
-    if (f.second.empty())
-      continue;
-    f.first->close();
-    fs::rename(f.second + ".part", f.second, ec);
+    this->RowsFile.close();
+    std::error_code ec;
+    fs::rename(this->O.Output + ".part", this->O.Output, ec);
     if (ec)
     {
-      std::cerr << "hybridvr-benchmark: error: cannot write " << f.second << ": " << ec.message() << "\n";
+      std::cerr << "hybridvr-benchmark: error: cannot write " << this->O.Output << ": "
+                << ec.message() << "\n";
       return 4;
     }
   }
-  return failed ? 1 : 0;
+  return this->Failed ? 1 : 0;
+}
+
+// --interleave: a line on stdin starts a round; EOF or "quit" ends the run.
+bool NextRoundRequested()
+{
+  std::string line;
+  return std::getline(std::cin, line) && line != "quit";
+}
+
+int Run(const Options& o)
+{
+  Benchmark bench(o);
+  if (int status = bench.Setup())
+    return status;
+  if (o.Interleave)
+    std::cout << "ready" << std::endl;
+  for (int round = 0; round < bench.GetRounds(); ++round)
+  {
+    if (o.Interleave && !NextRoundRequested())
+      break;
+    bench.RunRound(round);
+    if (o.Interleave)
+      std::cout << "done " << round << std::endl;
+  }
+  return bench.Finish();
 }
 } // namespace
 
