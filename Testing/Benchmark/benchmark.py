@@ -1,48 +1,53 @@
 #!/usr/bin/python3
-"""hybridvr benchmark: error against run time, over the benchmark scenes.
+"""hybridvr benchmark: frame time and error with the camera moving, over the benchmark scenes.
 
-Runs build/bin/hybridvr-benchmark once per scene (one process, one window, the reference image
-cached next to the results) over a list of mapper configurations: the hybrid mapper with several
-slab steps N, tile sizes, hole prediction and empty-space skipping on/off, hole filling by points
-or by pixels, AutoBalance, at sample distances of 2, 1, 0.5 and 0.25 voxel; vtkGPUVolumeRayCastMapper
-and vtkFixedPointVolumeRayCastMapper at the same sample distances. Every error number is
-vtkOIIOImageCompare's (RMSE, max abs, PSNR over RGBA) against vtkHybridReferenceIntegrator.
+For every scene and image size it runs, side by side and round by round,
+  - build/bin/hybridvr-benchmark (one process, one window): the hybrid mapper over a sweep of
+    sample distances and knobs, and Debian VTK 9.1's vtkGPUVolumeRayCastMapper and
+    vtkFixedPointVolumeRayCastMapper; it also renders (or finds in the cache) the reference
+    integrator's image of every probe pose and exports the scene for the peer;
+  - peer_vtk.py in the virtual environment of PyPI's vtk 9.7.2 (a process of its own):
+    vtk 9.7.2's two mappers on exactly the same frames. No venv: those peers are skipped, and the
+    log and summary.md say so.
+Round r of every configuration of both processes runs before round r+1 of any (the processes
+alternate which goes first). The camera path, probes, error and robust comparisons are those of
+hybridvrBenchmarkPath.h and bench_report.py (its docstring defines the error and the choice of the
+fastest hybrid configuration at equal or lower error).
 
-Writes to --out (default <build>/benchmark/):
-  rows/<scene>.jsonl   the program's rows, as they came
-  results.json         {"meta": machine, GL_RENDERER, VTK, ..., "rows": [...]}
-  results.csv          one row per scene and configuration
-  results.md           a table per scene (median ms, RMSE, max abs, PSNR, GPU samples, speedup)
-  plot.png             RMSE (log) against median frame time (log), one panel per scene, with the
-                       Pareto front of each panel
-  summary.md           headline ratios: the fastest hybrid configuration at equal or lower RMSE
-                       than vtkGPUVolumeRayCastMapper, per scene
-and copies plot.png and summary.md to --copy-to-readme-dir (default Testing/Benchmark/results
-for a full run; a --quick run copies only when the option is given).
+Writes to --out (default <build>/benchmark/, quick: <build>/benchmark-quick/):
+  rows/<scene>-<size>.jsonl, .peer.jsonl   the processes' rows (scored), .config.json, .peer.json
+  results.json, results.csv, results.md    every configuration, rounds combined
+  summary.md                               headline table (for the README), goals, per-scene tables
+  plot.png (first size), plot-<size>.png   Pareto fronts of the five mappers, one panel per scene
+and, for a full run, copies summary.md, results.md, results.csv and the plots to
+Testing/Benchmark/results (a --quick run only with --copy-to-readme-dir). References and the
+peer's volumes are cached in --cache (default <build>/benchmark-cache) across runs (quick and full
+runs share the references of their common scenes and poses).
 
-  benchmark.py --build BUILD [--quick] [--scenes a,b] [--scene FILE ...] [--out DIR]
-               [--size N] [--frames K] [--warmup W] [--rounds R] [--time-budget S]
-               [--copy-to-readme-dir DIR | --no-copy] [--report-only ROWS.jsonl ...]
+  benchmark.py --build BUILD [--quick] [--scenes a,b] [--scene FILE ...] [--sizes 256,512]
+               [--configs CONFIGS.json]
+               [--out DIR] [--cache DIR] [--frames K] [--warmup W] [--rounds R] [--probes P]
+               [--path auto|orbit|fly|static] [--peer-python PY | --no-peer] [--keep-probes]
+               [--images] [--copy-to-readme-dir DIR | --no-copy] [--report-only ROWS.jsonl ...]
 """
 import argparse
-import datetime
 import json
-import math
 import os
-import platform
 import shutil
 import subprocess
 import sys
 import time
 
+import bench_report
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 SCENES_DIR = os.path.join(HERE, "scenes")
+PEER_SCRIPT = os.path.join(HERE, "peer_vtk.py")
 DEFAULT_SCENES = ["brainsmall_opaque", "brainsmall_semi", "ch2_semi", "ch2_inside",
                   "mni152_opaque", "frog_opaque", "frog_semi", "analytic_sphere"]
-MAPPER_NAMES = {"hybrid": "hybrid (vtkHybridVolumeRayCastMapper)",
-                "vtk-gpu": "vtkGPUVolumeRayCastMapper",
-                "vtk-cpu": "vtkFixedPointVolumeRayCastMapper"}
+QUICK_SCENES = ["frog_semi", "ch2_inside"]
+PEER_VTK = "9.7.2"
 
 
 def log(msg):
@@ -50,30 +55,200 @@ def log(msg):
 
 
 # ----------------------------------------------------------------------------- configurations
-def configs(quick):
-    """The configurations of one scene: VTK's mappers first, then the hybrid mapper."""
-    rows = []
-    sds = [1.0, 0.5] if quick else [2.0, 1.0, 0.5, 0.25]
-    for sdf in sds:
-        rows.append({"mapper": "vtk-gpu", "sdf": sdf})
-    for sdf in ([0.5] if quick else sds):
-        rows.append({"mapper": "vtk-cpu", "sdf": sdf})
-    for sdf in sds:  # the default hybrid configuration at every sample distance
-        rows.append({"mapper": "hybrid", "n": 32, "tile": 64, "sdf": sdf})
-    variants = ([{"n": 100000}, {"ess": False}] if quick else
-                [{"n": 8}, {"n": 128}, {"n": 100000}, {"tile": 32}, {"tile": 256},
-                 {"hp": False}, {"ess": False}, {"hole_fill": "points"}, {"ab": True}])
-    for v in variants:
-        c = {"mapper": "hybrid", "n": 32, "tile": 64, "sdf": 0.5}
-        c.update(v)
-        rows.append(c)
+def peer_sample_distances(quick):
+    return [1.0, 2.0, 4.0] if quick else [0.5, 1.0, 2.0, 4.0, 8.0]
+
+
+def hybrid_configs(quick, size):
+    """The hybrid mapper: the default configuration over a sweep of sample distances, then knob
+    variants (keys of hybridvrBenchmarkConfig.cxx's table) at a fine and a coarse distance."""
+    if quick:
+        sweep, variants, at = [1.0, 2.0, 4.0, 8.0], [{"hp": False}], [2.0]
+    elif size >= 512:
+        sweep = [0.5, 1.0, 2.0, 4.0, 8.0, 16.0]
+        variants, at = [{"hp": False}, {"sync": True}], [1.0, 4.0]
+    else:
+        sweep = [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0]
+        variants = [{"hp": False}, {"n": 8}, {"n": 128}, {"tile": 256}, {"sync": True}]
+        at = [1.0, 4.0]
+    rows = [{"mapper": "hybrid", "sdf": s} for s in sweep]
+    for sdf in at:
+        for v in variants:
+            c = {"mapper": "hybrid"}
+            c.update(v)
+            c["sdf"] = sdf
+            rows.append(c)
     return rows
 
 
-def spec(c):
-    def val(v):
-        return ("1" if v else "0") if isinstance(v, bool) else str(v)
-    return ",".join("%s=%s" % (k, val(v)) for k, v in c.items())
+def cxx_configs(quick, size, override=None):
+    """hybridvr-benchmark's list: the hybrid mapper, then Debian VTK's two mappers."""
+    if override is not None:
+        return override["cxx"]
+    rows = hybrid_configs(quick, size)
+    for mapper in ("vtk-gpu", "vtk-cpu"):
+        rows += [{"mapper": mapper, "sdf": s} for s in peer_sample_distances(quick)]
+    return rows
+
+
+def peer_configs(quick, override=None):
+    if override is not None:
+        return override["peer"]
+    return [{"mapper": m, "sdf": s} for m in ("vtk-gpu", "vtk-cpu") for s in peer_sample_distances(quick)]
+
+
+# ----------------------------------------------------------------------------- the peer's venv
+def default_peer_python(build):
+    return os.path.join(build, "bench-venv", "bin", "python")
+
+
+def check_peer(python):
+    """'' when `python` runs PyPI's vtk PEER_VTK, else why not."""
+    if not python or not os.path.exists(python):
+        return ("no virtual environment at %s (bash Utilities/run.sh bench, or "
+                "bash Utilities/setup_bench.sh BUILD, makes it)" % python)
+    try:
+        p = subprocess.run([python, "-c", "import vtkmodules.vtkCommonCore as c; "
+                            "print(c.vtkVersion.GetVTKVersion())"],
+                           capture_output=True, text=True, timeout=120)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return "%s does not run: %s" % (python, e)
+    version = p.stdout.strip()
+    if p.returncode != 0 or version != PEER_VTK:
+        return "%s has vtk %r, not %s: %s" % (python, version, PEER_VTK, p.stderr.strip()[-200:])
+    return ""
+
+
+# ----------------------------------------------------------------------------- processes
+class Died(RuntimeError):
+    pass
+
+
+class Stepped:
+    """A benchmark process driven round by round over its stdin/stdout (--interleave)."""
+
+    def __init__(self, name, cmd, env=None):
+        self.name = name
+        self.proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True,
+                                     bufsize=1, env=env)
+        self.alive = True
+
+    def wait_for(self, word):
+        while True:
+            line = self.proc.stdout.readline()
+            if not line:
+                self.alive = False
+                raise Died("%s ended (exit %s) before saying %r" % (self.name, self.proc.wait(), word))
+            if line.split() and line.split()[0] == word:
+                return
+
+    def round(self):
+        try:
+            self.proc.stdin.write("round\n")
+            self.proc.stdin.flush()
+        except BrokenPipeError:
+            self.alive = False
+            raise Died("%s ended (exit %s)" % (self.name, self.proc.wait()))
+        self.wait_for("done")
+
+    def finish(self):
+        try:
+            self.proc.stdin.close()
+        except BrokenPipeError:
+            pass
+        return self.proc.wait()
+
+
+def read_rows(path):
+    """The rows of a finished process, or of one that died (its .part file)."""
+    for p in (path, path + ".part"):
+        if os.path.exists(p):
+            with open(p) as f:
+                return [json.loads(line) for line in f if line.strip()]
+    return []
+
+
+def write_rows(path, rows):
+    with open(path + ".tmp", "w") as f:
+        for r in rows:
+            f.write(json.dumps(r) + "\n")
+    os.replace(path + ".tmp", path)
+
+
+def run_scene(exe, scene_file, size, args, notes):
+    """One scene at one size: both processes, interleaved; returns their rows, scored."""
+    name = os.path.splitext(os.path.basename(scene_file))[0]
+    tag = "%s-%dx%d" % (name, size, size)
+    rows_dir = os.path.join(args.out, "rows")
+    probe_dir = os.path.join(args.out, "probes", tag)
+    os.makedirs(rows_dir, exist_ok=True)
+    os.makedirs(probe_dir, exist_ok=True)
+    base = os.path.join(rows_dir, tag)
+    schedule = {"warmup": args.warmup, "frames": args.frames, "rounds": args.rounds,
+                "probes": args.probes}
+    cfg = dict(comment="benchmark.py %s run" % args.mode,
+               configs=cxx_configs(args.quick, size, args.configs), **schedule)
+    peer_list = peer_configs(args.quick, args.configs) if args.peer_python is not None else []
+    with open(base + ".config.json", "w") as f:
+        json.dump(cfg, f, indent=1)
+    cmd = [exe, scene_file, "--config", base + ".config.json", "--output", base + ".jsonl",
+           "--cache", args.cache, "--probe-dir", probe_dir, "--width", str(size),
+           "--height", str(size), "--export", base + ".peer.json", "--path", args.path,
+           "--interleave"]
+    if args.images:
+        cmd += ["--images", os.path.join(args.out, "images", tag)]
+    t0 = time.time()
+    log("%s: %d configurations here%s; references and export first" % (
+        tag, len(cfg["configs"]), "" if not peer_list else
+        ", %d in the vtk %s peer" % (len(peer_list), PEER_VTK)))
+    procs = [Stepped("hybridvr-benchmark", cmd)]
+    try:
+        procs[0].wait_for("ready")
+    except Died as e:
+        code = procs[0].finish()
+        if code in (2, 3, 4):
+            raise RuntimeError("hybridvr-benchmark failed on %s (exit %d)" % (tag, code))
+        notes.append("%s: %s" % (tag, e))
+        return read_rows(base + ".jsonl")
+    if peer_list:
+        pcfg = {"comment": "benchmark.py %s run" % args.mode, "configs": peer_list}
+        with open(base + ".peer-config.json", "w") as f:
+            json.dump(pcfg, f, indent=1)
+        env = dict(os.environ, VTK_DEFAULT_OPENGL_WINDOW="vtkEGLRenderWindow")
+        env.pop("PYTHONPATH", None)  # Debian's vtk and the project's modules stay out
+        peer = Stepped("peer_vtk.py (vtk %s)" % PEER_VTK,
+                       [args.peer_python, PEER_SCRIPT, base + ".peer.json", "--config",
+                        base + ".peer-config.json", "--output", base + ".peer.jsonl",
+                        "--probe-dir", probe_dir, "--interleave"], env=env)
+        try:
+            peer.wait_for("ready")
+            procs.append(peer)
+        except Died as e:
+            peer.finish()
+            notes.append("%s: the vtk %s peer did not start: %s" % (tag, PEER_VTK, e))
+            log(notes[-1])
+    log("%s: set up in %.0f s" % (tag, time.time() - t0))
+    for r in range(args.rounds):
+        for p in (procs if r % 2 == 0 else procs[::-1]):  # alternate who goes first
+            if p.alive:
+                try:
+                    p.round()
+                except Died as e:
+                    notes.append("%s round %d: %s" % (tag, r + 1, e))
+                    log(notes[-1])
+    for p in procs:
+        code = p.finish()
+        if code not in (0, 1):
+            notes.append("%s: %s exited with %s" % (tag, p.name, code))
+    rows = []
+    for path in [base + ".jsonl"] + ([base + ".peer.jsonl"] if len(procs) > 1 else []):
+        part = bench_report.score_rows(read_rows(path))
+        write_rows(path, part)
+        rows += part
+    if not args.keep_probes:
+        shutil.rmtree(probe_dir, ignore_errors=True)
+    log("%s: done in %.0f s" % (tag, time.time() - t0))
+    return rows
 
 
 # ----------------------------------------------------------------------------- synthetic data
@@ -108,487 +283,123 @@ def volume_of(scene_file):
     return os.path.normpath(os.path.join(os.path.dirname(scene_file), s["volume"]["file"]))
 
 
-# ----------------------------------------------------------------------------- running
-def run_scene(exe, scene_file, out_dir, args):
-    name = os.path.splitext(os.path.basename(scene_file))[0]
-    rows_dir = os.path.join(out_dir, "rows")
-    os.makedirs(rows_dir, exist_ok=True)
-    rows_file = os.path.join(rows_dir, name + ".jsonl")
-    cfg = {"comment": "benchmark.py %s run" % ("quick" if args.quick else "full"), "warmup": args.warmup, "frames": args.frames,
-           "rounds": args.rounds,
-           "time_budget_s": args.time_budget, "configs": configs(args.quick)}
-    cfg_file = os.path.join(rows_dir, name + ".config.json")
-    with open(cfg_file, "w") as f:
-        json.dump(cfg, f, indent=1)
-    cmd = [exe, scene_file, "--config", cfg_file, "--output", rows_file,
-           "--cache", os.path.join(out_dir, "reference-cache"),
-           "--width", str(args.size), "--height", str(args.size)]
-    if args.images:
-        cmd += ["--images", os.path.join(out_dir, "images")]
-    log("%s: %d configurations at %dx%d" % (name, len(cfg["configs"]), args.size, args.size))
-    t0 = time.time()
-    proc = subprocess.run(cmd)
-    log("%s: done in %.0f s (exit %d)" % (name, time.time() - t0, proc.returncode))
-    if proc.returncode in (2, 3, 4):
-        raise RuntimeError("hybridvr-benchmark failed on %s (exit %d)" % (name, proc.returncode))
-    if proc.returncode != 0 and not os.path.exists(rows_file):
-        # It died (a signal): keep the rows it wrote and say where it stopped.
-        rows = read_rows([rows_file + ".part"]) if os.path.exists(rows_file + ".part") else []
-        done = len(rows)
-        if done < len(cfg["configs"]):
-            bad = dict(rows[0]) if rows else {"scene": name, "machine": "", "gl_renderer": ""}
-            c = cfg["configs"][done]
-            bad.update({"index": done, "label": spec(c), "mapper": c["mapper"], "status": "failed",
-                        "error": "hybridvr-benchmark died (exit %d) in this configuration" % proc.returncode,
-                        "median_ms": None, "rmse": None})
-            rows.append(bad)
-        return rows
-    return read_rows([rows_file])
-
-
-def read_rows(files):
-    rows = []
-    for path in files:
-        with open(path) as f:
-            for line in f:
-                if line.strip():
-                    rows.append(json.loads(line))
-    return rows
-
-
-# ----------------------------------------------------------------------------- analysis
-def finite(v):
-    return isinstance(v, (int, float)) and math.isfinite(v)
-
-
-def ok_rows(rows):
-    return [r for r in rows if r.get("status") == "ok" and finite(r.get("median_ms"))
-            and finite(r.get("rmse"))]
-
-
-def short_label(r):
-    """The configuration without the scene, compact, for tables."""
-    if r["mapper"] != "hybrid":
-        return "sd=%g vox" % round(r["sample_distance_factor"], 4)
-    parts = ["N=auto" if r.get("auto_balance") else "N=%s" % r.get("slab_steps"),
-             "tile=%s" % r.get("tile_size")]
-    if r.get("hole_prediction") is False:
-        parts.append("no HP")
-    if r.get("empty_space_skipping") is False:
-        parts.append("no ESS")
-    if r.get("hole_fill") not in (None, "default"):
-        parts.append(r["hole_fill"])
-    parts.append("sd=%g vox" % round(r["sample_distance_factor"], 4))
-    return " ".join(parts)
-
-
-def variant_label(r):
-    """What a hybrid row changes against the default configuration (N=32, tile 64, ...)."""
-    parts = []
-    if r.get("auto_balance"):
-        parts.append("N=auto")
-    elif r.get("slab_steps") != 32:
-        parts.append("N=%s" % r.get("slab_steps"))
-    if r.get("tile_size") != 64:
-        parts.append("tile=%s" % r.get("tile_size"))
-    if r.get("hole_prediction") is False:
-        parts.append("no HP")
-    if r.get("empty_space_skipping") is False:
-        parts.append("no ESS")
-    if r.get("hole_fill") not in (None, "default"):
-        parts.append(r["hole_fill"])
-    return " ".join(parts) or "default"
-
-
-def is_default_hybrid(r):
-    return (r["mapper"] == "hybrid" and r.get("slab_steps") == 32 and r.get("tile_size") == 64
-            and r.get("hole_prediction") and r.get("empty_space_skipping")
-            and not r.get("auto_balance") and r.get("hole_fill") in (None, "default"))
-
-
-def sd_key(r):
-    return round(r["sample_distance"], 9)
-
-
-def speedups(rows):
-    """speedup vs vtk-gpu at the same sample distance (vtk-gpu median / row median)."""
-    gpu = {(r["scene"], sd_key(r)): r["median_ms"] for r in ok_rows(rows) if r["mapper"] == "vtk-gpu"}
-    out = {}
-    for r in ok_rows(rows):
-        g = gpu.get((r["scene"], sd_key(r)))
-        out[id(r)] = g / r["median_ms"] if g and r["median_ms"] > 0 else None
-    return out
-
-
-def pareto(points):
-    """Pareto front (minimise time and error) of (time, error, row) tuples, by time."""
-    front, best = [], float("inf")
-    for p in sorted(points, key=lambda p: (p[0], p[1])):
-        if p[1] < best:
-            front.append(p)
-            best = p[1]
-    return front
-
-
-def by_scene(rows):
-    scenes = {}
-    for r in rows:
-        scenes.setdefault(r["scene"], []).append(r)
-    return scenes
-
-
-def headline(rows):
-    """Per vtk-gpu row: the fastest hybrid row with RMSE <= it, and the ratio of times."""
-    good = ok_rows(rows)
-    hybrid = [r for r in good if r["mapper"] == "hybrid"]
-    out = []
-    for g in sorted((r for r in good if r["mapper"] == "vtk-gpu"), key=lambda r: -r["sample_distance"]):
-        cands = [h for h in hybrid if h["rmse"] <= g["rmse"]]
-        best = min(cands, key=lambda h: h["median_ms"]) if cands else None
-        out.append((g, best, g["median_ms"] / best["median_ms"] if best else None))
-    return out
-
-
-def fmt(v, spec_="%.3g"):
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "-"
-    return spec_ % v
-
-
-def fmt_count(v):
-    if not finite(v):
-        return "-"
-    v = float(v)
-    return "%.3gM" % (v / 1e6) if v >= 1e5 else "%d" % v
-
-
-# ----------------------------------------------------------------------------- outputs
-CSV_COLUMNS = ["scene", "index", "mapper", "label", "sample_distance", "sample_distance_factor",
-               "slab_steps", "tile_size", "hole_prediction", "empty_space_skipping",
-               "auto_balance", "hole_fill", "status", "frames", "median_ms", "min_ms", "mean_ms",
-               "rmse", "max_abs", "psnr", "rmse_8bit_reference", "speedup_vs_vtk_gpu", "rays", "hole_rays",
-               "hole_candidates", "predicted_saturated", "gpu_samples", "slab_samples",
-               "hole_samples", "skipped_samples", "stage_ray_determination_ms",
-               "stage_upload_ms", "stage_slab_ms", "stage_hole_prediction_ms",
-               "stage_hole_filling_ms", "stage_composite_ms", "gpu_timer_slab_ms",
-               "gpu_timer_hole_filling_ms", "mapper_frame_ms", "error"]
-
-
-def csv_value(v):
-    if v is None:
-        return ""
-    if isinstance(v, bool):
-        return "true" if v else "false"
-    s = str(v)
-    if any(ch in s for ch in ",\"\n"):
-        s = '"' + s.replace('"', '""') + '"'
-    return s
-
-
-def write_csv(path, rows, sp):
-    with open(path, "w") as f:
-        f.write(",".join(CSV_COLUMNS) + "\n")
-        for r in rows:
-            flat = dict(r)
-            flat["speedup_vs_vtk_gpu"] = sp.get(id(r))
-            for k, v in (r.get("stages_ms") or {}).items():
-                flat["stage_%s_ms" % k] = v
-            for k, v in (r.get("gpu_timer_ms") or {}).items():
-                flat["gpu_timer_%s_ms" % k] = v
-            f.write(",".join(csv_value(flat.get(c)) for c in CSV_COLUMNS) + "\n")
-
-
-def mode_of_rows(files):
-    """'full' or 'quick' from the configuration files benchmark.py left beside the rows."""
-    modes = set()
-    for f in files:
-        try:
-            with open(f[:-len(".jsonl")] + ".config.json" if f.endswith(".jsonl") else f) as c:
-                modes.add(json.load(c).get("comment", "").split()[1])
-        except (OSError, ValueError, IndexError):
-            modes.add("rows")
-    return "+".join(sorted(modes))
-
-
-def load_text(rows):
-    loads = [r["load_average_1min"] for r in rows if finite(r.get("load_average_1min"))]
-    if loads:
-        return "1-min load average during the run %.1f to %.1f (median %.1f)" % (
-            min(loads), max(loads), sorted(loads)[len(loads) // 2])
-    return "load average at report time %.2f" % os.getloadavg()[0]
-
-
-def meta_of(rows, args):
-    first = rows[0] if rows else {}
-    return {
-        "date": datetime.datetime.now().isoformat(timespec="seconds"),
-        "machine": first.get("machine", platform.node()),
-        "gl_renderer": first.get("gl_renderer", ""),
-        "window": first.get("window", ""),
-        "vtk_version": first.get("vtk_version", ""),
-        "python": platform.python_version(),
-        "mode": (mode_of_rows(args.report_only) if getattr(args, "report_only", None)
-                 else "quick" if getattr(args, "quick", False) else "full"),
-        "image_size": "%sx%s" % (first.get("width"), first.get("height")),
-        "load_average": load_text(rows),
-        "frames": "%s rounds x (%s warm-up + %s timed) frames per configuration" % (
-            first.get("rounds"), (first.get("warmup_frames") or 0) // max(1, first.get("rounds") or 1),
-            (first.get("frames") or 0) // max(1, first.get("rounds") or 1)),
-        "note": ("timings on a shared machine (other jobs were running): medians over few "
-                 "frames, expect noise of tens of percent; with a software OpenGL renderer "
-                 "(llvmpipe) the 'GPU' work also runs on the CPU cores, so the CPU/GPU overlap "
-                 "of the hybrid mapper cannot happen and its CPU stages (hole prediction) are "
-                 "pure cost"),
-    }
-
-
-def meta_lines(meta):
-    return ["- Machine: %s" % meta["machine"],
-            "- GL_RENDERER: %s (%s)" % (meta["gl_renderer"], meta["window"]),
-            "- VTK %s; %s run, %s images, %s; %s; %s" % (
-                meta["vtk_version"], meta["mode"], meta["image_size"], meta["date"],
-                meta["frames"], meta["load_average"]),
-            "- Note: %s." % meta["note"]]
-
-
-def write_markdown(path, rows, sp, meta):
-    out = ["# hybridvr benchmark: error against run time", ""] + meta_lines(meta) + [
-        "",
-        "Error: vtkOIIOImageCompare of each mapper's image against vtkHybridReferenceIntegrator "
-        "(continuous model), over R, G, B, A. Time: median (and min) of the timed frames, each "
-        "Render() followed by glFinish. Speedup: vtkGPUVolumeRayCastMapper's median at the same "
-        "sample distance divided by this row's. sd is in voxels (smallest spacing). The window "
-        "stores 8 bits per channel, so even an exact image has RMSE ~1.1e-3 against the float "
-        "reference; 'RMSE vs 8-bit ref' compares with the reference rounded to 8 bits.", ""]
-    for scene, srows in by_scene(rows).items():
-        out += ["## %s" % scene, "",
-                "| mapper | config | median ms | min ms | RMSE | max abs | PSNR dB | RMSE vs 8-bit ref "
-                "| GPU samples | skipped | hole rays | speedup vs vtk-gpu |",
-                "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-        for r in srows:
-            if r.get("status") != "ok":
-                out.append("| %s | %s | failed: %s |  |  |  |  |  |  |  |  |  |" % (
-                    r["mapper"], short_label(r), r.get("error", "").replace("|", "/")))
-                continue
-            out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-                r["mapper"], short_label(r), fmt(r["median_ms"], "%.1f"), fmt(r["min_ms"], "%.1f"),
-                fmt(r["rmse"], "%.2e"), fmt(r["max_abs"], "%.3f"), fmt(r["psnr"], "%.1f"),
-                fmt(r.get("rmse_8bit_reference"), "%.2e"),
-                fmt_count(r.get("gpu_samples")), fmt_count(r.get("skipped_samples")),
-                fmt_count(r.get("hole_rays")), fmt(sp.get(id(r)), "%.2fx")))
-        out.append("")
-    with open(path, "w") as f:
-        f.write("\n".join(out))
-
-
-def write_summary(path, rows, meta):
-    lines = ["# hybridvr benchmark summary", ""] + meta_lines(meta) + [
-        "",
-        "For each vtkGPUVolumeRayCastMapper run: the fastest hybrid configuration whose RMSE "
-        "against the reference is equal or lower, and the ratio of median frame times "
-        "(> 1: the hybrid mapper is faster). Also the default hybrid configuration (N=32, "
-        "tile 64) against vtk-gpu at the same sample distance.", "",
-        "| scene | vtk-gpu sd | vtk-gpu ms | vtk-gpu RMSE | fastest hybrid at <= RMSE | hybrid ms "
-        "| hybrid RMSE | ratio | default hybrid same sd: ms, RMSE, ratio |",
-        "|---|---:|---:|---:|---|---:|---:|---:|---|"]
-    text = []
-    for scene, srows in by_scene(rows).items():
-        good = ok_rows(srows)
-        default = {sd_key(r): r for r in good if is_default_hybrid(r)}
-        best_ratio = None
-        for g, h, ratio in headline(srows):
-            d = default.get(sd_key(g))
-            dtext = ("%.1f ms, %.2e, %.2fx" % (d["median_ms"], d["rmse"], g["median_ms"] / d["median_ms"])
-                     if d else "-")
-            lines.append("| %s | %g | %.1f | %.2e | %s | %s | %s | %s | %s |" % (
-                scene, round(g["sample_distance_factor"], 4), g["median_ms"], g["rmse"],
-                short_label(h) if h else "none", fmt(h["median_ms"], "%.1f") if h else "-",
-                fmt(h["rmse"], "%.2e") if h else "-", fmt(ratio, "%.2fx"), dtext))
-            if ratio is not None and (best_ratio is None or ratio > best_ratio[0]):
-                best_ratio = (ratio, g, h)
-        if best_ratio:
-            ratio, g, h = best_ratio
-            t = "%s: hybrid %s is %.2fx %s than vtk-gpu at sd=%g vox with RMSE %.2e <= %.2e" % (
-                scene, short_label(h), ratio if ratio >= 1 else 1 / ratio,
-                "faster" if ratio >= 1 else "slower", round(g["sample_distance_factor"], 4),
-                h["rmse"], g["rmse"])
-        else:
-            t = "%s: no hybrid configuration reaches vtk-gpu's RMSE" % scene
-        gpu_half = [r for r in good if r["mapper"] == "vtk-gpu" and abs(r["sample_distance_factor"] - 0.5) < 1e-6]
-        d = default.get(sd_key(gpu_half[0])) if gpu_half else None
-        if d:
-            g = gpu_half[0]
-            t += ("; matched sd=0.5 vox, default hybrid: %.0f ms vs %.0f ms (%.2fx; by min time "
-                  "%.2fx), RMSE %.2e vs %.2e") % (
-                d["median_ms"], g["median_ms"], g["median_ms"] / d["median_ms"],
-                g["min_ms"] / d["min_ms"], d["rmse"], g["rmse"])
-        text.append(t)
-    failed = [r for r in rows if r.get("status") != "ok"]
-    lines += ["", "Headlines (best ratio per scene):", ""] + ["- " + t for t in text]
-    if failed:
-        lines += ["", "Failed runs:", ""] + ["- %s %s: %s" % (r["scene"], r["label"], r.get("error"))
-                                             for r in failed]
-    with open(path, "w") as f:
-        f.write("\n".join(lines) + "\n")
-    return text
-
-
-def write_plot(path, rows, meta):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    scenes = by_scene(rows)
-    n = len(scenes)
-    cols = min(3, max(1, n))
-    nrows = (n + cols - 1) // cols
-    fig, axes = plt.subplots(nrows, cols, figsize=(5.2 * cols, 4.2 * nrows), squeeze=False)
-    style = {"vtk-gpu": ("tab:blue", "s"), "vtk-cpu": ("tab:green", "^"), "hybrid": ("tab:red", "o")}
-    for ax, (scene, srows) in zip(axes.flat, scenes.items()):
-        good = ok_rows(srows)
-        for mapper in ("vtk-gpu", "vtk-cpu"):
-            pts = sorted((r for r in good if r["mapper"] == mapper), key=lambda r: r["sample_distance"])
-            if pts:
-                c, m = style[mapper]
-                ax.plot([r["median_ms"] for r in pts], [max(r["rmse"], 1e-7) for r in pts], "-" + m,
-                        color=c, label=mapper, ms=6)
-                for r in pts:
-                    ax.annotate("%g" % round(r["sample_distance_factor"], 3),
-                                (r["median_ms"], max(r["rmse"], 1e-7)), fontsize=6, color=c,
-                                xytext=(3, 3), textcoords="offset points")
-        dflt = sorted((r for r in good if is_default_hybrid(r)), key=lambda r: r["sample_distance"])
-        c, m = style["hybrid"]
-        if dflt:
-            ax.plot([r["median_ms"] for r in dflt], [max(r["rmse"], 1e-7) for r in dflt], "-" + m,
-                    color=c, label="hybrid N=32 tile=64", ms=6)
-            for r in dflt:
-                ax.annotate("%g" % round(r["sample_distance_factor"], 3),
-                            (r["median_ms"], max(r["rmse"], 1e-7)), fontsize=6, color=c,
-                            xytext=(3, 3), textcoords="offset points")
-        others = [r for r in good if r["mapper"] == "hybrid" and not is_default_hybrid(r)]
-        if others:
-            ax.plot([r["median_ms"] for r in others], [max(r["rmse"], 1e-7) for r in others], "o",
-                    mfc="none", color="tab:orange", label="hybrid variants (sd 0.5)", ms=6)
-            for r in others:
-                ax.annotate(variant_label(r),
-                            (r["median_ms"], max(r["rmse"], 1e-7)), fontsize=5, color="tab:orange",
-                            xytext=(3, -7), textcoords="offset points")
-        front = pareto([(r["median_ms"], max(r["rmse"], 1e-7), r) for r in good])
-        if front:
-            xs, ys = [], []
-            for i, (t, e, _) in enumerate(front):
-                if i:
-                    xs.append(t)
-                    ys.append(ys[-1])
-                xs.append(t)
-                ys.append(e)
-            ax.plot(xs, ys, "--", color="black", lw=1, alpha=0.6, label="Pareto front")
-        ax.axhline(1.0 / (255.0 * math.sqrt(12.0)), color="gray", lw=0.8, ls=":",
-                   label="8-bit rounding floor (smooth image)")
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        ax.set_title(scene, fontsize=10)
-        ax.set_xlabel("median frame time (ms)", fontsize=8)
-        ax.set_ylabel("RMSE vs reference (RGBA)", fontsize=8)
-        ax.tick_params(labelsize=7)
-        ax.grid(True, which="both", alpha=0.25)
-    for ax in list(axes.flat)[n:]:
-        ax.axis("off")
-    handles, labels = axes.flat[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=8, frameon=False)
-    fig.suptitle("hybridvr: error against run time (%s, %s images; numbers on markers: sample "
-                 "distance in voxels)\n%s; VTK %s; %s" % (
-                     meta["mode"], meta["image_size"], meta["gl_renderer"], meta["vtk_version"],
-                     meta["machine"]), fontsize=9)
-    fig.tight_layout(rect=(0, 0.04, 1, 0.95))
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def report(rows, out_dir, args, copy_dir):
-    os.makedirs(out_dir, exist_ok=True)
-    meta = meta_of(rows, args)
-    sp = speedups(rows)
-    with open(os.path.join(out_dir, "results.json"), "w") as f:
-        json.dump({"meta": meta, "rows": rows}, f, indent=1)
-    write_csv(os.path.join(out_dir, "results.csv"), rows, sp)
-    write_markdown(os.path.join(out_dir, "results.md"), rows, sp, meta)
-    text = write_summary(os.path.join(out_dir, "summary.md"), rows, meta)
-    write_plot(os.path.join(out_dir, "plot.png"), rows, meta)
-    print("\n".join(meta_lines(meta)))
-    print("\n".join(text))
-    print("results: " + out_dir)
-    if copy_dir:
-        os.makedirs(copy_dir, exist_ok=True)
-        for name in ("plot.png", "summary.md"):
-            shutil.copyfile(os.path.join(out_dir, name), os.path.join(copy_dir, name))
-        print("copied plot.png and summary.md to " + copy_dir)
-
-
-# ----------------------------------------------------------------------------- main
-def main(argv):
-    p = argparse.ArgumentParser(description="hybridvr benchmark: error against run time")
-    p.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory")
-    p.add_argument("--out", help="results directory (default <build>/benchmark)")
-    p.add_argument("--quick", action="store_true", help="128x128, fewer configurations and frames")
-    p.add_argument("--scenes", help="comma-separated scene names of Testing/Benchmark/scenes")
-    p.add_argument("--scene", action="append", default=[], help="an extra scene file (repeatable)")
-    p.add_argument("--size", type=int, help="image edge in pixels (default 256, quick 128)")
-    p.add_argument("--frames", type=int, help="timed frames per configuration and round (default 3)")
-    p.add_argument("--warmup", type=int, help="warm-up frames per configuration and round (default 1)")
-    p.add_argument("--rounds", type=int,
-                   help="rounds over the configuration list, times pooled (default 3, quick 1)")
-    p.add_argument("--time-budget", type=float, default=30.0,
-                   help="seconds per configuration (all rounds) after which no more timed frames start")
-    p.add_argument("--images", action="store_true", help="also save every configuration's image")
-    p.add_argument("--copy-to-readme-dir", help="copy plot.png and summary.md there")
-    p.add_argument("--no-copy", action="store_true", help="copy nothing into the source tree")
-    p.add_argument("--report-only", nargs="+", metavar="ROWS.jsonl",
-                   help="make the reports from existing rows, run nothing")
-    args = p.parse_args(argv)
-    args.size = args.size or (128 if args.quick else 256)
-    args.frames = args.frames or 3
-    args.warmup = args.warmup if args.warmup is not None else 1
-    args.rounds = args.rounds or (1 if args.quick else 3)
-    out_dir = os.path.abspath(args.out or os.path.join(args.build, "benchmark"))
-    copy_dir = None
-    if not args.no_copy:
-        copy_dir = args.copy_to_readme_dir or (None if (args.quick or args.report_only)
-                                               else os.path.join(HERE, "results"))
-
-    if args.report_only:
-        rows = read_rows(args.report_only)
-        if not rows:
-            log("no rows in " + ", ".join(args.report_only))
-            return 1
-        report(rows, out_dir, args, copy_dir)
-        return 0
-
-    exe = os.path.join(args.build, "bin", "hybridvr-benchmark")
-    if not os.path.exists(exe):
-        log("no %s: build the project first (cmake --build %s)" % (exe, args.build))
-        return 2
-    names = args.scenes.split(",") if args.scenes else list(DEFAULT_SCENES)
+def scene_files(args):
+    if args.scenes is not None:
+        names = [n for n in args.scenes.split(",") if n]
+    else:  # the default scenes, unless only extra scene files are asked for
+        names = [] if args.scene else list(QUICK_SCENES if args.quick else DEFAULT_SCENES)
     files = [os.path.join(SCENES_DIR, n + ".json") for n in names] + [os.path.abspath(s) for s in args.scene]
-    rows, skipped = [], []
-    t0 = time.time()
+    out = []
     for scene_file in files:
         if not os.path.exists(scene_file):
-            log("no scene " + scene_file)
-            return 2
+            raise SystemExit("benchmark: no scene " + scene_file)
         volume = volume_of(scene_file)
         if not os.path.exists(volume) and os.path.basename(volume) == "bench_sphere.vti":
             os.makedirs(os.path.dirname(volume), exist_ok=True)
             make_sphere(volume)
         if not os.path.exists(volume):
             log("skipping %s: %s is missing (run Utilities/prepare_data.py)" % (scene_file, volume))
-            skipped.append(scene_file)
             continue
-        rows += run_scene(exe, scene_file, out_dir, args)
+        out.append(scene_file)
+    return out
+
+
+# ----------------------------------------------------------------------------- main
+def parse_args(argv):
+    p = argparse.ArgumentParser(description="hybridvr benchmark: frame time and error, camera moving")
+    p.add_argument("--build", default=os.path.join(ROOT, "build"), help="build directory")
+    p.add_argument("--out", help="results directory (default <build>/benchmark, quick: "
+                   "<build>/benchmark-quick)")
+    p.add_argument("--cache", help="reference and peer-volume cache (default <build>/benchmark-cache)")
+    p.add_argument("--quick", action="store_true",
+                   help="a few minutes: %s at 256x256, fewer configurations, 2 rounds" % ", ".join(QUICK_SCENES))
+    p.add_argument("--scenes", help="comma-separated scene names of Testing/Benchmark/scenes")
+    p.add_argument("--scene", action="append", default=[],
+                   help="a scene file (repeatable; without --scenes, only these)")
+    p.add_argument("--configs", help='JSON {"cxx": [...], "peer": [...]}: the configurations of '
+                   "hybridvr-benchmark and of the peer instead of the built-in lists")
+    p.add_argument("--sizes", help="comma-separated image edges (default 256,512; quick 256)")
+    p.add_argument("--frames", type=int, default=6, help="timed frames per configuration and round")
+    p.add_argument("--warmup", type=int, default=2, help="warm-up frames (moving) per round")
+    p.add_argument("--rounds", type=int, help="rounds (default 3, quick 2)")
+    p.add_argument("--probes", type=int, default=3, help="probe poses for the error")
+    p.add_argument("--path", default="auto", help="auto (fly when the camera is inside), orbit, fly, static")
+    p.add_argument("--peer-python", help="python of the vtk %s venv (default <build>/bench-venv)" % PEER_VTK)
+    p.add_argument("--no-peer", action="store_true", help="leave the vtk %s peers out" % PEER_VTK)
+    p.add_argument("--keep-probes", action="store_true", help="keep the raw probe images")
+    p.add_argument("--images", action="store_true", help="also save PNGs of probes and references")
+    p.add_argument("--copy-to-readme-dir", help="copy the reports there")
+    p.add_argument("--no-copy", action="store_true", help="copy nothing into the source tree")
+    p.add_argument("--report-only", nargs="+", metavar="ROWS.jsonl",
+                   help="make the reports from existing rows, run nothing")
+    args = p.parse_args(argv)
+    args.rounds = args.rounds or (2 if args.quick else 3)
+    if args.configs:
+        with open(args.configs) as f:
+            args.configs = json.load(f)
+        if set(args.configs) - {"cxx", "peer", "comment"} or "cxx" not in args.configs:
+            p.error('--configs: expected {"cxx": [...], "peer": [...]}')
+        args.configs.setdefault("peer", [])
+    args.mode = "quick" if args.quick else "full"
+    sizes = args.sizes or ("256" if args.quick else "256,512")
+    args.sizes = [int(s) for s in sizes.split(",") if s]
+    args.out = os.path.abspath(args.out or os.path.join(
+        args.build, "benchmark-quick" if args.quick else "benchmark"))
+    args.cache = os.path.abspath(args.cache or os.path.join(args.build, "benchmark-cache"))
+    return args
+
+
+def publish(args, meta, lines, files):
+    print("\n".join(bench_report.meta_lines(meta)))
+    print("\n".join(lines))
+    print("results: " + args.out)
+    copy_dir = None if args.no_copy else args.copy_to_readme_dir or (
+        None if (args.quick or args.report_only) else os.path.join(HERE, "results"))
+    if copy_dir:
+        os.makedirs(copy_dir, exist_ok=True)
+        for name in files:
+            if name != "results.json":  # the rows stay in the build tree
+                shutil.copyfile(os.path.join(args.out, name), os.path.join(copy_dir, name))
+        print("copied %s to %s" % (", ".join(n for n in files if n != "results.json"), copy_dir))
+
+
+def main(argv):
+    args = parse_args(argv)
+    notes = []
+    if args.report_only:
+        rows = [r for f in args.report_only for r in read_rows(f)]
+        if not rows:
+            log("no rows in " + ", ".join(args.report_only))
+            return 1
+        meta, lines, files = bench_report.report(rows, args.out, "rows", notes, DEFAULT_SCENES)
+        publish(args, meta, lines, files)
+        return 0
+    exe = os.path.join(args.build, "bin", "hybridvr-benchmark")
+    if not os.path.exists(exe):
+        log("no %s: build the project first (cmake --build %s)" % (exe, args.build))
+        return 2
+    if args.no_peer:
+        args.peer_python = None
+        notes.append("vtk %s peers left out (--no-peer)" % PEER_VTK)
+    else:
+        args.peer_python = args.peer_python or default_peer_python(args.build)
+        why = check_peer(args.peer_python)
+        if why:
+            notes.append("vtk %s peers SKIPPED: %s" % (PEER_VTK, why))
+            log(notes[-1])
+            args.peer_python = None
+    rows = []
+    t0 = time.time()
+    for size in args.sizes:
+        for scene_file in scene_files(args):
+            rows += run_scene(exe, scene_file, size, args, notes)
     log("all scenes in %.0f s" % (time.time() - t0))
+    notes.append("wall time of the run: %.0f s" % (time.time() - t0))
     if not rows:
         log("no results")
         return 1
-    report(rows, out_dir, args, copy_dir)
+    meta, lines, files = bench_report.report(rows, args.out, args.mode, notes, DEFAULT_SCENES)
+    publish(args, meta, lines, files)
     return 0 if all(r.get("status") == "ok" for r in rows) else 1
 
 
