@@ -3,7 +3,8 @@
 #   bash Utilities/run.sh demo    # install, build, render the demo volume headless, print statistics
 #   bash Utilities/run.sh test    # install, build, run the whole test suite (ctest)
 #   bash Utilities/run.sh build   # install and build only
-#   bash Utilities/run.sh bench   # install, build, run the benchmark (long)
+#   bash Utilities/run.sh bench   # install, build, set up the vtk 9.7.2 peer, run the benchmark
+#                                 # (under an hour; bench --quick: a few minutes)
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${HYBRIDVR_BUILD_DIR:-$ROOT/build}"
@@ -33,6 +34,8 @@ case "$cmd" in
     ctest --output-on-failure -j "$JOBS" --timeout 600
     ;;
   bench)
+    # The vtk 9.7.2 peer's venv (the benchmark skips those peers, and says so, without it).
+    bash "$ROOT/Utilities/setup_bench.sh" "$BUILD" || echo "run.sh: no vtk 9.7.2 peer venv; the benchmark will skip those peers"
     /usr/bin/python3 "$ROOT/Testing/Benchmark/benchmark.py" --build "$BUILD" "${@:2}"
     ;;
   *) echo "usage: run.sh demo|test|build|bench" >&2; exit 2 ;;
