@@ -209,6 +209,7 @@ def aggregate(rows):
              "max_round_ms": max(round_medians) if round_medians else None,
              "p25_ms": percentile(times, 0.25), "p75_ms": percentile(times, 0.75),
              "min_ms": min(times) if times else None, "frames_timed": len(times),
+             "first_frame_ms": median((r.get("warmup_ms") or [None])[0] for r in rs),
              "rmse": em.get("rmse"), "rmse_max": em.get("rmse_max"),
              "rmse_probes": em.get("rmse_probes"), "max_abs": em.get("max_abs"),
              "rmse_8bit": em.get("rmse_8bit"), "probe_frames": em.get("probe_frames"),
@@ -331,7 +332,9 @@ def meta_of(rows, mode, notes):
     peer = next((r for r in rows if r.get("process") == "peer_vtk.py"), None)
     loads = [r["load_average_1min"] for r in rows if finite(r.get("load_average_1min"))]
     first = rows[0] if rows else {}
-    path = first.get("path") or {}
+    by_size = {}
+    for r in rows:
+        by_size.setdefault(size_of(r), r)
     return {
         "date": datetime.datetime.now().isoformat(timespec="seconds"),
         "machine": cxx.get("machine", platform.node()),
@@ -342,14 +345,16 @@ def meta_of(rows, mode, notes):
         "peer_gl_renderer": peer.get("gl_renderer") if peer else None,
         "mode": mode,
         "sizes": sorted({size_of(r) for r in rows}, key=lambda s: int(s.split("x")[0])),
-        "schedule": "%s rounds x (%s warm-up + %s timed frames) per configuration, interleaved: "
-                    "round r of every configuration of every process before round r+1 of any" % (
-                        first.get("rounds"), first.get("warmup_frames"), first.get("frames")),
+        "schedule": "; ".join(
+            "%s: %s rounds x (%s warm-up + %s timed frames)" % (size, r.get("rounds"),
+                                                               r.get("warmup_frames"), r.get("frames"))
+            for size, r in sorted(by_size.items(), key=lambda kv: int(kv[0].split("x")[0]))) +
+            " per configuration, interleaved: round r of every configuration of every process "
+            "before round r+1 of any",
         "paths": sorted({"%s (step %s, swing %s deg)" % ((r.get("path") or {}).get("kind"),
                                                           (r.get("path") or {}).get("step"),
                                                           (r.get("path") or {}).get("swing_degrees"))
                          for r in rows}),
-        "path_example": path,
         "load_average": ("1-min load average during the run %.1f to %.1f (median %.1f)" % (
             min(loads), max(loads), median(loads)) if loads else "load average unknown"),
         "notes": list(notes),
@@ -516,13 +521,15 @@ def goal_lines(groups, keys):
 
 def config_table(group):
     out = ["| mapper | configuration | sd (vox) | ms [round medians min-max] | p25-p75 ms | "
-           "frames | RMSE pooled | worst probe | RMSE vs 8-bit ref | max abs | status |",
-           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+           "frames | first frame ms | RMSE pooled | worst probe | RMSE vs 8-bit ref | max abs | "
+           "status |",
+           "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for c in group:
-        out.append("| %s | %s | %g | %s | %s-%s | %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %s | %s | %g | %s | %s-%s | %s | %s | %s | %s | %s | %s | %s |" % (
             family_name(c["family"]), c["variant"] or c["label"],
             round(c["sample_distance_factor"], 4), ms_range(c), fmt_ms(c["p25_ms"]),
-            fmt_ms(c["p75_ms"]), c["frames_timed"], fmt(c["rmse"], "%.2e"),
+            fmt_ms(c["p75_ms"]), c["frames_timed"], fmt_ms(c.get("first_frame_ms")),
+            fmt(c["rmse"], "%.2e"),
             fmt(c["rmse_max"], "%.2e"), fmt(c["rmse_8bit"], "%.2e"), fmt(c["max_abs"], "%.3f"),
             c["status"] if c["status"] == "ok" else "FAILED: %s" % c["error"]))
     return out
@@ -566,7 +573,8 @@ def write_results_md(path, groups, keys, meta):
 
 CSV_COLUMNS = ["scene", "size", "family", "label", "variant", "sample_distance",
                "sample_distance_factor", "status", "rounds", "frames_timed", "median_ms",
-               "min_round_ms", "max_round_ms", "p25_ms", "p75_ms", "min_ms", "rmse", "rmse_max",
+               "min_round_ms", "max_round_ms", "p25_ms", "p75_ms", "min_ms", "first_frame_ms",
+               "rmse", "rmse_max",
                "rmse_8bit", "max_abs", "stage_frame_ms"] + ["stage_%s_ms" % s for s in STAGES] + [
                "gpu_timer_slab_ms", "gpu_timer_hole_filling_ms", "rays", "hole_rays",
                "predicted_saturated", "gpu_samples", "error"]

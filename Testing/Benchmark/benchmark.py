@@ -55,27 +55,32 @@ def log(msg):
 
 
 # ----------------------------------------------------------------------------- configurations
-def peer_sample_distances(quick):
-    return [1.0, 2.0, 4.0] if quick else [0.5, 1.0, 2.0, 4.0, 8.0]
+def peer_sample_distances(quick, size):
+    """VTK's mappers: 0.5, 1, 2, 4 voxels and 8 for the front (from 512x512 up without 0.5,
+    their slowest setting, which is never the worst case for the hybrid mapper: see the
+    summary's tables at 256x256)."""
+    if quick:
+        return [1.0, 2.0, 4.0]
+    return [0.5, 1.0, 2.0, 4.0, 8.0] if size < 512 else [1.0, 2.0, 4.0, 8.0]
 
 
 def hybrid_configs(quick, size):
     """The hybrid mapper: the default configuration over a sweep of sample distances, then knob
-    variants (keys of hybridvrBenchmarkConfig.cxx's table) at a fine and a coarse distance."""
+    variants (keys of hybridvrBenchmarkConfig.cxx's table) each at the distances given."""
     if quick:
-        sweep, variants, at = [1.0, 2.0, 4.0, 8.0], [{"hp": False}], [2.0]
+        sweep, variants = [1.0, 2.0, 4.0, 8.0], [({"hp": False}, [2.0])]
     elif size >= 512:
         sweep = [0.5, 1.0, 2.0, 4.0, 8.0, 16.0]
-        variants, at = [{"hp": False}, {"sync": True}], [1.0, 4.0]
+        variants = [({"hp": False}, [1.0, 4.0]), ({"sync": True}, [2.0])]
     else:
         sweep = [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0]
-        variants = [{"hp": False}, {"n": 8}, {"n": 128}, {"tile": 256}, {"sync": True}]
-        at = [1.0, 4.0]
+        variants = [({"hp": False}, [1.0, 4.0]), ({"sync": True}, [1.0, 4.0]), ({"n": 8}, [2.0]),
+                    ({"n": 128}, [2.0]), ({"tile": 256}, [2.0])]
     rows = [{"mapper": "hybrid", "sdf": s} for s in sweep]
-    for sdf in at:
-        for v in variants:
+    for knobs, distances in variants:
+        for sdf in distances:
             c = {"mapper": "hybrid"}
-            c.update(v)
+            c.update(knobs)
             c["sdf"] = sdf
             rows.append(c)
     return rows
@@ -87,14 +92,24 @@ def cxx_configs(quick, size, override=None):
         return override["cxx"]
     rows = hybrid_configs(quick, size)
     for mapper in ("vtk-gpu", "vtk-cpu"):
-        rows += [{"mapper": mapper, "sdf": s} for s in peer_sample_distances(quick)]
+        rows += [{"mapper": mapper, "sdf": s} for s in peer_sample_distances(quick, size)]
     return rows
 
 
-def peer_configs(quick, override=None):
+def schedule_for(size, args):
+    """Frames of one round: 2 warm-up (moving) and 6 timed at 256x256, 4 timed from 512x512 up
+    (the same for every configuration of a scene and size, so that all see the same poses);
+    3 rounds (quick: 2). --warmup, --frames and --rounds set them for every size."""
+    return {"warmup": 2 if args.warmup is None else args.warmup,
+            "frames": args.frames or (6 if size < 512 else 4),
+            "rounds": args.rounds or (2 if args.quick else 3)}
+
+
+def peer_configs(quick, size, override=None):
     if override is not None:
         return override["peer"]
-    return [{"mapper": m, "sdf": s} for m in ("vtk-gpu", "vtk-cpu") for s in peer_sample_distances(quick)]
+    return [{"mapper": m, "sdf": s} for m in ("vtk-gpu", "vtk-cpu")
+            for s in peer_sample_distances(quick, size)]
 
 
 # ----------------------------------------------------------------------------- the peer's venv
@@ -184,11 +199,10 @@ def run_scene(exe, scene_file, size, args, notes):
     os.makedirs(rows_dir, exist_ok=True)
     os.makedirs(probe_dir, exist_ok=True)
     base = os.path.join(rows_dir, tag)
-    schedule = {"warmup": args.warmup, "frames": args.frames, "rounds": args.rounds,
-                "probes": args.probes}
+    schedule = dict(schedule_for(size, args), probes=args.probes)
     cfg = dict(comment="benchmark.py %s run" % args.mode,
                configs=cxx_configs(args.quick, size, args.configs), **schedule)
-    peer_list = peer_configs(args.quick, args.configs) if args.peer_python is not None else []
+    peer_list = peer_configs(args.quick, size, args.configs) if args.peer_python is not None else []
     with open(base + ".config.json", "w") as f:
         json.dump(cfg, f, indent=1)
     cmd = [exe, scene_file, "--config", base + ".config.json", "--output", base + ".jsonl",
@@ -228,7 +242,7 @@ def run_scene(exe, scene_file, size, args, notes):
             notes.append("%s: the vtk %s peer did not start: %s" % (tag, PEER_VTK, e))
             log(notes[-1])
     log("%s: set up in %.0f s" % (tag, time.time() - t0))
-    for r in range(args.rounds):
+    for r in range(schedule["rounds"]):
         for p in (procs if r % 2 == 0 else procs[::-1]):  # alternate who goes first
             if p.alive:
                 try:
@@ -319,8 +333,9 @@ def parse_args(argv):
     p.add_argument("--configs", help='JSON {"cxx": [...], "peer": [...]}: the configurations of '
                    "hybridvr-benchmark and of the peer instead of the built-in lists")
     p.add_argument("--sizes", help="comma-separated image edges (default 256,512; quick 256)")
-    p.add_argument("--frames", type=int, default=6, help="timed frames per configuration and round")
-    p.add_argument("--warmup", type=int, default=2, help="warm-up frames (moving) per round")
+    p.add_argument("--frames", type=int,
+                   help="timed frames per configuration and round (default 6; 4 from 512x512 up)")
+    p.add_argument("--warmup", type=int, help="warm-up frames (moving) per round (default 2)")
     p.add_argument("--rounds", type=int, help="rounds (default 3, quick 2)")
     p.add_argument("--probes", type=int, default=3, help="probe poses for the error")
     p.add_argument("--path", default="auto", help="auto (fly when the camera is inside), orbit, fly, static")
@@ -333,7 +348,6 @@ def parse_args(argv):
     p.add_argument("--report-only", nargs="+", metavar="ROWS.jsonl",
                    help="make the reports from existing rows, run nothing")
     args = p.parse_args(argv)
-    args.rounds = args.rounds or (2 if args.quick else 3)
     if args.configs:
         with open(args.configs) as f:
             args.configs = json.load(f)

@@ -62,6 +62,12 @@ Knob ChoiceKnob(const char* key, const char* alias, std::vector<std::string> cho
   return MakeKnob(key, alias, Knob::CHOICE, 0, hi, set, get, std::move(choices));
 }
 
+// "configuration key \"sd\"", or "option --frames" for the command line's numbers.
+std::string Named(const std::string& key)
+{
+  return !key.empty() && key[0] == '-' ? "option " + key : "configuration key \"" + key + "\"";
+}
+
 std::string FormatNumber(double v)
 {
   std::ostringstream os;
@@ -123,7 +129,7 @@ bool ParseBool(const std::string& key, const Json& v)
     if (s == "0" || s == "false" || s == "off" || s == "no")
       return false;
   }
-  throw UsageError("configuration key \"" + key + "\" must be a boolean, got " + v.dump());
+  throw UsageError(Named(key) + " must be a boolean, got " + v.dump());
 }
 
 double ParseNumber(const std::string& key, const Json& v, double lo, double hi)
@@ -140,17 +146,17 @@ double ParseNumber(const std::string& key, const Json& v, double lo, double hi)
     d = std::strtod(s.c_str(), &end);
     if (s.empty() || *end != '\0')
     {
-      throw UsageError("configuration key \"" + key + "\" must be a number, got \"" + s + "\"");
+      throw UsageError(Named(key) + " must be a number, got \"" + s + "\"");
     }
   }
   else
   {
-    throw UsageError("configuration key \"" + key + "\" must be a number, got " + v.dump());
+    throw UsageError(Named(key) + " must be a number, got " + v.dump());
   }
   if (!(d >= lo && d <= hi))
   {
     std::ostringstream os;
-    os << "configuration key \"" << key << "\" must be in [" << lo << ", " << hi << "], got " << d;
+    os << Named(key) << " must be in [" << lo << ", " << hi << "], got " << d;
     throw UsageError(os.str());
   }
   return d;
@@ -161,7 +167,7 @@ int ParseInt(const std::string& key, const Json& v, int lo, int hi)
   const double d = ParseNumber(key, v, lo, hi);
   if (d != std::floor(d))
   {
-    throw UsageError("configuration key \"" + key + "\" must be an integer, got " + v.dump());
+    throw UsageError(Named(key) + " must be an integer, got " + v.dump());
   }
   return static_cast<int>(d);
 }
