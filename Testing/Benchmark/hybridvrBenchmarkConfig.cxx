@@ -34,8 +34,9 @@ Knob MakeKnob(const char* key, const char* alias, int kind, double lo, double hi
   return k;
 }
 
-template <typename Getter>
-Knob BoolKnob(const char* key, const char* alias, void (HybridMapper::*set)(bool), Getter get)
+// T: bool, or vtkTypeBool for a setter made with an int flag.
+template <typename T, typename Getter>
+Knob BoolKnob(const char* key, const char* alias, void (HybridMapper::*set)(T), Getter get)
 {
   return MakeKnob(key, alias, Knob::BOOL, 0, 1, set, get);
 }
@@ -82,24 +83,19 @@ std::string FormatNumber(double v)
 // choices, setter, getter). Keep keys snake_case; the rows name knobs by key.
 const std::vector<Knob>& HybridKnobs()
 {
+  using M = vtkHybridVolumeRayCastMapper;
   static const std::vector<Knob> knobs = {
-    IntKnob("slab_steps", "n", 1, 1 << 20, &HybridMapper::SetSlabSteps, &HybridMapper::GetSlabSteps),
-    IntKnob("tile_size", "tile", 8, 4096, &HybridMapper::SetTileSize, &HybridMapper::GetTileSize),
-    BoolKnob("hole_prediction", "hp", &HybridMapper::SetHolePrediction, &HybridMapper::GetHolePrediction),
-    BoolKnob("empty_space_skipping", "ess", &HybridMapper::SetEmptySpaceSkipping,
-      &HybridMapper::GetEmptySpaceSkipping),
-    BoolKnob("auto_balance", "ab", &HybridMapper::SetAutoBalance, &HybridMapper::GetAutoBalance),
-    IntKnob("macro_cell_size", "mcs", 1, 256, &HybridMapper::SetMacroCellSize,
-      &HybridMapper::GetMacroCellSize),
-    NumberKnob("opacity_threshold", "ot", 0, 1, &HybridMapper::SetOpacityThreshold,
-      &HybridMapper::GetOpacityThreshold),
-    BoolKnob("use_jittering", "jitter", &HybridMapper::SetUseJittering, &HybridMapper::GetUseJittering),
-    BoolKnob("synchronize_stages", "sync", &HybridMapper::SetSynchronizeStages,
-      &HybridMapper::GetSynchronizeStages),
-    BoolKnob("verify_prediction", "verify", &HybridMapper::SetVerifyPrediction,
-      &HybridMapper::GetVerifyPrediction),
-    ChoiceKnob("hole_fill", "", { "points", "pixels" }, &HybridMapper::SetHoleFillMode,
-      &HybridMapper::GetHoleFillMode),
+    IntKnob("slab_steps", "n", 1, 1 << 20, &M::SetSlabSteps, &M::GetSlabSteps),
+    IntKnob("tile_size", "tile", 8, 4096, &M::SetTileSize, &M::GetTileSize),
+    BoolKnob("hole_prediction", "hp", &M::SetHolePrediction, &M::GetHolePrediction),
+    BoolKnob("empty_space_skipping", "ess", &M::SetEmptySpaceSkipping, &M::GetEmptySpaceSkipping),
+    BoolKnob("auto_balance", "ab", &M::SetAutoBalance, &M::GetAutoBalance),
+    IntKnob("macro_cell_size", "mcs", 1, 256, &M::SetMacroCellSize, &M::GetMacroCellSize),
+    NumberKnob("opacity_threshold", "ot", 0, 1, &M::SetOpacityThreshold, &M::GetOpacityThreshold),
+    BoolKnob("use_jittering", "jitter", &M::SetUseJittering, &M::GetUseJittering),
+    BoolKnob("synchronize_stages", "sync", &M::SetSynchronizeStages, &M::GetSynchronizeStages),
+    BoolKnob("verify_prediction", "verify", &M::SetVerifyPrediction, &M::GetVerifyPrediction),
+    ChoiceKnob("hole_fill", "", { "points", "pixels" }, &M::SetHoleFillMode, &M::GetHoleFillMode),
   };
   return knobs;
 }
@@ -246,8 +242,9 @@ std::string Config::MakeLabel(double sampleDistance) const
           : v.is_boolean() ? std::string(v.get<bool>() ? "1" : "0")
                            : FormatNumber(knob.second));
   }
-  label += this->SampleDistanceFactor > 0 ? " sd=" + FormatNumber(this->SampleDistanceFactor) + "vox"
-                                          : " sd=" + FormatNumber(sampleDistance);
+  label += this->SampleDistanceFactor > 0
+    ? " sd=" + FormatNumber(this->SampleDistanceFactor) + "vox"
+    : " sd=" + FormatNumber(sampleDistance);
   return label;
 }
 
@@ -325,8 +322,8 @@ Config ParseConfig(const Json& object)
   }
   if (c.Mapper != "hybrid" && !hybridKeys.empty())
   {
-    throw UsageError("configuration key \"" + hybridKeys.front() + "\" is for the hybrid mapper only: " +
-      object.dump());
+    throw UsageError("configuration key \"" + hybridKeys.front() +
+      "\" is for the hybrid mapper only: " + object.dump());
   }
   if (c.SampleDistance > 0 && c.SampleDistanceFactor > 0)
   {
