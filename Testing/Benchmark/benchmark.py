@@ -291,6 +291,23 @@ def make_sphere(path):
     os.replace(path + ".part.vti", path)
 
 
+def synthetic_scene(scene_file, args):
+    """The analytic sphere is made, not shipped: written into the build tree (never into the
+    shared data/ folder), and the scene copied beside the rows with its volume path pointing there."""
+    volume = os.path.join(args.build, "benchmark-data", "bench_sphere.vti")
+    if not os.path.exists(volume):
+        os.makedirs(os.path.dirname(volume), exist_ok=True)
+        make_sphere(volume)
+    with open(scene_file) as f:
+        scene = json.load(f)
+    scene["volume"]["file"] = volume
+    copy = os.path.join(args.out, "scenes", os.path.basename(scene_file))
+    os.makedirs(os.path.dirname(copy), exist_ok=True)
+    with open(copy, "w") as f:
+        json.dump(scene, f, indent=1)
+    return copy, volume
+
+
 def volume_of(scene_file):
     with open(scene_file) as f:
         s = json.load(f)
@@ -309,8 +326,7 @@ def scene_files(args):
             raise SystemExit("benchmark: no scene " + scene_file)
         volume = volume_of(scene_file)
         if not os.path.exists(volume) and os.path.basename(volume) == "bench_sphere.vti":
-            os.makedirs(os.path.dirname(volume), exist_ok=True)
-            make_sphere(volume)
+            scene_file, volume = synthetic_scene(scene_file, args)
         if not os.path.exists(volume):
             log("skipping %s: %s is missing (run Utilities/prepare_data.py)" % (scene_file, volume))
             continue
@@ -355,6 +371,7 @@ def parse_args(argv):
             p.error('--configs: expected {"cxx": [...], "peer": [...]}')
         args.configs.setdefault("peer", [])
     args.mode = "quick" if args.quick else "full"
+    args.build = os.path.abspath(args.build)
     sizes = args.sizes or ("256" if args.quick else "256,512")
     args.sizes = [int(s) for s in sizes.split(",") if s]
     args.out = os.path.abspath(args.out or os.path.join(
