@@ -691,7 +691,7 @@ def report(rows, out_dir, mode, notes=(), scenes_in_order=()):
         if write_plot(os.path.join(out_dir, name), groups, keys, size, meta):
             plots.append(os.path.join(out_dir, name))
     with open(os.path.join(out_dir, "results.json"), "w") as f:
-        json.dump({"meta": meta, "configs": configs}, f, indent=1)
+        json.dump({"meta": meta, "configs": configs}, f, separators=(",", ":"))
     write_csv(os.path.join(out_dir, "results.csv"), configs)
     write_results_md(os.path.join(out_dir, "results.md"), groups, keys, meta)
     lines = write_summary(os.path.join(out_dir, "summary.md"), groups, keys, meta, plots)

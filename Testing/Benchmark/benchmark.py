@@ -19,7 +19,7 @@ Writes to --out (default <build>/benchmark/, quick: <build>/benchmark-quick/):
   results.json, results.csv, results.md    every configuration, rounds combined
   summary.md                               headline table (for the README), goals, per-scene tables
   plot.png (first size), plot-<size>.png   Pareto fronts of the five mappers, one panel per scene
-and, for a full run, copies summary.md, results.md, results.csv and the plots to
+and, for a full run, copies summary.md, results.md, results.csv, results.json and the plots to
 Testing/Benchmark/results (a --quick run only with --copy-to-readme-dir). References and the
 peer's volumes are cached in --cache (default <build>/benchmark-cache) across runs (quick and full
 runs share the references of their common scenes and poses).
@@ -386,12 +386,11 @@ def publish(args, meta, lines, files):
     print("results: " + args.out)
     copy_dir = None if args.no_copy else args.copy_to_readme_dir or (
         None if (args.quick or args.report_only) else os.path.join(HERE, "results"))
-    if copy_dir:
+    if copy_dir:  # the rows themselves stay in the build tree
         os.makedirs(copy_dir, exist_ok=True)
         for name in files:
-            if name != "results.json":  # the rows stay in the build tree
-                shutil.copyfile(os.path.join(args.out, name), os.path.join(copy_dir, name))
-        print("copied %s to %s" % (", ".join(n for n in files if n != "results.json"), copy_dir))
+            shutil.copyfile(os.path.join(args.out, name), os.path.join(copy_dir, name))
+        print("copied %s to %s" % (", ".join(files), copy_dir))
 
 
 def main(argv):
