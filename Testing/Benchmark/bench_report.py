@@ -442,6 +442,28 @@ def headline_table(groups, keys):
     return out
 
 
+def family_table(groups, keys):
+    """Per scene and size, each peer mapper's worst ratio over its configurations."""
+    fams = sorted({m["peer"]["family"] for k in keys for m in groups[k]["analysis"]["matches"]},
+                  key=family_order)
+    if not fams:
+        return []
+    out = ["| scene | size | " + " | ".join(family_name(f) for f in fams) + " |",
+           "|---|---|" + "---:|" * len(fams)]
+    for key in keys:
+        cells = []
+        for f in fams:
+            ms = [m for m in groups[key]["analysis"]["matches"] if m["peer"]["family"] == f]
+            if not ms:
+                cells.append("-")
+                continue
+            w = min(ms, key=lambda m: -1.0 if m["ratio"] is None else m["ratio"])
+            cells.append("%s at sd=%g" % (ratio_text(w["ratio"]),
+                                          round(w["peer"]["sample_distance_factor"], 4)))
+        out.append("| %s | %s | %s |" % (key[0], key[1], " | ".join(cells)))
+    return out
+
+
 def peer_table(a):
     out = ["| peer configuration | peer ms [rounds] | peer RMSE (worst probe) | fastest hybrid at "
            "<= error | hybrid ms [rounds] | hybrid RMSE (worst probe) | ratio [conservative] | "
@@ -541,6 +563,8 @@ def write_summary(path, groups, keys, meta, plots):
     out += ["Plots: " + ", ".join("[%s](%s)" % (os.path.basename(p), os.path.basename(p)) for p in plots),
             "", "## Headline (paste into the README)", ""]
     out += headline_table(groups, keys)
+    out += ["", "Worst ratio against each peer mapper (over its sample distances; > 1: the hybrid "
+            "mapper is faster at equal or lower error):", ""] + family_table(groups, keys)
     out += ["", "## Goals of issue 7", ""] + goal_lines(groups, keys)
     for key in keys:
         a = groups[key]["analysis"]
