@@ -691,7 +691,8 @@ def write_plot(path, groups, keys, size, meta):
                  "frame time\nbars: smallest to largest round median; numbers: sample distance in "
                  "voxels; dotted: 8-bit rounding floor\n%s; %s" % (
                      meta["mode"], size, meta["gl_renderer"], meta["machine"]), fontsize=8)
-    fig.tight_layout(rect=(0, 0.07 if cols > 1 else 0.1, 1, 0.9))
+    height = 4.0 * nrows + 1.2
+    fig.tight_layout(rect=(0, 0.5 / height, 1, 1 - 0.75 / height))
     fig.savefig(path, dpi=100)
     plt.close(fig)
     return path

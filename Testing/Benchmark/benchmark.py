@@ -380,6 +380,21 @@ def parse_args(argv):
     return args
 
 
+def run_notes(row_files):
+    """The mode ("full", "quick") and notes of the run that left these rows (run-notes.json
+    beside them), for --report-only."""
+    modes, notes = set(), []
+    for d in sorted({os.path.dirname(os.path.abspath(f)) for f in row_files}):
+        try:
+            with open(os.path.join(d, "run-notes.json")) as f:
+                doc = json.load(f)
+            modes.add(doc["mode"])
+            notes += [n for n in doc["notes"] if n not in notes]
+        except (OSError, ValueError, KeyError):
+            modes.add("rows")
+    return "+".join(sorted(modes)), notes
+
+
 def publish(args, meta, lines, files):
     print("\n".join(bench_report.meta_lines(meta)))
     print("\n".join(lines))
@@ -401,7 +416,8 @@ def main(argv):
         if not rows:
             log("no rows in " + ", ".join(args.report_only))
             return 1
-        meta, lines, files = bench_report.report(rows, args.out, "rows", notes, DEFAULT_SCENES)
+        mode, notes = run_notes(args.report_only)
+        meta, lines, files = bench_report.report(rows, args.out, mode, notes, DEFAULT_SCENES)
         publish(args, meta, lines, files)
         return 0
     exe = os.path.join(args.build, "bin", "hybridvr-benchmark")
@@ -425,6 +441,9 @@ def main(argv):
             rows += run_scene(exe, scene_file, size, args, notes)
     log("all scenes in %.0f s" % (time.time() - t0))
     notes.append("wall time of the run: %.0f s" % (time.time() - t0))
+    os.makedirs(os.path.join(args.out, "rows"), exist_ok=True)
+    with open(os.path.join(args.out, "rows", "run-notes.json"), "w") as f:
+        json.dump({"mode": args.mode, "notes": notes}, f, indent=1)
     if not rows:
         log("no results")
         return 1
