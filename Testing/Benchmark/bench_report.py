@@ -35,7 +35,8 @@ import platform
 EIGHT_BIT_FLOOR = 1.0 / (255.0 * math.sqrt(12.0))  # RMSE of 8-bit rounding on a smooth image
 STAGES = ["ray_determination", "upload", "slab", "hole_prediction", "hole_filling", "composite"]
 COUNTERS = ["rays", "hole_candidates", "hole_rays", "predicted_saturated", "gpu_samples",
-            "slab_samples", "hole_samples", "skipped_samples", "tiles_drawn", "slab_steps"]
+            "slab_samples", "hole_samples", "skipped_samples", "tiles_drawn", "slab_steps",
+            "slab_steps_used", "packets"]
 SD_KEYS = ("mapper", "label", "sd", "sdf", "sample_distance", "sample_distance_factor")
 
 
@@ -156,21 +157,37 @@ def knob_variant(c):
     return " ".join(parts) or "default"
 
 
+def keys_of(dicts):
+    keys = []
+    for d in dicts:
+        for k in (d or {}):
+            if k not in keys:
+                keys.append(k)
+    return keys
+
+
 def stage_summary(frames):
-    """Medians over a configuration's timed frames of the hybrid mapper's statistics."""
+    """Medians over a configuration's timed frames of the hybrid mapper's statistics: every key
+    of stages_ms and gpu_timer_ms, the top-level times and COUNTERS, and, where the mapper
+    reports its per-stage decisions ("stages": {name: {ran, cost_ms, gain_ms, ...}}), how many
+    frames ran each stage and its median cost and gain."""
     if not frames:
         return None
-    out = {"frame_ms": median(f.get("frame_ms") for f in frames), "stages_ms": {}, "gpu_timer_ms": {}}
+    out = {"frames": len(frames)}
+    for k in ("frame_ms", "gpu_frame_ms", "synchronize_ms"):
+        out[k] = median(f.get(k) for f in frames)
     for group in ("stages_ms", "gpu_timer_ms"):
-        keys = []
-        for f in frames:
-            for k in (f.get(group) or {}):
-                if k not in keys:
-                    keys.append(k)
-        for k in keys:
-            out[group][k] = median((f.get(group) or {}).get(k) for f in frames)
+        out[group] = {k: median((f.get(group) or {}).get(k) for f in frames)
+                      for k in keys_of(f.get(group) for f in frames)}
     for k in COUNTERS:
         out[k] = median(f.get(k) for f in frames)
+    decisions = [f.get("stages") for f in frames if isinstance(f.get("stages"), dict)]
+    out["decisions"] = {}
+    for name in keys_of(decisions):
+        ds = [d[name] for d in decisions if isinstance(d.get(name), dict)]
+        out["decisions"][name] = {"ran": sum(1 for d in ds if d.get("ran")), "of": len(ds),
+                                  "cost_ms": median(d.get("cost_ms") for d in ds),
+                                  "gain_ms": median(d.get("gain_ms") for d in ds)}
     skipped = sorted({f.get("hole_prediction_skipped") or "" for f in frames})
     out["hole_prediction_skipped"] = [s for s in skipped if s] or []
     out["passes"] = frames[-1].get("passes")
@@ -504,19 +521,33 @@ def stage_table(a):
     rows.sort(key=lambda c: (not c["default"], c["variant"], c["sample_distance"]))
     if not rows:
         return []
-    out = ["| hybrid configuration | frame ms | mapper ms | " + " | ".join(STAGES) +
-           " | GPU timer slab / holes | rays | hole rays | predicted saturated | GPU samples | "
-           "prediction skipped |",
-           "|---|---:|---:|" + "---:|" * len(STAGES) + "---:|---:|---:|---:|---:|---|"]
+    stages = [k for k in STAGES if any(k in c["stages"]["stages_ms"] for c in rows)]
+    stages += [k for k in keys_of(c["stages"]["stages_ms"] for c in rows) if k not in stages]
+
+    def gpu(s):
+        if finite(s.get("gpu_frame_ms")):
+            return fmt_ms(s["gpu_frame_ms"])
+        g = s.get("gpu_timer_ms") or {}
+        return "%s / %s" % (fmt_ms(g.get("slab")), fmt_ms(g.get("hole_filling"))) if g else "-"
+
+    def decisions(s):
+        d = s.get("decisions") or {}
+        return ", ".join("%s %d/%d" % (k, v["ran"], v["of"]) for k, v in d.items()) or "-"
+
+    out = ["| hybrid configuration | frame ms | mapper ms | " + " | ".join(stages) +
+           " | GPU ms (timer) | rays | hole rays | predicted saturated | GPU samples | N used | "
+           "stages run (frames) | prediction skipped |",
+           "|---|---:|---:|" + "---:|" * len(stages) + "---:|---:|---:|---:|---:|---:|---|---|"]
     for c in rows:
         s = c["stages"]
-        g = s.get("gpu_timer_ms") or {}
-        out.append("| %s | %s | %s | %s | %s / %s | %s | %s | %s | %s | %s |" % (
+        out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             short(c), fmt_ms(c["median_ms"]), fmt_ms(s.get("frame_ms")),
-            " | ".join(fmt_ms(s["stages_ms"].get(k)) for k in STAGES),
-            fmt_ms(g.get("slab")), fmt_ms(g.get("hole_filling")), fmt_count(s.get("rays")),
-            fmt_count(s.get("hole_rays")), fmt_count(s.get("predicted_saturated")),
-            fmt_count(s.get("gpu_samples")), ", ".join(s.get("hole_prediction_skipped") or []) or "-"))
+            " | ".join(fmt_ms(s["stages_ms"].get(k)) for k in stages), gpu(s),
+            fmt_count(s.get("rays")), fmt_count(s.get("hole_rays")),
+            fmt_count(s.get("predicted_saturated")), fmt_count(s.get("gpu_samples")),
+            fmt_count(s["slab_steps_used"] if finite(s.get("slab_steps_used")) else s.get("slab_steps")),
+            decisions(s),
+            ", ".join(s.get("hole_prediction_skipped") or []) or "-"))
     return out
 
 
@@ -600,7 +631,8 @@ CSV_COLUMNS = ["scene", "size", "family", "label", "variant", "sample_distance",
                "min_round_ms", "max_round_ms", "p25_ms", "p75_ms", "min_ms", "first_frame_ms",
                "rmse", "rmse_max",
                "rmse_8bit", "max_abs", "stage_frame_ms"] + ["stage_%s_ms" % s for s in STAGES] + [
-               "gpu_timer_slab_ms", "gpu_timer_hole_filling_ms", "rays", "hole_rays",
+               "gpu_timer_slab_ms", "gpu_timer_hole_filling_ms", "gpu_frame_ms", "synchronize_ms",
+               "rays", "hole_rays",
                "predicted_saturated", "gpu_samples", "error"]
 
 
@@ -616,7 +648,8 @@ def write_csv(path, configs):
                 flat["stage_%s_ms" % k] = (s.get("stages_ms") or {}).get(k)
             for k in ("slab", "hole_filling"):
                 flat["gpu_timer_%s_ms" % k] = (s.get("gpu_timer_ms") or {}).get(k)
-            for k in ("rays", "hole_rays", "predicted_saturated", "gpu_samples"):
+            for k in ("gpu_frame_ms", "synchronize_ms", "rays", "hole_rays", "predicted_saturated",
+                      "gpu_samples"):
                 flat[k] = s.get(k)
             w.writerow(["" if flat.get(k) is None else flat.get(k) for k in CSV_COLUMNS])
 
