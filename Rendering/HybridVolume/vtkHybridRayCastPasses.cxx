@@ -1094,6 +1094,19 @@ std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* 
 }
 
 //------------------------------------------------------------------------------
+std::string vtkHybridRayCastPasses::GetRendererName(vtkOpenGLRenderWindow* win)
+{
+  this->UseContext(win);
+  std::string name;
+  for (GLenum e : { GL_VENDOR, GL_RENDERER, GL_VERSION })
+  {
+    const GLubyte* s = glGetString(e);
+    name += (name.empty() ? "" : " | ") + std::string(s ? reinterpret_cast<const char*>(s) : "?");
+  }
+  return name;
+}
+
+//------------------------------------------------------------------------------
 const std::string& vtkHybridRayCastPasses::GetShaderSource(int pass) const
 {
   static const std::string none;

@@ -182,6 +182,9 @@ public:
   /// Shading / gradient-opacity values for this frame (used when those features are on).
   bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
 
+  /// GL_VENDOR, GL_RENDERER and GL_VERSION of the context (the machine the stages run on).
+  std::string GetRendererName(vtkOpenGLRenderWindow* win);
+
   /// The fragment shader source of `pass` as last compiled ("" before).
   const std::string& GetShaderSource(int pass) const;
 

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 vtkStandardNewMacro(vtkHybridStageGovernor);
 
@@ -12,6 +14,14 @@ vtkHybridStageGovernor::~vtkHybridStageGovernor() = default;
 
 namespace
 {
+// The arms governors of this process decided on, per profile and knob name.
+std::mutex LearnedMutex;
+std::map<std::string, std::map<std::string, bool>>& Learned()
+{
+  static std::map<std::string, std::map<std::string, bool>> learned;
+  return learned;
+}
+
 double Median(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
@@ -44,6 +54,27 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
   {
     this->QuietUntil = id + this->SettlingFrames; // the first frames compile and upload
   }
+  if (!this->ProfileApplied && !this->Profile.empty())
+  {
+    // Start from what this machine's other governors decided.
+    std::lock_guard<std::mutex> lock(LearnedMutex);
+    const auto found = Learned().find(this->Profile);
+    for (Knob& k : this->Knobs)
+    {
+      if (found == Learned().end())
+      {
+        break;
+      }
+      const auto arm = found->second.find(k.Name);
+      if (arm != found->second.end())
+      {
+        k.Choice = arm->second;
+        k.NeedsExploration = false;
+        k.ExploitUntil = this->QuietUntil + this->ExploitationFrames;
+      }
+    }
+    this->ProfileApplied = true;
+  }
   auto canExplore = [&](int k) { return k < static_cast<int>(eligible.size()) && eligible[k]; };
   if (this->Exploring >= 0 && !canExplore(this->Exploring))
   {
@@ -58,6 +89,7 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
     k.NeedsExploration = false;
     k.Backoff = std::min(8, 2 * k.Backoff);
     k.ExploitUntil = id + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
+    this->Learn(k);
     this->Exploring = -1;
   }
   this->FailedFast = false;
@@ -205,6 +237,7 @@ void vtkHybridStageGovernor::FinishExploration()
       // A clear loss for the other arm: look again less often (up to 8 times the period).
       k.Backoff = std::min(8, 2 * k.Backoff);
     }
+    this->Learn(k);
   }
   else
   {
@@ -215,6 +248,27 @@ void vtkHybridStageGovernor::FinishExploration()
   k.ExploitUntil = last + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
   k.NeedsExploration = false; // without measurements: retry after ExploitationFrames
   this->Exploring = -1;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::SetProfile(const std::string& profile)
+{
+  if (profile != this->Profile)
+  {
+    this->Profile = profile;
+    this->ProfileApplied = false;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::Learn(const Knob& k)
+{
+  if (this->Profile.empty())
+  {
+    return;
+  }
+  std::lock_guard<std::mutex> lock(LearnedMutex);
+  Learned()[this->Profile][k.Name] = k.Choice;
 }
 
 //------------------------------------------------------------------------------

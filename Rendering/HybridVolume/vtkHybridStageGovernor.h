@@ -82,6 +82,16 @@ public:
   /// Something changed that can change what the knobs are worth: explore them all again.
   void Invalidate();
 
+  /**
+   * What governors of this process learned on the same machine (`profile`, e.g. the GL
+   * renderer): a governor that starts with a profile takes the arms other governors of that
+   * profile last decided on (re-checking them after ExploitationFrames like any decision), so
+   * a new mapper does not spend its first frames measuring what is known. Its own decisions
+   * are added to the profile. "" (the default): no profile.
+   */
+  void SetProfile(const std::string& profile);
+  const std::string& GetProfile() const { return this->Profile; }
+
   ///@{
   /// For the statistics of a frame.
   bool IsExploring(int knob) const;
@@ -114,6 +124,7 @@ protected:
     bool Arm = false;  // that knob's arm in this frame
   };
   void FinishExploration();
+  void Learn(const Knob& k);
 
   std::vector<Knob> Knobs;
   std::deque<FrameRecord> Recent;
@@ -124,6 +135,8 @@ protected:
   bool FailedFast = false;      // the alternative of this exploration cost twice the usual
   double FailedFastGain = 0.0;
   int NextKnob = 0;
+  std::string Profile;
+  bool ProfileApplied = false;
   int ExplorationPairs = 3;
   int SettlingFrames = 3;
   long long QuietUntil = -1; // first frame that may be measured (-1: from the first Decide)

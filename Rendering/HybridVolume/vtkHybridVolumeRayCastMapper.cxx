@@ -186,6 +186,10 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     return false;
   }
   this->ReportFrameCosts(f.Window);
+  if (this->Governor->GetProfile().empty())
+  {
+    this->Governor->SetProfile(this->Passes->GetRendererName(f.Window));
+  }
   if (this->GetNumberOfInputConnections(0) > 0)
   {
     this->GetInputAlgorithm()->Update();
@@ -533,8 +537,13 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
       << f.Features.GradientOpacity << " " << this->SlabSteps;
   if (key.str() != this->SceneKey)
   {
+    // (The first scene of a mapper is no change: the governor starts from what this machine's
+    // other mappers learned, if anything.)
+    if (!this->SceneKey.empty())
+    {
+      this->Governor->Invalidate();
+    }
     this->SceneKey = key.str();
-    this->Governor->Invalidate();
   }
   // Span trimming costs a short DDA per span on the GPU and saves the steps of the dilated
   // grid's extra cells: worth it when steps are many.

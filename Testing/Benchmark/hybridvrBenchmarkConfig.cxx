@@ -96,6 +96,12 @@ const std::vector<Knob>& HybridKnobs()
     BoolKnob("synchronize_stages", "sync", &M::SetSynchronizeStages, &M::GetSynchronizeStages),
     BoolKnob("verify_prediction", "verify", &M::SetVerifyPrediction, &M::GetVerifyPrediction),
     ChoiceKnob("hole_fill", "", { "points", "pixels" }, &M::SetHoleFillMode, &M::GetHoleFillMode),
+    BoolKnob("adaptive_stages", "adaptive", &M::SetAdaptiveStages, &M::GetAdaptiveStages),
+    BoolKnob("pre_integration", "pi", &M::SetPreIntegration, &M::GetPreIntegration),
+    NumberKnob("maximum_samples_per_ray", "max_ray", 1, 16777216, &M::SetMaximumSamplesPerRay,
+      &M::GetMaximumSamplesPerRay),
+    NumberKnob("maximum_samples_per_frame", "max_frame", 1, 1e15, &M::SetMaximumSamplesPerFrame,
+      &M::GetMaximumSamplesPerFrame),
   };
   return knobs;
 }

@@ -153,6 +153,36 @@ int main()
       "an expensive alternative costs one frame (" + std::to_string(expensive) + ")");
   }
   {
+    // A profile: what one governor of this machine decided, the next one starts with (no
+    // exploration in its first frames); another profile learns on its own.
+    auto cheaperOn = [](long long, const std::vector<bool>& a) { return a[0] ? 5.0 : 10.0; };
+    vtkNew<vtkHybridStageGovernor> first;
+    first->AddKnob("k", false);
+    first->SetProfile("machine A");
+    long long id = 0;
+    Run(first, id, 30, { true }, cheaperOn);
+    Check(first->GetChoice(0), "the first governor finds the cheaper arm");
+    vtkNew<vtkHybridStageGovernor> second;
+    second->AddKnob("k", false);
+    second->SetProfile("machine A");
+    id = 0;
+    std::vector<std::vector<bool>> h;
+    Run(second, id, 20, { true }, cheaperOn, 2, &h);
+    int off = 0;
+    for (const auto& a : h)
+    {
+      off += a[0] ? 0 : 1;
+    }
+    Check(second->GetChoice(0) && off == 0 && second->GetNumberOfExplorations(0) == 0,
+      "a governor of the same machine starts with it (" + std::to_string(off) + " frames off)");
+    vtkNew<vtkHybridStageGovernor> other;
+    other->AddKnob("k", false);
+    other->SetProfile("machine B");
+    id = 0;
+    Run(other, id, 2, { true }, cheaperOn);
+    Check(!other->GetChoice(0), "another machine's governor does not");
+  }
+  {
     // A knob that does not apply is off and not explored; costs that never arrive do not
     // decide anything.
     vtkNew<vtkHybridStageGovernor> g;
