@@ -344,6 +344,18 @@ def prediction_pairs(hybrids):
 
 
 # ----------------------------------------------------------------------------- meta
+def source_revision():
+    """The project's revision the rows were measured with (git describe, '+' when modified)."""
+    import subprocess
+    here = os.path.dirname(os.path.abspath(__file__))
+    try:
+        out = subprocess.run(["git", "-C", here, "describe", "--always", "--dirty=+"],
+                             capture_output=True, text=True, timeout=10)
+        return out.stdout.strip() or "unknown"
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+
+
 def meta_of(rows, mode, notes):
     cxx = next((r for r in rows if r.get("process") == "hybridvr-benchmark"), rows[0] if rows else {})
     peer = next((r for r in rows if r.get("process") == "peer_vtk.py"), None)
@@ -354,6 +366,7 @@ def meta_of(rows, mode, notes):
         by_size.setdefault(size_of(r), r)
     return {
         "date": datetime.datetime.now().isoformat(timespec="seconds"),
+        "source": source_revision(),
         "machine": cxx.get("machine", platform.node()),
         "gl_renderer": cxx.get("gl_renderer", ""),
         "window": cxx.get("window", ""),
@@ -379,7 +392,7 @@ def meta_of(rows, mode, notes):
 
 
 def meta_lines(meta):
-    lines = ["- Machine: %s" % meta["machine"],
+    lines = ["- Machine: %s; source revision %s" % (meta["machine"], meta.get("source", "unknown")),
              "- GL_RENDERER: %s (%s)%s" % (
                  meta["gl_renderer"], meta["window"],
                  "; peer: %s (%s)" % (meta["peer_gl_renderer"], meta["peer_window"])
