@@ -227,7 +227,17 @@ void vtkHybridStageGovernor::FinishExploration()
     k.HasGain = true;
     const double current = k.Choice ? on : off;
     const double other = k.Choice ? off : on;
-    if (other < current * (1.0 - this->Margin))
+    // Within a pair both arms saw nearly the same view and load: the other arm must win every
+    // pair, not only the medians, so that one disturbed frame cannot flip a decision.
+    const std::vector<double>& currentCosts = this->Costs[k.Choice ? 1 : 0];
+    const std::vector<double>& otherCosts = this->Costs[k.Choice ? 0 : 1];
+    const size_t pairs = std::min(currentCosts.size(), otherCosts.size());
+    bool winsEveryPair = pairs > 0;
+    for (size_t p = 0; p < pairs; ++p)
+    {
+      winsEveryPair = winsEveryPair && otherCosts[p] < currentCosts[p];
+    }
+    if (winsEveryPair && other < current * (1.0 - this->Margin))
     {
       k.Choice = !k.Choice;
       k.Backoff = 1;

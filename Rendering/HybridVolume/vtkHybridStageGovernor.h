@@ -11,8 +11,8 @@
  *
  * - Exploring a knob renders 2 * ExplorationPairs frames with the arms in ABBA order (the other
  *   knobs hold still), so a steady change of the view (a turning camera) shifts both arms
- *   alike; the arm with the lower median frame cost wins, and the other arm must beat the
- *   current one by Margin to take over. An exploration whose arms scatter more than they
+ *   alike; the other arm takes over only when it is cheaper in every pair and its median
+ *   beats the current arm's by Margin. An exploration whose arms scatter more than they
  *   differ is noise (another process, a shader compile) and is repeated instead of decided
  *   on; nothing is measured in the first SettlingFrames frames after a change. An alternative
  *   frame that costs more than twice the usual frame ends its exploration at once (the
@@ -65,7 +65,7 @@ public:
   vtkGetMacro(SettlingFrames, int);
   ///@}
   ///@{
-  /// Relative advantage the other arm needs to take over. Default 0.03.
+  /// Relative advantage (of the medians) the other arm needs to take over. Default 0.08.
   vtkSetClampMacro(Margin, double, 0.0, 1.0);
   vtkGetMacro(Margin, double);
   ///@}
@@ -141,7 +141,7 @@ protected:
   int SettlingFrames = 3;
   long long QuietUntil = -1; // first frame that may be measured (-1: from the first Decide)
   int ExploitationFrames = 60;
-  double Margin = 0.03;
+  double Margin = 0.08;
 
 private:
   vtkHybridStageGovernor(const vtkHybridStageGovernor&) = delete;

@@ -1,6 +1,6 @@
 // vtkHybridStageGovernor on synthetic frame costs: it keeps the cheaper arm of a knob, measures
 // arms in ABBA order with late-arriving costs, re-measures noise instead of deciding on it,
-// explores again after Invalidate() but not because frames pass under a moving camera, and
+// switches only on a win in every pair, explores again after Invalidate() but not because frames pass under a moving camera, and
 // leaves a knob that does not apply off.
 #include "vtkHybridStageGovernor.h"
 #include "vtkNew.h"
@@ -124,6 +124,28 @@ int main()
     Check(g->GetNumberOfExplorations(0) == 1 && !g->GetChoice(0),
       "the repeated measurement decides and keeps the arm (explorations " +
         std::to_string(g->GetNumberOfExplorations(0)) + ")");
+  }
+  {
+    // The alternative is cheaper by the medians (8.5 against 10 ms) but loses one of its pairs
+    // (a frame disturbed by 25 %, too little to count as noise): that is not a clear win and the
+    // arm stays; a win in every pair switches.
+    for (const bool disturbed : { true, false })
+    {
+      vtkNew<vtkHybridStageGovernor> g;
+      g->AddKnob("close", false);
+      long long id = 0;
+      int alternatives = 0;
+      Run(g, id, 12, { true }, [&](long long, const std::vector<bool>& a) {
+        if (!a[0])
+        {
+          return 10.0;
+        }
+        return ++alternatives == 2 && disturbed ? 10.5 : 8.5;
+      });
+      Check(g->GetNumberOfExplorations(0) == 1 && g->GetChoice(0) == !disturbed,
+        disturbed ? "a median win that loses a pair does not switch"
+                  : "a win in every pair switches");
+    }
   }
   {
     // An arm that loses clearly is looked at less and less often.
