@@ -582,7 +582,7 @@ bool vtkHybridRayCastPasses::UploadTile(
   else
   {
     index->Bind();
-    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1); // VTK's value; any row
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.PacketsX, tile.PacketsY, GL_RGBA_INTEGER, GL_INT,
       tile.Index.data());
   }
@@ -642,7 +642,7 @@ bool vtkHybridRayCastPasses::SetRays(vtkOpenGLRenderWindow* win, const vtkHybrid
   else
   {
     tex->Bind();
-    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1); // VTK's value; any row
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RED, GL_FLOAT, rays.Depth);
   }
   return this->CheckGLErrors("depth upload");

@@ -181,18 +181,40 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
     else if (r.Explored == this->Exploring)
     {
       this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
-      // Fail fast: an alternative that costs more than twice the usual frame has lost; no
-      // need to render its other frames.
+      // Fail fast: an alternative that costs FailFastRatio times the usual frame has lost; no
+      // need to render its other frames. The usual frame: recent frames of the chosen arms or,
+      // before there are enough of them (a new mapper), the chosen arm's frames of this
+      // exploration, pair by pair.
       const Knob& k = this->Knobs[r.Explored];
-      if (r.Arm != k.Choice && this->Baseline.size() >= 3)
-      {
-        std::vector<double> base(this->Baseline.begin(), this->Baseline.end());
-        const double usual = Median(base);
-        if (milliseconds > 2.0 * usual + 1.0)
+      const std::vector<double>& alternative = this->Costs[k.Choice ? 0 : 1];
+      const std::vector<double>& chosen = this->Costs[k.Choice ? 1 : 0];
+      double worstRatio = 0.0;
+      double loss = 0.0;
+      auto consider = [&](double alt, double usual) {
+        if (alt > this->FailFastRatio * usual + 1.0 && alt / usual > worstRatio)
         {
-          this->FailedFast = true;
-          this->FailedFastGain = (r.Arm ? 1.0 : -1.0) * (milliseconds - usual);
+          worstRatio = alt / usual;
+          loss = alt - usual;
         }
+      };
+      if (this->Baseline.size() >= 3)
+      {
+        if (r.Arm != k.Choice)
+        {
+          consider(milliseconds, Median({ this->Baseline.begin(), this->Baseline.end() }));
+        }
+      }
+      else
+      {
+        for (size_t p = 0; p < std::min(alternative.size(), chosen.size()); ++p)
+        {
+          consider(alternative[p], chosen[p]);
+        }
+      }
+      if (worstRatio > 0.0)
+      {
+        this->FailedFast = true;
+        this->FailedFastGain = (k.Choice ? -1.0 : 1.0) * loss;
       }
     }
     return;
@@ -315,6 +337,7 @@ void vtkHybridStageGovernor::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ExplorationPairs: " << this->ExplorationPairs << "\n";
   os << indent << "ExploitationFrames: " << this->ExploitationFrames << "\n";
   os << indent << "Margin: " << this->Margin << "\n";
+  os << indent << "FailFastRatio: " << this->FailFastRatio << "\n";
   for (const Knob& k : this->Knobs)
   {
     os << indent << k.Name << ": " << (k.Choice ? "on" : "off") << ", explorations "

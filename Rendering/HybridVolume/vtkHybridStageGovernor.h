@@ -15,8 +15,10 @@
  *   beats the current arm's by Margin. An exploration whose arms scatter more than they
  *   differ is noise (another process, a shader compile) and is repeated instead of decided
  *   on; nothing is measured in the first SettlingFrames frames after a change. An alternative
- *   frame that costs more than twice the usual frame ends its exploration at once (the
- *   alternative lost): an expensive arm costs one frame, not ExplorationPairs.
+ *   frame that costs more than FailFastRatio times the usual frame (recent frames of the
+ *   chosen arms; for a new mapper, the chosen arm's frame of the same pair) ends its
+ *   exploration at once (the alternative lost): an expensive arm costs one frame, not
+ *   ExplorationPairs.
  * - Between explorations the chosen arm runs for ExploitationFrames frames (twice as many after
  *   each exploration the other arm clearly lost, up to eight times); then the next eligible
  *   knob is explored again. Camera motion does not reset anything; a scene change
@@ -68,6 +70,12 @@ public:
   /// Relative advantage (of the medians) the other arm needs to take over. Default 0.08.
   vtkSetClampMacro(Margin, double, 0.0, 1.0);
   vtkGetMacro(Margin, double);
+  ///@}
+  ///@{
+  /// An alternative frame this many times the usual frame (plus 1 ms) ends its exploration.
+  /// Default 1.5.
+  vtkSetClampMacro(FailFastRatio, double, 1.0, 100.0);
+  vtkGetMacro(FailFastRatio, double);
   ///@}
 
   /**
@@ -132,7 +140,7 @@ protected:
   int ExplorationStep = 0;     // frames of it issued
   std::vector<double> Costs[2]; // measured costs of its off / on frames
   std::deque<double> Baseline;  // costs of recent frames of the chosen arms
-  bool FailedFast = false;      // the alternative of this exploration cost twice the usual
+  bool FailedFast = false;      // the alternative of this exploration cost FailFastRatio x usual
   double FailedFastGain = 0.0;
   int NextKnob = 0;
   std::string Profile;
@@ -142,6 +150,7 @@ protected:
   long long QuietUntil = -1; // first frame that may be measured (-1: from the first Decide)
   int ExploitationFrames = 60;
   double Margin = 0.08;
+  double FailFastRatio = 1.5;
 
 private:
   vtkHybridStageGovernor(const vtkHybridStageGovernor&) = delete;

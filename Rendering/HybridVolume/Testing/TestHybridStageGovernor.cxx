@@ -175,6 +175,31 @@ int main()
       "an expensive alternative costs one frame (" + std::to_string(expensive) + ")");
   }
   {
+    // An alternative at 1.8 times the frame, in a new mapper (no usual frame yet: the pair's
+    // frame of the chosen arm is the measure) costs one frame at the default FailFastRatio and
+    // all of its ExplorationPairs frames when the ratio allows 2.
+    for (const double ratio : { 1.5, 2.0 })
+    {
+      vtkNew<vtkHybridStageGovernor> g;
+      g->AddKnob("slower", false);
+      g->SetFailFastRatio(ratio);
+      g->SetSettlingFrames(0); // explores from the first frame: no recent frames to compare with
+      long long id = 0;
+      std::vector<std::vector<bool>> h;
+      Run(g, id, 30, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 18.0 : 10.0; },
+        2, &h);
+      int slower = 0;
+      for (const auto& a : h)
+      {
+        slower += a[0] ? 1 : 0;
+      }
+      const int expected = ratio < 1.8 ? 1 : g->GetExplorationPairs();
+      Check(!g->GetChoice(0) && slower == expected && g->GetMeasuredGain(0) > 0.0,
+        "FailFastRatio " + std::to_string(ratio) + ": a 1.8 times slower alternative costs " +
+          std::to_string(slower) + " frames (expected " + std::to_string(expected) + ")");
+    }
+  }
+  {
     // A profile: what one governor of this machine decided, the next one starts with (no
     // exploration in its first frames); another profile learns on its own.
     auto cheaperOn = [](long long, const std::vector<bool>& a) { return a[0] ? 5.0 : 10.0; };
