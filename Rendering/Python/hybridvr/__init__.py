@@ -14,6 +14,7 @@ _MODULES = (
     "hybridvrRenderingHybridVolume",
     "hybridvrRenderingReference",
     "hybridvrRenderingScene",
+    "hybridvrRenderingTools",
 )
 
 for _name in _MODULES:
