@@ -19,6 +19,18 @@ target_link_libraries(hybridvr
     nlohmann_json::nlohmann_json)
 target_compile_definitions(hybridvr PRIVATE "HYBRIDVR_VERSION=\"${PROJECT_VERSION}\"")
 
+# hybridvr info and orbit: statistics, presets, float capture, formats, animations.
+target_link_libraries(hybridvr PRIVATE HybridVR::RenderingTools)
+# hybridvr bench runs the benchmark of this source tree with the Python that has VTK.
+if (Python3_EXECUTABLE)
+  set(_hybridvr_python "${Python3_EXECUTABLE}")
+else ()
+  set(_hybridvr_python "/usr/bin/python3")
+endif ()
+target_compile_definitions(hybridvr PRIVATE
+  "HYBRIDVR_BENCHMARK_SCRIPT=\"${HYBRIDVR_SOURCE_DIR}/Testing/Benchmark/benchmark.py\""
+  "HYBRIDVR_PYTHON=\"${_hybridvr_python}\"")
+
 # Image output, where this build has HybridVR::IOOIIO; without it the program says so.
 if (TARGET HybridVR::IOOIIO)
   target_link_libraries(hybridvr PRIVATE HybridVR::IOOIIO)
@@ -30,6 +42,7 @@ endif ()
 # Object-factory overrides (vtkGPUVolumeRayCastMapper -> its OpenGL implementation, ...).
 vtk_module_autoinit(TARGETS hybridvr
   MODULES VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 HybridVR::RenderingScene
-    HybridVR::RenderingHeadless HybridVR::RenderingHybridVolume HybridVR::RenderingReference)
+    HybridVR::RenderingHeadless HybridVR::RenderingHybridVolume HybridVR::RenderingReference
+    HybridVR::RenderingTools)
 
 install(TARGETS hybridvr RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")

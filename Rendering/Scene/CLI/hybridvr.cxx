@@ -1,9 +1,19 @@
-// hybridvr: render a scene file (format: Rendering/Scene/README.md) to an image, with statistics.
+// hybridvr: render a scene file (format: Rendering/Scene/README.md) to an image, with statistics;
+// an orbit around it as an image sequence and an animation; what a volume is; the benchmark.
 //
-//   hybridvr render SCENE.json --output OUT.(png|exr|tif|tiff)
+//   hybridvr render SCENE.json --output OUT.EXT
 //                   [--mapper hybrid|vtk-gpu|vtk-cpu|reference] [--stats STATS.json]
 //                   [--window auto|egl|glx|osmesa] [--verbose]
-//   hybridvr --help | --version
+//   hybridvr orbit SCENE.json --output FRAMES.EXT [--frames N] [--degrees D] [--elevation E]
+//                  [--animation OUT.gif|OUT.mp4] [--fps F] [--quiet] [render's options]
+//   hybridvr info VOLUME|SCENE.json [--array NAME] [--bins N] [--preset NAME | --opacity S:A,...]
+//                 [--json]
+//   hybridvr bench [benchmark.py's options]
+//   hybridvr --help | COMMAND --help | --version
+//
+// OUT.EXT: any format OpenImageIO writes (vtkHybridImageFormats). Formats that keep float
+// (.exr, .tif, .hdr, .fits) get the renderer's float values: the renderer draws into a float32
+// target (vtkHybridFloatCapture), not the window's 8-bit framebuffer.
 //
 // Exit status: 0 on success, 2 for a bad command line, 1 for anything else that goes wrong
 // (scene, volume, window, rendering, writing). On failure exactly one line goes to stderr,
@@ -34,9 +44,16 @@
 #include "vtkVolumeMapper.h"
 
 #ifdef HYBRIDVR_HAVE_OIIO
+#include "vtkHybridAnimationWriter.h"
+#include "vtkHybridFloatCapture.h"
+#include "vtkHybridImageFormats.h"
 #include "vtkHybridWindowCapture.h"
 #include "vtkOIIOImageWriter.h"
 #endif
+#include "vtkHybridTransferFunction.h"
+#include "vtkHybridVolumeStatistics.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkVolumeProperty.h"
 
 #include <nlohmann/json.hpp>
 
@@ -47,13 +64,17 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <dirent.h>
 #include <fcntl.h>
+#include <functional>
+#include <iomanip>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
 #include <string>
 #include <sys/stat.h>
+#include <sstream>
 #include <unistd.h>
 #include <vector>
 
@@ -67,20 +88,31 @@ namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
 
 const char* const Usage =
-  "usage: hybridvr render SCENE.json --output OUT.(png|exr|tif|tiff)\n"
+  "usage: hybridvr render SCENE.json --output OUT.EXT\n"
   "                       [--mapper hybrid|vtk-gpu|vtk-cpu|reference] [--stats STATS.json]\n"
   "                       [--window auto|egl|glx|osmesa] [--verbose]\n"
-  "       hybridvr --help | --version\n";
+  "       hybridvr orbit SCENE.json --output FRAMES.EXT [--frames N] [--degrees D]\n"
+  "                      [--elevation E] [--animation OUT.gif|OUT.mp4] [--fps F] [--quiet]\n"
+  "                      [--mapper ...] [--stats STATS.json] [--window ...] [--verbose]\n"
+  "       hybridvr info VOLUME|SCENE.json [--array NAME] [--bins N]\n"
+  "                     [--preset NAME | --opacity S:A,S:A,...] [--json]\n"
+  "       hybridvr bench [benchmark options]\n"
+  "       hybridvr --help | COMMAND --help | --version\n";
 
 const char* const Help =
   "\n"
   "Renders the volume of a scene file (JSON: volume, transfer_function, blend_mode, shading,\n"
   "camera, image, sampling, volume_matrix) into an image: RGB = the volume over the scene's\n"
-  "background, A = accumulated opacity, row 0 = top of the view. .exr and .tif/.tiff keep\n"
-  "float32 values, .png is 8-bit.\n"
+  "background, A = accumulated opacity, row 0 = top of the view. OUT.EXT is any format\n"
+  "OpenImageIO writes: .exr, .tif/.tiff, .hdr and .fits keep the renderer's float32 values (it\n"
+  "draws into a float target), the others (.png, .jpg, .webp, ...) are 8-bit; formats without\n"
+  "an alpha channel (.jpg, .gif, .ppm, .hdr, ...) get RGB only.\n"
   "\n"
-  "options:\n"
-  "  -o, --output FILE   the image to write (.png, .exr, .tif, .tiff); required\n"
+  "commands (each has --help): render, orbit (frames around the volume and an animation),\n"
+  "info (what a volume is), bench (the benchmark)\n"
+  "\n"
+  "render's options:\n"
+  "  -o, --output FILE   the image to write (.png, .exr, .tif, .jpg, ...); required\n"
   "  --mapper NAME       hybrid (vtkHybridVolumeRayCastMapper), vtk-gpu\n"
   "                      (vtkGPUVolumeRayCastMapper), vtk-cpu (vtkFixedPointVolumeRayCastMapper),\n"
   "                      reference (vtkHybridReferenceIntegrator, CPU, no window); default: "
@@ -112,6 +144,7 @@ int ErrorFd = STDERR_FILENO;
 // Temporary files to remove if the process dies (async-signal-safe unlink in the handler).
 char TempImagePath[4096] = "";
 char TempStatsPath[4096] = "";
+char TempFolderPath[4096] = ""; // orbit's hidden folder of finished frames
 const char* Stage = "starting";
 
 void WriteAll(int fd, const char* text)
@@ -129,6 +162,32 @@ void WriteAll(int fd, const char* text)
   }
 }
 
+// Removes a folder of plain files (orbit's frames) with unlink and rmdir only, so that the
+// signal handler can call it too.
+void RemoveFolder(const char* path)
+{
+  if (DIR* dir = ::opendir(path))
+  {
+    char file[8192];
+    const size_t length = std::strlen(path);
+    while (const dirent* entry = ::readdir(dir))
+    {
+      const size_t nameLength = std::strlen(entry->d_name);
+      if (std::strcmp(entry->d_name, ".") == 0 || std::strcmp(entry->d_name, "..") == 0 ||
+        length + nameLength + 2 > sizeof(file))
+      {
+        continue;
+      }
+      std::memcpy(file, path, length);
+      file[length] = '/';
+      std::memcpy(file + length + 1, entry->d_name, nameLength + 1);
+      ::unlink(file);
+    }
+    ::closedir(dir);
+  }
+  ::rmdir(path);
+}
+
 extern "C" void hybridvrSignalHandler(int sig)
 {
   if (TempImagePath[0])
@@ -138,6 +197,10 @@ extern "C" void hybridvrSignalHandler(int sig)
   if (TempStatsPath[0])
   {
     ::unlink(TempStatsPath);
+  }
+  if (TempFolderPath[0])
+  {
+    RemoveFolder(TempFolderPath);
   }
   WriteAll(ErrorFd, "hybridvr: error: ");
   WriteAll(ErrorFd, sig == SIGINT || sig == SIGTERM ? "interrupted" : "crashed");
@@ -169,6 +232,68 @@ struct Options
   bool Verbose = false;
 };
 
+const char* const OrbitUsage =
+  "usage: hybridvr orbit SCENE.json --output FRAMES.EXT [--frames N] [--degrees D]\n"
+  "                      [--elevation E] [--animation OUT.gif|OUT.mp4] [--fps F] [--quiet]\n"
+  "                      [--mapper hybrid|vtk-gpu|vtk-cpu] [--stats STATS.json]\n"
+  "                      [--window auto|egl|glx|osmesa] [--verbose]\n";
+
+const char* const OrbitHelp =
+  "\n"
+  "Renders the scene's volume from --frames camera positions on a circle around the view-up\n"
+  "axis through the focal point (a turntable: each frame turns the camera by --degrees /\n"
+  "--frames), in one window, and writes them as an image sequence and, with --animation, as\n"
+  "one animated file. Progress goes to stderr. On failure nothing is written (frames are\n"
+  "kept in a hidden folder beside the output until all are done).\n"
+  "\n"
+  "options (and render's: --mapper hybrid|vtk-gpu|vtk-cpu, --stats, --window, --verbose):\n"
+  "  -o, --output FILE   the frames: FILE with _0000, _0001, ... before its extension, or a\n"
+  "                      printf pattern with %d or %04d (frames/f%03d.png); any format\n"
+  "                      OpenImageIO writes; required\n"
+  "  --frames N          number of frames, 1 to 100000; default 36\n"
+  "  --degrees D         the angle the orbit covers, -3600 to 3600; default 360\n"
+  "  --elevation E       lift the camera by E degrees first, -89 to 89; default 0\n"
+  "  --animation FILE    also write the frames as FILE: .gif (OpenImageIO) or .mp4 (needs the\n"
+  "                      ffmpeg program: Debian's ffmpeg package)\n"
+  "  --fps F             frames per second of the animation, in (0, 100]; default 12\n"
+  "  -q, --quiet         no progress lines\n"
+  "  --stats FILE        the statistics of every frame as JSON ({\"frames\": [...]})\n"
+  "\n"
+  "Exit status: 0 success, 2 bad command line, 1 any other error.\n";
+
+const char* const InfoUsage =
+  "usage: hybridvr info VOLUME|SCENE.json [--array NAME] [--bins N]\n"
+  "                     [--preset NAME | --opacity S:A,S:A,...] [--json] [--verbose]\n";
+
+const char* const InfoHelp =
+  "\n"
+  "Says what a volume is, as the mappers see it (the scene's array, rescaling applied):\n"
+  "dimensions, spacing, origin, world bounds, scalar type, range, mean, percentiles, a\n"
+  "histogram, and the fraction of empty space (voxels whose opacity is 0) under a transfer\n"
+  "function: the scene's (for SCENE.json), a preset, points, or the scene format's default ramp.\n"
+  "VOLUME: any format a scene file takes (.vti, .mhd, .mha, .nii, .nii.gz, .nrrd, .nhdr, .vtk,\n"
+  "a DICOM folder).\n"
+  "\n"
+  "options:\n"
+  "  --array NAME        the point array of VOLUME (default: its active scalars)\n"
+  "  --bins N            histogram bins, 1 to 1024; default 16\n"
+  "  --preset NAME       the transfer function of a preset: ct-bone, ct-soft-tissue, mri,\n"
+  "                      label-map\n"
+  "  --opacity S:A,...   opacity points, scalars increasing, opacities in [0, 1]\n"
+  "  --json              print JSON instead of text\n"
+  "  -v, --verbose       let VTK's and the readers' messages through to stderr\n"
+  "\n"
+  "Exit status: 0 success, 2 bad command line, 1 any other error.\n";
+
+const char* const BenchHelp =
+  "\n"
+  "hybridvr bench runs the benchmark of a hybridvr source checkout,\n"
+  "Testing/Benchmark/benchmark.py, with /usr/bin/python3, --build set to the folder above this\n"
+  "program (unless given) and every other option passed on as it is; its exit status is the\n"
+  "benchmark's. $HYBRIDVR_BENCHMARK_SCRIPT names another benchmark.py. The benchmark's own\n"
+  "options follow.\n"
+  "\n";
+
 std::string Lower(std::string text)
 {
   std::transform(text.begin(), text.end(), text.begin(),
@@ -179,6 +304,22 @@ std::string Lower(std::string text)
 std::string Extension(const std::string& path)
 {
   return Lower(fs::path(path).extension().string());
+}
+
+// Every format OpenImageIO writes (vtkHybridImageFormats), else a UsageError.
+void CheckImageFormat(const std::string& path)
+{
+#ifdef HYBRIDVR_HAVE_OIIO
+  const std::string problem = vtkHybridImageFormats::CheckImageFileName(path.c_str());
+#else
+  const std::string problem = "this build has no image output (HybridVR::IOOIIO was not built)";
+#endif
+  if (!problem.empty())
+  {
+    const std::string ext = Extension(path);
+    throw UsageError("unsupported output format \"" + (ext.empty() ? std::string("(none)") : ext) +
+      "\" for " + path + ": " + problem);
+  }
 }
 
 Options ParseRender(const std::vector<std::string>& args)
@@ -273,12 +414,7 @@ Options ParseRender(const std::vector<std::string>& args)
     throw UsageError("unknown window backend \"" + options.Window + "\"; choose one of " +
       vtkHybridRenderWindowFactory::GetBackendNames());
   }
-  const std::string ext = Extension(options.Output);
-  if (ext != ".png" && ext != ".exr" && ext != ".tif" && ext != ".tiff")
-  {
-    throw UsageError("unsupported output format \"" + (ext.empty() ? std::string("(none)") : ext) +
-      "\" for " + options.Output + ": use .png, .exr, .tif or .tiff");
-  }
+  CheckImageFormat(options.Output);
   if (!options.Stats.empty())
   {
     std::error_code ec;
@@ -403,27 +539,40 @@ Frame RenderReference(vtkHybridScene* scene, vtkHybridOutputWindow* messages)
   return frame;
 }
 
-Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
-  vtkHybridOutputWindow* messages, WindowInfo& info)
+// What renders the frames of one window: orbit renders many frames with one View.
+struct View
 {
-  Frame frame;
-  vtkSmartPointer<vtkVolumeMapper> mapper = vtkSmartPointer<vtkVolumeMapper>::Take(
+  vtkSmartPointer<vtkVolumeMapper> Mapper;
+  vtkSmartPointer<vtkRenderWindow> Window;
+  vtkSmartPointer<vtkRenderer> Renderer;
+  vtkSmartPointer<vtkVolume> Volume;
+#ifdef HYBRIDVR_HAVE_OIIO
+  vtkSmartPointer<vtkHybridFloatCapture> FloatCapture; // outputs that keep float: float32 target
+#endif
+};
+
+// The mapper, the window, the renderer and the volume of the scene; for an output format that
+// keeps float, the renderer draws into a float32 target.
+View OpenView(vtkHybridScene* scene, const Options& options, vtkHybridOutputWindow* messages,
+  WindowInfo& info)
+{
+  View view;
+  view.Mapper = vtkSmartPointer<vtkVolumeMapper>::Take(
     vtkHybridRenderSetup::NewMapper(options.Mapper.c_str(), scene));
-  if (!mapper)
+  if (!view.Mapper)
   {
     throw RunError("mapper \"" + options.Mapper + "\" is not available in this build");
   }
-  if (!scene->SupportsBlendMode(mapper))
+  if (!scene->SupportsBlendMode(view.Mapper))
   {
     throw RunError(std::string("the ") + options.Mapper + " mapper cannot render blend_mode \"" +
       scene->GetBlendModeName() + "\"");
   }
 
   Stage = "creating the OpenGL window";
-  vtkSmartPointer<vtkRenderWindow> window =
-    vtkSmartPointer<vtkRenderWindow>::Take(vtkHybridRenderSetup::NewRenderWindow(
-      options.Window.c_str(), scene->GetImageWidth(), scene->GetImageHeight()));
-  if (!window)
+  view.Window = vtkSmartPointer<vtkRenderWindow>::Take(vtkHybridRenderSetup::NewRenderWindow(
+    options.Window.c_str(), scene->GetImageWidth(), scene->GetImageHeight()));
+  if (!view.Window)
   {
     throw RunError(OneLine(vtkHybridRenderWindowFactory::GetLastError()));
   }
@@ -431,26 +580,78 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
   info.Description = vtkHybridRenderWindowFactory::GetLastDescription();
   info.Renderer = vtkHybridRenderWindowFactory::GetLastRenderer();
   messages->ClearErrors(); // backends that failed before one worked are not our error
-  vtkNew<vtkRenderer> renderer;
-  window->AddRenderer(renderer);
-  vtkSmartPointer<vtkVolume> volume = vtkSmartPointer<vtkVolume>::Take(scene->NewVolume(mapper));
-  renderer->AddVolume(volume);
-  scene->ConfigureRenderer(renderer);
+  view.Renderer = vtkSmartPointer<vtkRenderer>::New();
+  view.Window->AddRenderer(view.Renderer);
+  view.Volume = vtkSmartPointer<vtkVolume>::Take(scene->NewVolume(view.Mapper));
+  view.Renderer->AddVolume(view.Volume);
+  scene->ConfigureRenderer(view.Renderer);
+#ifdef HYBRIDVR_HAVE_OIIO
+  if (vtkHybridImageFormats::KeepsFloat(options.Output.c_str()))
+  {
+    view.FloatCapture = vtkSmartPointer<vtkHybridFloatCapture>::New();
+    if (!view.FloatCapture->SetRenderer(view.Renderer))
+    {
+      throw RunError(view.FloatCapture->GetErrorMessage());
+    }
+  }
+#endif
+  return view;
+}
 
-  Stage = "rendering (warm-up frame)";
-  auto start = std::chrono::steady_clock::now();
-  window->Render();
-  window->WaitForCompletion();
-  frame.WarmupMs = MillisecondsSince(start);
+// The image of the frame just rendered: the float target where there is one, else the window.
+vtkSmartPointer<vtkImageData> ReadBack(View& view)
+{
+  Stage = "reading the image back";
+  auto image = vtkSmartPointer<vtkImageData>::New();
+#ifdef HYBRIDVR_HAVE_OIIO
+  if (view.FloatCapture)
+  {
+    if (!view.FloatCapture->Capture())
+    {
+      throw RunError(std::string("cannot read the image back: ") + view.FloatCapture->GetErrorMessage());
+    }
+    image->DeepCopy(view.FloatCapture->GetOutput());
+    return image;
+  }
+  vtkNew<vtkHybridWindowCapture> capture;
+  capture->SetRenderWindow(view.Window);
+  capture->SetShouldRender(false); // the timed frame is the one to keep
+  if (!capture->Capture())
+  {
+    throw RunError(std::string("cannot read the image back: ") + capture->GetErrorMessage());
+  }
+  image->DeepCopy(capture->GetOutput());
+#else
+  const int w = view.Window->GetSize()[0], h = view.Window->GetSize()[1];
+  vtkNew<vtkFloatArray> rgba;
+  rgba->SetName("RGBA");
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
+  view.Window->GetRGBAPixelData(0, 0, w - 1, h - 1, 1, rgba);
+  image->SetDimensions(w, h, 1);
+  image->GetPointData()->SetScalars(rgba);
+#endif
+  return image;
+}
+
+// Renders and waits for the GL to finish; returns the milliseconds it took.
+double RenderAndWait(View& view, vtkHybridOutputWindow* messages, const Options& options)
+{
+  const auto start = std::chrono::steady_clock::now();
+  view.Window->Render();
+  view.Window->WaitForCompletion();
+  const double ms = MillisecondsSince(start);
   ThrowIfVTKErrors(messages, "rendering failed (" + options.Mapper + ")");
+  return ms;
+}
 
+// One timed frame of the view: the image, the time, the mapper's statistics, the camera.
+Frame RenderViewFrame(View& view, const Options& options, vtkHybridOutputWindow* messages)
+{
+  Frame frame;
   Stage = "rendering (timed frame)";
-  start = std::chrono::steady_clock::now();
-  window->Render();
-  window->WaitForCompletion();
-  frame.FrameMs = MillisecondsSince(start);
-  ThrowIfVTKErrors(messages, "rendering failed (" + options.Mapper + ")");
-  if (auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(mapper))
+  frame.FrameMs = RenderAndWait(view, messages, options);
+  if (auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(view.Mapper))
   {
     if (!hybrid->GetLastError().empty())
     {
@@ -465,31 +666,20 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
       throw RunError(std::string("the hybrid mapper's statistics are not JSON: ") + e.what());
     }
   }
-  frame.CameraUsed = CameraJson(renderer->GetActiveCamera());
-
-  Stage = "reading the image back";
-  auto image = vtkSmartPointer<vtkImageData>::New();
-#ifdef HYBRIDVR_HAVE_OIIO
-  vtkNew<vtkHybridWindowCapture> capture;
-  capture->SetRenderWindow(window);
-  capture->SetShouldRender(false); // the timed frame is the one to keep
-  if (!capture->Capture())
-  {
-    throw RunError(std::string("cannot read the image back: ") + capture->GetErrorMessage());
-  }
-  image->DeepCopy(capture->GetOutput());
-#else
-  const int w = scene->GetImageWidth(), h = scene->GetImageHeight();
-  vtkNew<vtkFloatArray> rgba;
-  rgba->SetName("RGBA");
-  rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(static_cast<vtkIdType>(w) * h);
-  window->GetRGBAPixelData(0, 0, w - 1, h - 1, 1, rgba);
-  image->SetDimensions(w, h, 1);
-  image->GetPointData()->SetScalars(rgba);
-#endif
+  frame.CameraUsed = CameraJson(view.Renderer->GetActiveCamera());
+  frame.Image = ReadBack(view);
   ThrowIfVTKErrors(messages, "cannot read the image back");
-  frame.Image = image;
+  return frame;
+}
+
+Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
+  vtkHybridOutputWindow* messages, WindowInfo& info)
+{
+  View view = OpenView(scene, options, messages, info);
+  Stage = "rendering (warm-up frame)";
+  const double warmupMs = RenderAndWait(view, messages, options);
+  Frame frame = RenderViewFrame(view, options, messages);
+  frame.WarmupMs = warmupMs;
   return frame;
 }
 
@@ -560,7 +750,10 @@ void WriteImage(const Frame& frame, const std::string& path, const Options& opti
 {
 #ifdef HYBRIDVR_HAVE_OIIO
   vtkNew<vtkOIIOImageWriter> writer;
-  writer->SetInputData(frame.Image);
+  // Formats without an alpha channel get RGB, the volume over the background.
+  const vtkSmartPointer<vtkImageData> image = vtkSmartPointer<vtkImageData>::Take(
+    vtkHybridImageFormats::NewImageForFile(frame.Image, options.Output.c_str()));
+  writer->SetInputData(image ? image.GetPointer() : frame.Image.GetPointer());
   writer->SetFileName(path.c_str());
   writer->SetAttribute("hybridvr:camera", camera.dump().c_str());
   writer->SetAttribute("hybridvr:mapper", options.Mapper.c_str());
@@ -600,6 +793,32 @@ void CheckOutputs(const Options& options)
 #endif
 }
 
+// A JSON file under its temporary name (see WriteFiles); returns that name.
+std::string WriteTemporaryJson(const std::string& path, const Json& json)
+{
+  const std::string temporary = TempName(path);
+  std::snprintf(TempStatsPath, sizeof(TempStatsPath), "%s", temporary.c_str());
+  std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+  out << json.dump(2) << "\n";
+  out.close();
+  if (!out)
+  {
+    throw RunError("cannot write " + path + ": " + std::strerror(errno));
+  }
+  return temporary;
+}
+
+// The scene of the command line, loaded (VTK's messages of the readers are in its message).
+void LoadScene(vtkHybridScene* scene, const Options& options, vtkHybridOutputWindow* messages)
+{
+  Stage = "loading the scene";
+  if (!scene->LoadFile(options.Scene.c_str()))
+  {
+    throw RunError(scene->GetErrorMessage());
+  }
+  messages->ClearErrors(); // what the readers said is in the scene's message already
+}
+
 // The files: temporary names first (removed by the signal handler if the process dies),
 // renamed when both are complete.
 void WriteFiles(
@@ -613,15 +832,7 @@ void WriteFiles(
   if (!options.Stats.empty())
   {
     Stage = "writing the statistics";
-    tempStats = TempName(options.Stats);
-    std::snprintf(TempStatsPath, sizeof(TempStatsPath), "%s", tempStats.c_str());
-    std::ofstream out(tempStats, std::ios::binary | std::ios::trunc);
-    out << Statistics(options, scene, info, frame).dump(2) << "\n";
-    out.close();
-    if (!out)
-    {
-      throw RunError("cannot write " + options.Stats + ": " + std::strerror(errno));
-    }
+    tempStats = WriteTemporaryJson(options.Stats, Statistics(options, scene, info, frame));
   }
   Stage = "renaming the files";
   if (std::rename(tempImage.c_str(), options.Output.c_str()) != 0)
@@ -649,13 +860,8 @@ void Render(const Options& options)
   messages->SetVerbose(options.Verbose);
   messages->Install();
 
-  Stage = "loading the scene";
   vtkNew<vtkHybridScene> scene;
-  if (!scene->LoadFile(options.Scene.c_str()))
-  {
-    throw RunError(scene->GetErrorMessage());
-  }
-  messages->ClearErrors(); // what the readers said is in the scene's message already
+  LoadScene(scene, options, messages);
 
   WindowInfo info;
   const Frame frame = options.Mapper == "reference" ? RenderReference(scene, messages)
@@ -679,6 +885,11 @@ void RemoveTemporaries()
   {
     ::unlink(TempStatsPath);
     TempStatsPath[0] = '\0';
+  }
+  if (TempFolderPath[0])
+  {
+    RemoveFolder(TempFolderPath);
+    TempFolderPath[0] = '\0';
   }
 }
 
@@ -710,8 +921,8 @@ int ParseCommandLine(std::vector<std::string> args, Options& options)
   }
   if (args[0] != "render")
   {
-    PrintError("unknown command \"" + args[0] + "\" (the command is: hybridvr render SCENE.json "
-      "--output OUT.png; see hybridvr --help)");
+    PrintError("unknown command \"" + args[0] + "\" (the commands are render, orbit, info and "
+      "bench; see hybridvr --help)");
     return 2;
   }
   args.erase(args.begin());
@@ -775,13 +986,13 @@ private:
   void operator=(const ScopedQuietStderr&) = delete;
 };
 
-// Render, and turn any failure into the one line on stderr and the exit status.
-int RenderAndReport(const Options& options)
+// Run a command's work, and turn any failure into the one line on stderr and the exit status.
+int RunAndReport(const std::function<void()>& work)
 {
   int status = 0;
   try
   {
-    Render(options);
+    work();
   }
   catch (const UsageError& e)
   {
@@ -798,10 +1009,715 @@ int RenderAndReport(const Options& options)
   vtkOutputWindow::SetInstance(nullptr);
   return status;
 }
+
+int RenderAndReport(const Options& options)
+{
+  return RunAndReport([&] { Render(options); });
+}
+
+void InstallSignalHandlers()
+{
+  for (int sig : { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGINT, SIGTERM })
+  {
+    std::signal(sig, hybridvrSignalHandler);
+  }
+}
+
+//==============================================================================
+// The commands beside render: orbit, info, bench.
+
+bool IsNumber(const std::string& text)
+{
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return !text.empty() && end && *end == '\0';
+}
+
+// Takes "--name VALUE", "--name=VALUE" or "ALIAS VALUE" out of args; false when absent.
+bool TakeOption(
+  std::vector<std::string>& args, const std::string& name, const std::string& alias, std::string& value)
+{
+  bool found = false;
+  for (size_t i = 0; i < args.size();)
+  {
+    const bool inlineValue = args[i].rfind(name + "=", 0) == 0;
+    if (!inlineValue && args[i] != name && (alias.empty() || args[i] != alias))
+    {
+      ++i;
+      continue;
+    }
+    if (found)
+    {
+      throw UsageError(name + " given twice");
+    }
+    found = true;
+    if (inlineValue)
+    {
+      value = args[i].substr(name.size() + 1);
+      args.erase(args.begin() + i);
+    }
+    else
+    {
+      const bool hasValue = i + 1 < args.size() && !args[i + 1].empty() &&
+        (args[i + 1][0] != '-' || args[i + 1].size() == 1 || IsNumber(args[i + 1]));
+      if (!hasValue)
+      {
+        throw UsageError(name + " needs a value");
+      }
+      value = args[i + 1];
+      args.erase(args.begin() + i, args.begin() + i + 2);
+    }
+    if (value.empty())
+    {
+      throw UsageError(name + " needs a value");
+    }
+  }
+  return found;
+}
+
+// Takes a flag out of args; whether it was there.
+bool TakeFlag(std::vector<std::string>& args, const std::string& name, const std::string& alias)
+{
+  const size_t before = args.size();
+  args.erase(std::remove_if(args.begin(), args.end(),
+               [&](const std::string& a) { return a == name || (!alias.empty() && a == alias); }),
+    args.end());
+  return args.size() != before;
+}
+
+std::string NumberText(double value)
+{
+  std::ostringstream os;
+  os << std::setprecision(6) << value;
+  return os.str();
+}
+
+// A number option: finite, in [lo, hi] (or (lo, hi] when lowOpen), an integer when asked.
+double ParseNumberOption(
+  const std::string& name, const std::string& text, double lo, double hi, bool integer, bool lowOpen)
+{
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  const bool whole = !text.empty() && end && *end == '\0';
+  if (!whole || !std::isfinite(v) || v > hi || (lowOpen ? !(v > lo) : v < lo) ||
+    (integer && v != std::floor(v)))
+  {
+    throw UsageError(name + " must be " + (integer ? "an integer" : "a number") + " in " +
+      (lowOpen ? "(" : "[") + NumberText(lo) + ", " + NumberText(hi) + "], got \"" + text + "\"");
+  }
+  return v;
+}
+
+bool HasHelp(const std::vector<std::string>& args)
+{
+  return std::find(args.begin(), args.end(), "--help") != args.end() ||
+    std::find(args.begin(), args.end(), "-h") != args.end();
+}
+
+// Progress of a command on the real stderr: one line per step, or one line rewritten on a terminal.
+void ReportProgress(const char* command, int done, int total)
+{
+  const bool terminal = ::isatty(ErrorFd) != 0;
+  std::ostringstream line;
+  line << (terminal ? "\r" : "") << "hybridvr " << command << ": frame " << done << " of " << total
+       << " (" << (100LL * done / total) << "%)";
+  if (!terminal || done == total)
+  {
+    line << "\n";
+  }
+  WriteAll(ErrorFd, line.str().c_str());
+}
+
+//------------------------------------------------------------------------------
+// The file names of an orbit's frames: FOLDER/BEFORE<number>AFTER, the number Width digits
+// wide (zero-padded when Zero).
+struct FramePattern
+{
+  std::string Folder;
+  std::string Before;
+  std::string After;
+  int Width = 4;
+  bool Zero = true;
+};
+
+// --output as a printf pattern (%d, %4d, %04d in the file name) or a plain name, which gets
+// _0000 before its extension.
+FramePattern ParseFramePattern(const std::string& output, int frames)
+{
+  const fs::path path(output);
+  FramePattern pattern;
+  pattern.Folder = path.parent_path().string();
+  const std::string name = path.filename().string();
+  if (pattern.Folder.find('%') != std::string::npos)
+  {
+    throw UsageError("--output " + output + ": only the file name may hold a %d pattern");
+  }
+  const size_t percent = name.find('%');
+  if (percent == std::string::npos)
+  {
+    pattern.Before = path.stem().string() + "_";
+    pattern.After = path.extension().string();
+    pattern.Width = std::max<int>(4, static_cast<int>(std::to_string(frames - 1).size()));
+    return pattern;
+  }
+  size_t i = percent + 1;
+  pattern.Zero = i < name.size() && name[i] == '0';
+  i += pattern.Zero ? 1 : 0;
+  const size_t digits = i;
+  while (i < name.size() && std::isdigit(static_cast<unsigned char>(name[i])))
+  {
+    ++i;
+  }
+  pattern.Width = i > digits ? std::min(9, std::stoi(name.substr(digits, std::min<size_t>(i - digits, 2)))) : 0;
+  if (i >= name.size() || name[i] != 'd' || name.find('%', i) != std::string::npos)
+  {
+    throw UsageError("--output " + output + ": a frame pattern is one %d, %4d or %04d in the file "
+                                            "name (e.g. frames/f%04d.png)");
+  }
+  pattern.Before = name.substr(0, percent);
+  pattern.After = name.substr(i + 1);
+  return pattern;
+}
+
+std::string FramePath(const FramePattern& pattern, int index)
+{
+  std::ostringstream name;
+  name << pattern.Before << std::setfill(pattern.Zero ? '0' : ' ') << std::setw(pattern.Width)
+       << index << pattern.After;
+  return pattern.Folder.empty() ? name.str() : (fs::path(pattern.Folder) / name.str()).string();
+}
+
+struct OrbitOptions
+{
+  Options Render; // the scene, --output (the frames), --stats, --mapper, --window, --verbose
+  FramePattern Frames;
+  int NumberOfFrames = 36;
+  double Degrees = 360.0;
+  double Elevation = 0.0;
+  std::string Animation;
+  double FramesPerSecond = 12.0;
+  bool Quiet = false;
+};
+
+OrbitOptions ParseOrbit(std::vector<std::string> args)
+{
+  OrbitOptions orbit;
+  std::string value;
+  if (TakeOption(args, "--frames", "", value))
+  {
+    orbit.NumberOfFrames = static_cast<int>(ParseNumberOption("--frames", value, 1, 100000, true, false));
+  }
+  if (TakeOption(args, "--degrees", "", value))
+  {
+    orbit.Degrees = ParseNumberOption("--degrees", value, -3600, 3600, false, false);
+  }
+  if (TakeOption(args, "--elevation", "", value))
+  {
+    orbit.Elevation = ParseNumberOption("--elevation", value, -89, 89, false, false);
+  }
+  const bool fpsGiven = TakeOption(args, "--fps", "", value);
+  if (fpsGiven)
+  {
+    orbit.FramesPerSecond = ParseNumberOption("--fps", value, 0, 100, false, true);
+  }
+  if (TakeOption(args, "--animation", "", orbit.Animation))
+  {
+#ifdef HYBRIDVR_HAVE_OIIO
+    const std::string problem = vtkHybridImageFormats::CheckAnimationFileName(orbit.Animation.c_str());
+#else
+    const std::string problem = "this build has no image output (HybridVR::IOOIIO was not built)";
+#endif
+    if (!problem.empty())
+    {
+      throw UsageError("--animation " + orbit.Animation + ": " + problem);
+    }
+  }
+  else if (fpsGiven)
+  {
+    throw UsageError("--fps is the frame rate of --animation, which is not given");
+  }
+  orbit.Quiet = TakeFlag(args, "--quiet", "-q");
+  orbit.Render = ParseRender(args);
+  if (orbit.Render.Mapper == "reference")
+  {
+    throw UsageError("orbit renders its frames in one window: choose --mapper hybrid, vtk-gpu or "
+                     "vtk-cpu (reference has no window)");
+  }
+  orbit.Frames = ParseFramePattern(orbit.Render.Output, orbit.NumberOfFrames);
+  if (!orbit.Animation.empty() && !orbit.Render.Stats.empty() &&
+    fs::absolute(orbit.Animation).lexically_normal() == fs::absolute(orbit.Render.Stats).lexically_normal())
+  {
+    throw UsageError("--animation and --stats name the same file");
+  }
+  return orbit;
+}
+
+// hybridvr orbit: the frames go to a hidden folder beside them, the animation and statistics
+// to temporary names; everything is renamed into place once the last frame is written.
+void Orbit(const OrbitOptions& orbit)
+{
+  const Options& options = orbit.Render;
+  CheckOutputs(options);
+  if (!orbit.Animation.empty())
+  {
+    CheckWritable(orbit.Animation, "animation");
+  }
+  vtkNew<vtkHybridOutputWindow> messages;
+  messages->SetVerbose(options.Verbose);
+  messages->Install();
+  vtkNew<vtkHybridScene> scene;
+  LoadScene(scene, options, messages);
+
+  WindowInfo info;
+  View view = OpenView(scene, options, messages, info);
+  vtkCamera* camera = view.Renderer->GetActiveCamera();
+  view.Renderer->SetNearClippingPlaneTolerance(0.001); // as the scene's: near >= far / 1000
+  if (orbit.Elevation != 0.0)
+  {
+    camera->Elevation(orbit.Elevation); // the view up stays the scene's: the orbit's axis
+    view.Renderer->ResetCameraClippingRange();
+  }
+
+  const fs::path folder = fs::absolute(orbit.Frames.Folder.empty() ? fs::path(".") : fs::path(orbit.Frames.Folder)) /
+    (".hybridvr-" + std::to_string(::getpid()) + "-orbit");
+  if (::mkdir(folder.c_str(), 0700) != 0)
+  {
+    throw RunError("cannot create the folder " + folder.string() + ": " + std::strerror(errno));
+  }
+  std::snprintf(TempFolderPath, sizeof(TempFolderPath), "%s", folder.c_str());
+#ifdef HYBRIDVR_HAVE_OIIO
+  vtkNew<vtkHybridAnimationWriter> animation;
+  animation->SetFramesPerSecond(orbit.FramesPerSecond);
+#endif
+  Json frames = Json::array();
+  Stage = "rendering (warm-up frame)";
+  RenderAndWait(view, messages, options);
+  const double step = orbit.Degrees / orbit.NumberOfFrames;
+  for (int i = 0; i < orbit.NumberOfFrames; ++i)
+  {
+    if (i > 0)
+    {
+      camera->Azimuth(step);
+      view.Renderer->ResetCameraClippingRange();
+    }
+    const Frame frame = RenderViewFrame(view, options, messages);
+    Options frameOptions = options;
+    frameOptions.Output = FramePath(orbit.Frames, i);
+    Stage = "writing the frames";
+    WriteImage(frame, (folder / fs::path(frameOptions.Output).filename()).string(), frameOptions,
+      info, frame.CameraUsed);
+#ifdef HYBRIDVR_HAVE_OIIO
+    if (!orbit.Animation.empty() && !animation->AddFrame(frame.Image))
+    {
+      throw RunError("cannot write " + orbit.Animation + ": " + animation->GetErrorMessage());
+    }
+#endif
+    if (!options.Stats.empty())
+    {
+      Json stats = Statistics(frameOptions, scene, info, frame);
+      stats["file"] = fs::absolute(frameOptions.Output).lexically_normal().string();
+      stats["azimuth_degrees"] = i * step;
+      stats["elevation_degrees"] = orbit.Elevation;
+      frames.push_back(stats);
+    }
+    if (!orbit.Quiet)
+    {
+      ReportProgress("orbit", i + 1, orbit.NumberOfFrames);
+    }
+  }
+  std::string temporaryStats;
+  if (!options.Stats.empty())
+  {
+    Stage = "writing the statistics";
+    temporaryStats = WriteTemporaryJson(options.Stats, Json{ { "command", "orbit" }, { "frames", frames } });
+  }
+#ifdef HYBRIDVR_HAVE_OIIO
+  if (!orbit.Animation.empty())
+  {
+    Stage = "writing the animation";
+    animation->SetFileName(orbit.Animation.c_str());
+    if (!animation->Write())
+    {
+      throw RunError(animation->GetErrorMessage());
+    }
+  }
+#endif
+  Stage = "renaming the files";
+  for (int i = 0; i < orbit.NumberOfFrames; ++i)
+  {
+    const std::string target = FramePath(orbit.Frames, i);
+    if (std::rename((folder / fs::path(target).filename()).c_str(), target.c_str()) != 0)
+    {
+      throw RunError("cannot write " + target + ": " + std::strerror(errno));
+    }
+  }
+  RemoveFolder(TempFolderPath);
+  TempFolderPath[0] = '\0';
+  if (!temporaryStats.empty() && std::rename(temporaryStats.c_str(), options.Stats.c_str()) != 0)
+  {
+    throw RunError("cannot write " + options.Stats + ": " + std::strerror(errno));
+  }
+  TempStatsPath[0] = '\0';
+  messages->Uninstall();
+}
+
+//------------------------------------------------------------------------------
+struct InfoOptions
+{
+  std::string Input;
+  std::string Array;
+  std::string Preset;
+  std::string Opacity;
+  int Bins = 16;
+  bool AsJson = false;
+  bool Verbose = false;
+};
+
+// "S:A,S:A,..." into opacity points (their order and ranges are checked by Apply()).
+void ParseOpacityPoints(const std::string& text, vtkHybridTransferFunction* tf)
+{
+  std::stringstream points(text);
+  std::string point;
+  while (std::getline(points, point, ','))
+  {
+    const size_t colon = point.find(':');
+    if (colon == std::string::npos || !IsNumber(point.substr(0, colon)) ||
+      !IsNumber(point.substr(colon + 1)))
+    {
+      throw UsageError("--opacity takes points SCALAR:OPACITY separated by commas (e.g. "
+                       "0:0,40:0,120:0.5), got \"" + point + "\"");
+    }
+    tf->AddOpacityPoint(std::strtod(point.substr(0, colon).c_str(), nullptr),
+      std::strtod(point.substr(colon + 1).c_str(), nullptr));
+  }
+  if (!tf->Check())
+  {
+    throw UsageError(std::string("--opacity: ") + tf->GetErrorMessage());
+  }
+}
+
+InfoOptions ParseInfo(std::vector<std::string> args)
+{
+  InfoOptions info;
+  std::string value;
+  TakeOption(args, "--array", "", info.Array);
+  if (TakeOption(args, "--bins", "", value))
+  {
+    info.Bins = static_cast<int>(ParseNumberOption("--bins", value, 1, 1024, true, false));
+  }
+  if (TakeOption(args, "--preset", "", info.Preset) &&
+    !vtkHybridTransferFunction::IsPresetName(info.Preset.c_str()))
+  {
+    throw UsageError("unknown preset \"" + info.Preset + "\"; choose one of " +
+      vtkHybridTransferFunction::GetPresetNames());
+  }
+  if (TakeOption(args, "--opacity", "", info.Opacity))
+  {
+    vtkNew<vtkHybridTransferFunction> tf;
+    ParseOpacityPoints(info.Opacity, tf);
+  }
+  if (!info.Preset.empty() && !info.Opacity.empty())
+  {
+    throw UsageError("give --preset or --opacity, not both");
+  }
+  info.AsJson = TakeFlag(args, "--json", "");
+  info.Verbose = TakeFlag(args, "--verbose", "-v");
+  for (const std::string& arg : args)
+  {
+    if (arg.size() > 1 && arg[0] == '-')
+    {
+      throw UsageError("unknown option " + arg);
+    }
+    if (!info.Input.empty())
+    {
+      throw UsageError("more than one input given (" + info.Input + ", " + arg + ")");
+    }
+    info.Input = arg;
+  }
+  if (info.Input.empty())
+  {
+    throw UsageError("no volume or scene file given");
+  }
+  if (!info.Array.empty() && Extension(info.Input) == ".json")
+  {
+    throw UsageError("--array is for a volume file; a scene names its array in \"volume.array\"");
+  }
+  return info;
+}
+
+// The volume as the mappers see it: a scene file, or a volume file in a scene of defaults.
+void LoadInfoInput(vtkHybridScene* scene, const InfoOptions& info)
+{
+  Stage = "loading the volume";
+  if (Extension(info.Input) == ".json")
+  {
+    if (!scene->LoadFile(info.Input.c_str()))
+    {
+      throw RunError(scene->GetErrorMessage());
+    }
+    return;
+  }
+  Json volume = { { "file", fs::absolute(info.Input).lexically_normal().string() } };
+  volume["array"] = info.Array.empty() ? Json() : Json(info.Array);
+  if (!scene->LoadString(Json{ { "volume", volume } }.dump().c_str(), nullptr))
+  {
+    std::string message = scene->GetErrorMessage();
+    const std::string prefix = "scene: ";
+    throw RunError(message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message);
+  }
+}
+
+void PrintInfoText(std::ostream& os, const Json& j)
+{
+  const Json& v = j["volume"];
+  auto triple = [](const Json& a, const char* sep) {
+    return NumberText(a[0].get<double>()) + sep + NumberText(a[1].get<double>()) + sep +
+      NumberText(a[2].get<double>());
+  };
+  os << "file:          " << v["file"].get<std::string>() << "\n";
+  os << "array:         " << v["array"].get<std::string>() << " (" << v["type"].get<std::string>()
+     << ", 1 component)\n";
+  os << "dimensions:    " << triple(v["dimensions"], " x ") << " = " << v["voxels"].get<long long>()
+     << " voxels\n";
+  os << "spacing:       " << triple(v["spacing"], " x ") << "\n";
+  os << "origin:        " << triple(v["origin"], ", ") << "\n";
+  const Json& b = v["world_bounds"];
+  os << "world bounds:  [" << NumberText(b[0].get<double>()) << ", " << NumberText(b[1].get<double>())
+     << "] x [" << NumberText(b[2].get<double>()) << ", " << NumberText(b[3].get<double>()) << "] x ["
+     << NumberText(b[4].get<double>()) << ", " << NumberText(b[5].get<double>()) << "]\n";
+  const Json& s = j["scalars"];
+  os << "range:         " << NumberText(s["minimum"].get<double>()) << " to "
+     << NumberText(s["maximum"].get<double>()) << " (mean " << NumberText(s["mean"].get<double>())
+     << ", standard deviation " << NumberText(s["standard_deviation"].get<double>()) << "; "
+     << s["non_finite_voxels"].get<long long>() << " non-finite voxels)\n";
+  os << "percentiles:  ";
+  for (auto it = s["percentiles"].begin(); it != s["percentiles"].end(); ++it)
+  {
+    os << " " << it.key() << "%: " << NumberText(it->get<double>());
+  }
+  os << "\n";
+  const Json& h = j["histogram"];
+  os << "histogram:     " << h.size() << " bins\n";
+  const long long voxels = v["voxels"].get<long long>();
+  for (const Json& bin : h)
+  {
+    const long long count = bin["count"].get<long long>();
+    const double fraction = voxels > 0 ? static_cast<double>(count) / voxels : 0.0;
+    os << "  [" << std::setw(11) << NumberText(bin["low"].get<double>()) << ", " << std::setw(11)
+       << NumberText(bin["high"].get<double>()) << "] " << std::setw(11) << count << " "
+       << std::setw(6) << std::fixed << std::setprecision(2) << 100.0 * fraction << "% "
+       << std::string(static_cast<size_t>(std::lround(40.0 * fraction)), '#') << "\n";
+    os.unsetf(std::ios::fixed);
+  }
+  const Json& e = j["empty_space"];
+  os << "transfer function: " << e["transfer_function"].get<std::string>() << "\n";
+  os << "empty space:   " << std::fixed << std::setprecision(2) << 100.0 * e["fraction"].get<double>()
+     << "% of the voxels have opacity 0\n";
+  os.unsetf(std::ios::fixed);
+}
+
+// hybridvr info: the statistics of the volume and its empty space, as text or JSON on stdout.
+void Info(const InfoOptions& info)
+{
+  vtkNew<vtkHybridOutputWindow> messages;
+  messages->SetVerbose(info.Verbose);
+  messages->Install();
+  vtkNew<vtkHybridScene> scene;
+  LoadInfoInput(scene, info);
+  vtkImageData* image = scene->GetVolumeData();
+
+  Stage = "computing the statistics";
+  vtkNew<vtkHybridVolumeStatistics> stats;
+  stats->SetInputData(image);
+  stats->SetNumberOfBins(info.Bins);
+  if (!stats->Update())
+  {
+    throw RunError(std::string(scene->GetVolumeFileName()) + ": " + stats->GetErrorMessage());
+  }
+
+  vtkNew<vtkHybridTransferFunction> tf;
+  vtkNew<vtkVolumeProperty> property;
+  std::string tfName;
+  if (!info.Preset.empty())
+  {
+    if (!tf->SetPreset(info.Preset.c_str(), stats) || !tf->Apply(property))
+    {
+      throw RunError(std::string("--preset ") + info.Preset + ": " + tf->GetErrorMessage());
+    }
+    tfName = std::string("the ") + tf->GetPresetName() + " preset";
+  }
+  else if (!info.Opacity.empty())
+  {
+    ParseOpacityPoints(info.Opacity, tf);
+    tf->Apply(property);
+    tfName = "the --opacity points (" + std::to_string(tf->GetNumberOfOpacityPoints()) + ")";
+  }
+  vtkPiecewiseFunction* opacity = !tfName.empty() ? property->GetScalarOpacity()
+                                                  : scene->GetVolumeProperty()->GetScalarOpacity();
+  if (tfName.empty())
+  {
+    tfName = Extension(info.Input) == ".json"
+      ? "the scene's opacity"
+      : "the scene format's default opacity (a ramp from 0 at the minimum to 1 at the maximum)";
+  }
+  const double empty = stats->ComputeEmptyFraction(opacity);
+  if (empty < 0.0)
+  {
+    throw RunError(stats->GetErrorMessage());
+  }
+
+  auto vec = [](const double* d, int n) {
+    Json a = Json::array();
+    for (int i = 0; i < n; ++i)
+    {
+      a.push_back(d[i]);
+    }
+    return a;
+  };
+  int dims[3];
+  image->GetDimensions(dims);
+  double bounds[6];
+  scene->GetWorldBounds(bounds);
+  Json j;
+  j["volume"] = { { "file", scene->GetVolumeFileName() }, { "array", stats->GetArrayName() },
+    { "type", stats->GetScalarTypeName() }, { "dimensions", { dims[0], dims[1], dims[2] } },
+    { "voxels", stats->GetNumberOfVoxels() }, { "spacing", vec(image->GetSpacing(), 3) },
+    { "origin", vec(image->GetOrigin(), 3) }, { "world_bounds", vec(bounds, 6) } };
+  Json percentiles;
+  for (const double p : { 1.0, 5.0, 25.0, 50.0, 75.0, 95.0, 99.0 })
+  {
+    percentiles[NumberText(p)] = stats->GetPercentile(p);
+  }
+  j["scalars"] = { { "minimum", stats->GetMinimum() }, { "maximum", stats->GetMaximum() },
+    { "mean", stats->GetMean() }, { "standard_deviation", stats->GetStandardDeviation() },
+    { "non_finite_voxels", stats->GetNumberOfNonFiniteVoxels() }, { "percentiles", percentiles } };
+  j["histogram"] = Json::array();
+  for (int b = 0; b < stats->GetNumberOfHistogramBins(); ++b)
+  {
+    j["histogram"].push_back({ { "low", stats->GetHistogramBinLow(b) },
+      { "high", stats->GetHistogramBinHigh(b) }, { "count", stats->GetHistogramCount(b) } });
+  }
+  j["empty_space"] = { { "transfer_function", tfName }, { "fraction", empty } };
+  if (info.AsJson)
+  {
+    std::cout << j.dump(2) << "\n";
+  }
+  else
+  {
+    PrintInfoText(std::cout, j);
+  }
+  std::cout.flush();
+  messages->Uninstall();
+}
+
+//------------------------------------------------------------------------------
+// The folder of this program (/proc/self/exe), "" when unknown.
+fs::path ProgramFolder()
+{
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : self.parent_path();
+}
+
+// hybridvr bench: python3 benchmark.py --build <this program's folder>/.. ARGS, in place of
+// this process.
+int Bench(const std::vector<std::string>& args)
+{
+  const char* fromEnvironment = std::getenv("HYBRIDVR_BENCHMARK_SCRIPT");
+  const std::string script =
+    fromEnvironment && *fromEnvironment ? fromEnvironment : HYBRIDVR_BENCHMARK_SCRIPT;
+  if (HasHelp(args))
+  {
+    std::cout << "usage: hybridvr bench [benchmark options]\n" << BenchHelp;
+    std::cout.flush();
+  }
+  std::error_code ec;
+  if (script.empty() || !fs::is_regular_file(script, ec))
+  {
+    PrintError("hybridvr bench runs Testing/Benchmark/benchmark.py of a hybridvr source checkout, "
+               "which is not at \"" + script + "\"; set HYBRIDVR_BENCHMARK_SCRIPT to its path");
+    return 1;
+  }
+  std::vector<std::string> command = { HYBRIDVR_PYTHON, script };
+  const bool buildGiven = std::any_of(args.begin(), args.end(),
+    [](const std::string& a) { return a == "--build" || a.rfind("--build=", 0) == 0; });
+  if (!buildGiven && !ProgramFolder().empty())
+  {
+    command.push_back("--build");
+    command.push_back(ProgramFolder().parent_path().string());
+  }
+  command.insert(command.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : command)
+  {
+    argv.push_back(&a[0]);
+  }
+  argv.push_back(nullptr);
+  std::cout.flush();
+  ::execv(command[0].c_str(), argv.data());
+  PrintError("cannot run " + command[0] + ": " + std::strerror(errno));
+  return 1;
+}
+
+bool IsNewCommand(const std::string& name)
+{
+  return name == "orbit" || name == "info" || name == "bench";
+}
+
+// orbit, info and bench: help and usage errors here, then the work with stderr kept quiet.
+int RunNewCommand(std::vector<std::string> args)
+{
+  const std::string command = args[0];
+  args.erase(args.begin());
+  if (command == "bench")
+  {
+    return Bench(args);
+  }
+  if (HasHelp(args))
+  {
+    std::cout << (command == "orbit" ? OrbitUsage : InfoUsage)
+              << (command == "orbit" ? OrbitHelp : InfoHelp);
+    return 0;
+  }
+  OrbitOptions orbit;
+  InfoOptions info;
+  try
+  {
+    if (command == "orbit")
+    {
+      orbit = ParseOrbit(args);
+    }
+    else
+    {
+      info = ParseInfo(args);
+    }
+  }
+  catch (const UsageError& e)
+  {
+    PrintError(std::string(e.what()) + " (see hybridvr " + command + " --help)");
+    return 2;
+  }
+  ScopedQuietStderr quiet(command == "orbit" ? orbit.Render.Verbose : info.Verbose);
+  InstallSignalHandlers();
+  return RunAndReport([&] {
+    if (command == "orbit")
+    {
+      Orbit(orbit);
+    }
+    else
+    {
+      Info(info);
+    }
+  });
+}
 } // namespace
 
 int main(int argc, char* argv[])
 {
+  if (argc > 1 && IsNewCommand(argv[1]))
+  {
+    return RunNewCommand(std::vector<std::string>(argv + 1, argv + argc));
+  }
   Options options;
   const int status = ParseCommandLine(std::vector<std::string>(argv + 1, argv + argc), options);
   if (status >= 0)
@@ -809,9 +1725,6 @@ int main(int argc, char* argv[])
     return status;
   }
   ScopedQuietStderr quiet(options.Verbose);
-  for (int sig : { SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGINT, SIGTERM })
-  {
-    std::signal(sig, hybridvrSignalHandler);
-  }
+  InstallSignalHandlers();
   return RenderAndReport(options);
 }
