@@ -78,7 +78,7 @@ if (HYBRIDVR_WRAP_PYTHON)
     INSTALL_HEADERS       OFF)
   set(HYBRIDVR_PYTHON_DIR "${CMAKE_BINARY_DIR}/${HYBRIDVR_PYTHON_DESTINATION}")
   # The package's __init__.py is ours: it imports every wrapped module.
-  foreach (_py IN ITEMS __init__.py testing.py)
+  foreach (_py IN ITEMS __init__.py simple.py testing.py)
     configure_file("${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Python/hybridvr/${_py}"
       "${HYBRIDVR_PYTHON_DIR}/hybridvr/${_py}" COPYONLY)
     install(FILES "${CMAKE_CURRENT_SOURCE_DIR}/Rendering/Python/hybridvr/${_py}"
