@@ -21,16 +21,25 @@ endif ()
 option(HYBRIDVR_WRAP_PYTHON "Wrap the hybridvr modules for Python" ON)
 option(BUILD_SHARED_LIBS "Build shared libraries (needed by the Python wrapping and plugins)" ON)
 
-find_package(VTK REQUIRED COMPONENTS
+set(HYBRIDVR_VTK_COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonSystem CommonTransforms
   RenderingCore RenderingOpenGL2 RenderingVolume RenderingVolumeOpenGL2
   IOImage IOXML IOLegacy FiltersCore ImagingCore)
+# The interactive example's window also needs InteractionStyle (its dependencies bring MPI's
+# targets) and RenderingUI.
+find_package(VTK REQUIRED COMPONENTS ${HYBRIDVR_VTK_COMPONENTS}
+  OPTIONAL_COMPONENTS InteractionStyle RenderingUI)
 message(STATUS "hybridvr: VTK ${VTK_VERSION}")
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}")
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(CMAKE_BUILD_RPATH "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+# Installed, the programs and libraries find hybridvr's libraries relative to themselves (any
+# prefix, no LD_LIBRARY_PATH); the Python modules get theirs from vtk_module_wrap_python.
+file(RELATIVE_PATH _hybridvr_bin_to_lib
+  "/prefix/${CMAKE_INSTALL_BINDIR}" "/prefix/${CMAKE_INSTALL_LIBDIR}")
+list(APPEND CMAKE_INSTALL_RPATH "$ORIGIN" "$ORIGIN/${_hybridvr_bin_to_lib}")
 
 set(HYBRIDVR_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 set(HYBRIDVR_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data" CACHE PATH "Where Utilities/prepare_data.py puts the real volumes")
@@ -85,6 +94,8 @@ if (HYBRIDVR_WRAP_PYTHON)
       DESTINATION "${HYBRIDVR_PYTHON_DESTINATION}/hybridvr")
   endforeach ()
 endif ()
+
+include("${CMAKE_CURRENT_SOURCE_DIR}/CMake/hybridvrInstall.cmake")
 
 add_subdirectory(Rendering/Scene/CLI)
 add_subdirectory(Plugin)
