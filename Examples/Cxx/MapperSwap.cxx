@@ -1,9 +1,9 @@
 // Example: a VTK volume-rendering pipeline that switches from vtkGPUVolumeRayCastMapper to
 // vtkHybridVolumeRayCastMapper by changing one line, rendered headless to an image file.
 //
-//   MapperSwap [VOLUME.vti|.nii|.nii.gz|.mhd|.mha] [OUT.png] [--vtk-gpu]
+//   MapperSwap [VOLUME.vti|.nii|.nii.gz|.mhd|.mha] [--output OUT.png] [--vtk-gpu]
 //
-// Without a volume (or with "") it renders VTK's Wavelet source. --vtk-gpu renders the same
+// Without a volume it renders VTK's Wavelet source. --vtk-gpu renders the same
 // pipeline with vtkGPUVolumeRayCastMapper, for comparison. Prints the frame statistics.
 #include "vtkAutoInit.h"
 VTK_MODULE_INIT(vtkRenderingOpenGL2);
@@ -31,7 +31,6 @@ VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
 
 #include <iostream>
 #include <string>
-#include <vector>
 
 namespace
 {
@@ -69,15 +68,24 @@ vtkSmartPointer<vtkAlgorithm> NewSource(const std::string& input)
 
 int main(int argc, char* argv[])
 {
-  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string input, output = "mapper_swap.png";
   bool vtkGPU = false;
-  for (auto it = args.begin(); it != args.end();)
+  for (int i = 1; i < argc; ++i)
   {
-    vtkGPU = vtkGPU || *it == "--vtk-gpu";
-    it = *it == "--vtk-gpu" ? args.erase(it) : it + 1;
+    const std::string arg = argv[i];
+    if (arg == "--output" && i + 1 < argc)
+    {
+      output = argv[++i];
+    }
+    else if (arg == "--vtk-gpu")
+    {
+      vtkGPU = true;
+    }
+    else
+    {
+      input = arg;
+    }
   }
-  const std::string input = args.size() > 0 ? args[0] : "";
-  const std::string output = args.size() > 1 ? args[1] : "mapper_swap.png";
 
   // 1. The volume.
   vtkSmartPointer<vtkAlgorithm> source = NewSource(input);

@@ -1,9 +1,9 @@
 """Example: a VTK volume-rendering pipeline that switches from vtkGPUVolumeRayCastMapper to
 vtkHybridVolumeRayCastMapper by changing one line, rendered headless to an image file.
 
-    /usr/bin/python3 mapper_swap.py [VOLUME.vti|.nii|.nii.gz|""] [OUT.png] [--vtk-gpu]
+    /usr/bin/python3 mapper_swap.py [VOLUME.vti|.nii|.nii.gz] [--output=OUT.png] [--vtk-gpu]
 
-Without a volume (or with "") it renders VTK's Wavelet source; --vtk-gpu renders the same
+Without a volume it renders VTK's Wavelet source; --vtk-gpu renders the same
 pipeline with vtkGPUVolumeRayCastMapper, for comparison. Prints the frame statistics.
 (hybridvr installed, or PYTHONPATH=<build>/lib/python3/dist-packages; Debian's python3 has VTK.)
 """
@@ -22,9 +22,9 @@ import hybridvr
 
 def main(argv):
     vtk_gpu = "--vtk-gpu" in argv
-    argv = [a for a in argv if a != "--vtk-gpu"]
-    path = argv[1] if len(argv) > 1 and argv[1] else None
-    output = argv[2] if len(argv) > 2 else "mapper_swap.png"
+    output = next((a.split("=", 1)[1] for a in argv if a.startswith("--output=")), "mapper_swap.png")
+    args = [a for a in argv[1:] if not a.startswith("--")]
+    path = args[0] if args else None
     if path is None:
         source = vtkRTAnalyticSource()
         source.SetWholeExtent(-40, 40, -40, 40, -40, 40)

@@ -1149,6 +1149,7 @@ def Interact(view=None, frames=None):
     `xvfb-run -a` for a virtual one); headless work needs none (SaveScreenshot).
     frames: render that many frames turning the camera a full circle, then return (no
     interaction: for tests and demos). The view renders headless again afterwards."""
+    import vtkmodules.vtkRenderingUI  # noqa: F401  (the X interactor)
     from vtkmodules.vtkInteractionStyle import vtkInteractorStyleTrackballCamera
     from vtkmodules.vtkRenderingCore import vtkRenderWindow, vtkRenderWindowInteractor
 
