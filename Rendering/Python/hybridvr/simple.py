@@ -1041,15 +1041,15 @@ def RenderFiles(files, output="{stem}.png", preset=None, view=None, progress=Tru
     files = [os.fspath(f) for f in _as_list("files", files)]
     if not isinstance(output, str):
         raise ValueError("output must be a file name pattern such as '{stem}.png', got %r" % (output,))
-    if len(files) > 1 and output.format(stem="a", name="a", index=0) == output.format(
-            stem="b", name="b", index=1):
-        raise ValueError("the output %r gives every file the same name: use {stem}, {name} or "
-                         "{index}" % output)
     try:
         names = [output.format(stem=_stem(f), name=os.path.basename(f), index=i)
                  for i, f in enumerate(files)]
+        same = output.format(stem="a", name="a", index=0) == output.format(stem="b", name="b", index=1)
     except (KeyError, IndexError, ValueError) as error:
         raise ValueError("output %r: use the fields {stem}, {name} and {index} (%s)" % (output, error)) from None
+    if len(files) > 1 and same:
+        raise ValueError("the output %r gives every file the same name: use {stem}, {name} or "
+                         "{index}" % output)
     for name in names:
         _check_output(name, _tools.vtkHybridImageFormats.CheckImageFileName)
     if preset is not None and not _tools.vtkHybridTransferFunction.IsPresetName(str(preset)):
