@@ -56,3 +56,10 @@ hybridvr_add_python_test(
   FILE    "${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py"
   LABELS  scene;cli
   TIMEOUT 300)
+
+# hybridvr orbit, info and bench, and render's outputs in every format (Rendering/Scene/CLI).
+hybridvr_add_python_test(
+  NAME    TestHybridVRCommands
+  FILE    "${CMAKE_CURRENT_SOURCE_DIR}/test_cli_commands.py"
+  LABELS  scene;cli
+  TIMEOUT 600)
