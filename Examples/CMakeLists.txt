@@ -83,3 +83,13 @@ add_test(NAME TestHybridVRInstall
     "${CMAKE_BINARY_DIR}" "${CMAKE_BINARY_DIR}/Testing/Temporary/Install")
 set_tests_properties(TestHybridVRInstall PROPERTIES
   SKIP_RETURN_CODE 125 TIMEOUT 600 LABELS "install;examples")
+
+# The README's shell and Python code, as written.
+if (HYBRIDVR_WRAP_PYTHON)
+  add_test(NAME ExampleReadme
+    COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/Testing/test_readme.py"
+      "${HYBRIDVR_SOURCE_DIR}/README.md" "${CMAKE_BINARY_DIR}" "${_example_out}/ExampleReadme")
+  set_tests_properties(ExampleReadme PROPERTIES
+    ENVIRONMENT "HYBRIDVR_DATA_DIR=${HYBRIDVR_DATA_DIR};PYTHONPATH=${HYBRIDVR_PYTHON_DIR}"
+    SKIP_RETURN_CODE 125 TIMEOUT 600 LABELS "examples")
+endif ()
