@@ -608,40 +608,40 @@ def ResetCamera(view=None):
     view.Renderer.ResetCameraClippingRange()
 
 
+def _move_camera(view, move):
+    view = _view(view)
+    move(view.Camera)
+    _camera_changed(view)
+
+
 def Azimuth(degrees, view=None):
     """Turn the camera about the view-up axis through the focal point."""
-    view = _view(view)
-    view.Camera.Azimuth(_finite("azimuth degrees", degrees))
-    _camera_changed(view)
+    degrees = _finite("azimuth degrees", degrees)
+    _move_camera(view, lambda camera: camera.Azimuth(degrees))
 
 
 def Elevation(degrees, view=None):
     """Turn the camera up or down about the focal point (the view up follows)."""
-    view = _view(view)
-    view.Camera.Elevation(_finite("elevation degrees", degrees))
-    view.Camera.OrthogonalizeViewUp()
-    _camera_changed(view)
+    degrees = _finite("elevation degrees", degrees)
+    _move_camera(view, lambda camera: (camera.Elevation(degrees), camera.OrthogonalizeViewUp()))
 
 
 def Roll(degrees, view=None):
     """Turn the camera about its view direction."""
-    view = _view(view)
-    view.Camera.Roll(_finite("roll degrees", degrees))
-    _camera_changed(view)
+    degrees = _finite("roll degrees", degrees)
+    _move_camera(view, lambda camera: camera.Roll(degrees))
 
 
 def Zoom(factor, view=None):
     """Narrow the view angle by factor (> 1 magnifies); the camera does not move."""
-    view = _view(view)
-    view.Camera.Zoom(_positive("zoom factor", factor))
-    _camera_changed(view)
+    factor = _positive("zoom factor", factor)
+    _move_camera(view, lambda camera: camera.Zoom(factor))
 
 
 def Dolly(factor, view=None):
     """Move the camera toward the focal point (factor > 1) or away (< 1)."""
-    view = _view(view)
-    view.Camera.Dolly(_positive("dolly factor", factor))
-    _camera_changed(view)
+    factor = _positive("dolly factor", factor)
+    _move_camera(view, lambda camera: camera.Dolly(factor))
 
 
 def SetCamera(position=None, focal_point=None, view_up=None, view_angle=None, parallel=None,
