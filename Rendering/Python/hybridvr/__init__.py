@@ -15,6 +15,7 @@ _MODULES = (
     "hybridvrRenderingReference",
     "hybridvrRenderingScene",
     "hybridvrRenderingTools",
+    "hybridvrPluginVTK",
 )
 
 for _name in _MODULES:
