@@ -1,15 +1,17 @@
-// Example: render a volume with vtkHybridVolumeRayCastMapper, headless, to an image file.
+// Example: a VTK volume-rendering pipeline that switches from vtkGPUVolumeRayCastMapper to
+// vtkHybridVolumeRayCastMapper by changing one line, rendered headless to an image file.
 //
-//   HybridVolumeRendering [VOLUME.vti|.nii|.nii.gz|.mhd] [OUT.png]
+//   MapperSwap [VOLUME.vti|.nii|.nii.gz|.mhd|.mha] [--output OUT.png] [--vtk-gpu]
 //
-// Without a volume it renders VTK's Wavelet source. The pipeline is the one of
-// vtkGPUVolumeRayCastMapper: only the mapper's line differs.
+// Without a volume it renders VTK's Wavelet source. --vtk-gpu renders the same
+// pipeline with vtkGPUVolumeRayCastMapper, for comparison. Prints the frame statistics.
 #include "vtkAutoInit.h"
 VTK_MODULE_INIT(vtkRenderingOpenGL2);
 VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
 
 #include "vtkCamera.h"
 #include "vtkColorTransferFunction.h"
+#include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkHybridRenderWindowFactory.h"
 #include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkHybridWindowCapture.h"
@@ -30,41 +32,63 @@ VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
 #include <iostream>
 #include <string>
 
-int main(int argc, char* argv[])
+namespace
 {
-  const std::string input = argc > 1 ? argv[1] : "";
-  const std::string output = argc > 2 ? argv[2] : "hybrid_volume.png";
+bool EndsWith(const std::string& s, const std::string& tail)
+{
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
 
-  // 1. The volume.
-  vtkSmartPointer<vtkAlgorithm> source;
-  auto endsWith = [&](const char* e) {
-    const std::string s(e);
-    return input.size() >= s.size() && input.compare(input.size() - s.size(), s.size(), s) == 0;
-  };
+// The volume: VTK's reader for the file's format, or the Wavelet source.
+vtkSmartPointer<vtkAlgorithm> NewSource(const std::string& input)
+{
   if (input.empty())
   {
     auto wavelet = vtkSmartPointer<vtkRTAnalyticSource>::New();
     wavelet->SetWholeExtent(-40, 40, -40, 40, -40, 40);
-    source = wavelet;
+    return wavelet;
   }
-  else if (endsWith(".vti"))
+  if (EndsWith(input, ".vti"))
   {
-    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-    r->SetFileName(input.c_str());
-    source = r;
+    auto reader = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    reader->SetFileName(input.c_str());
+    return reader;
   }
-  else if (endsWith(".nii") || endsWith(".nii.gz"))
+  if (EndsWith(input, ".nii") || EndsWith(input, ".nii.gz"))
   {
-    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
-    r->SetFileName(input.c_str());
-    source = r;
+    auto reader = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    reader->SetFileName(input.c_str());
+    return reader;
   }
-  else
+  auto reader = vtkSmartPointer<vtkMetaImageReader>::New();
+  reader->SetFileName(input.c_str());
+  return reader;
+}
+} // namespace
+
+int main(int argc, char* argv[])
+{
+  std::string input, output = "mapper_swap.png";
+  bool vtkGPU = false;
+  for (int i = 1; i < argc; ++i)
   {
-    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
-    r->SetFileName(input.c_str());
-    source = r;
+    const std::string arg = argv[i];
+    if (arg == "--output" && i + 1 < argc)
+    {
+      output = argv[++i];
+    }
+    else if (arg == "--vtk-gpu")
+    {
+      vtkGPU = true;
+    }
+    else
+    {
+      input = arg;
+    }
   }
+
+  // 1. The volume.
+  vtkSmartPointer<vtkAlgorithm> source = NewSource(input);
   source->Update();
   vtkImageData* image = vtkImageData::SafeDownCast(source->GetOutputDataObject(0));
   if (!image || image->GetNumberOfPoints() == 0)
@@ -90,11 +114,21 @@ int main(int argc, char* argv[])
   property->SetInterpolationTypeToLinear();
   property->ShadeOn();
 
-  // 3. The mapper: this is the one line that differs from vtkGPUVolumeRayCastMapper.
-  vtkNew<vtkHybridVolumeRayCastMapper> mapper;
+  // 3. The mapper. This is the one line that differs from a vtkGPUVolumeRayCastMapper
+  //    pipeline: vtkNew<vtkGPUVolumeRayCastMapper> mapper;
+  vtkSmartPointer<vtkVolumeMapper> mapper;
+  if (vtkGPU)
+  {
+    mapper = vtkSmartPointer<vtkGPUVolumeRayCastMapper>::New();
+  }
+  else
+  {
+    auto hybrid = vtkSmartPointer<vtkHybridVolumeRayCastMapper>::New();
+    hybrid->SetSampleDistance(0.5);
+    hybrid->SetSlabSteps(32); // N: samples per ray in the first GPU pass (or AutoBalanceOn())
+    mapper = hybrid;
+  }
   mapper->SetInputConnection(source->GetOutputPort());
-  mapper->SetSampleDistance(0.5);
-  mapper->SetSlabSteps(32);
 
   vtkNew<vtkVolume> volume;
   volume->SetMapper(mapper);
@@ -128,15 +162,22 @@ int main(int argc, char* argv[])
   vtkNew<vtkOIIOImageWriter> writer;
   writer->SetFileName(output.c_str());
   writer->SetInputConnection(capture->GetOutputPort());
-  writer->SetAttribute("hybridvr:mapper", "hybrid");
-  writer->SetAttribute("hybridvr:statistics", mapper->GetFrameStatisticsJSON().c_str());
+  writer->SetAttribute("hybridvr:mapper", mapper->GetClassName());
+  auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(mapper);
+  if (hybrid)
+  {
+    writer->SetAttribute("hybridvr:statistics", hybrid->GetFrameStatisticsJSON().c_str());
+  }
   if (!writer->Write())
   {
     std::cerr << writer->GetErrorMessage() << "\n";
     return 1;
   }
-  std::cout << "wrote " << output << " (" << vtkHybridRenderWindowFactory::GetLastBackend()
-            << ")\n"
-            << mapper->GetFrameStatisticsJSON() << "\n";
+  std::cout << "wrote " << output << " (" << mapper->GetClassName() << ", "
+            << vtkHybridRenderWindowFactory::GetLastBackend() << ")\n";
+  if (hybrid)
+  {
+    std::cout << hybrid->GetFrameStatisticsJSON() << "\n";
+  }
   return 0;
 }

@@ -1,10 +1,11 @@
-"""Example: render a volume with vtkHybridVolumeRayCastMapper from Python, headless.
+"""Example: a VTK volume-rendering pipeline that switches from vtkGPUVolumeRayCastMapper to
+vtkHybridVolumeRayCastMapper by changing one line, rendered headless to an image file.
 
-    PYTHONPATH=build/lib/python3/dist-packages /usr/bin/python3 Examples/Python/hybrid_volume_rendering.py \
-        [VOLUME.vti|.nii.gz|""] [OUT.png]
+    /usr/bin/python3 mapper_swap.py [VOLUME.vti|.nii|.nii.gz] [--output=OUT.png] [--vtk-gpu]
 
-Without a volume (or with "") it renders VTK's Wavelet source. The pipeline is vtkGPUVolumeRayCastMapper's:
-only the mapper's line differs. Prints the frame statistics as a dict.
+Without a volume it renders VTK's Wavelet source; --vtk-gpu renders the same
+pipeline with vtkGPUVolumeRayCastMapper, for comparison. Prints the frame statistics.
+(hybridvr installed, or PYTHONPATH=<build>/lib/python3/dist-packages; Debian's python3 has VTK.)
 """
 import json
 import sys
@@ -14,13 +15,16 @@ from vtkmodules.vtkImagingCore import vtkRTAnalyticSource
 from vtkmodules.vtkIOImage import vtkNIFTIImageReader
 from vtkmodules.vtkIOXML import vtkXMLImageDataReader
 from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkRenderer, vtkVolume, vtkVolumeProperty
+from vtkmodules.vtkRenderingVolume import vtkGPUVolumeRayCastMapper
 
 import hybridvr
 
 
 def main(argv):
-    path = argv[1] if len(argv) > 1 and argv[1] else None
-    output = argv[2] if len(argv) > 2 else "hybrid_volume_python.png"
+    vtk_gpu = "--vtk-gpu" in argv
+    output = next((a.split("=", 1)[1] for a in argv if a.startswith("--output=")), "mapper_swap.png")
+    args = [a for a in argv[1:] if not a.startswith("--")]
+    path = args[0] if args else None
     if path is None:
         source = vtkRTAnalyticSource()
         source.SetWholeExtent(-40, 40, -40, 40, -40, 40)
@@ -49,10 +53,12 @@ def main(argv):
     prop.SetScalarOpacity(opacity)
     prop.SetInterpolationTypeToLinear()
 
-    mapper = hybridvr.vtkHybridVolumeRayCastMapper()  # instead of vtkGPUVolumeRayCastMapper()
+    # The one line that differs from a vtkGPUVolumeRayCastMapper pipeline:
+    mapper = vtkGPUVolumeRayCastMapper() if vtk_gpu else hybridvr.vtkHybridVolumeRayCastMapper()
     mapper.SetInputConnection(source.GetOutputPort())
     mapper.SetSampleDistance(0.5)
-    mapper.SetSlabSteps(32)
+    if not vtk_gpu:
+        mapper.SetSlabSteps(32)  # N: samples per ray in the first GPU pass (or AutoBalanceOn())
 
     volume = vtkVolume()
     volume.SetMapper(mapper)
@@ -81,13 +87,14 @@ def main(argv):
     writer = hybridvr.vtkOIIOImageWriter()
     writer.SetFileName(output)
     writer.SetInputConnection(capture.GetOutputPort())
-    writer.SetAttribute("hybridvr:mapper", "hybrid")
+    writer.SetAttribute("hybridvr:mapper", mapper.GetClassName())
     if not writer.Write():
         print(writer.GetErrorMessage(), file=sys.stderr)
         return 1
-    stats = json.loads(mapper.GetFrameStatisticsJSON())
-    print("wrote", output, "rays", stats["rays"], "gpu_samples", stats["gpu_samples"],
-          "passes", stats["passes"])
+    print("wrote", output, "(%s)" % mapper.GetClassName())
+    if not vtk_gpu:
+        stats = json.loads(mapper.GetFrameStatisticsJSON())
+        print("rays", stats["rays"], "gpu_samples", stats["gpu_samples"], "passes", stats["passes"])
     window.Finalize()
     return 0
 
