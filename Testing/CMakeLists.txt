@@ -1,6 +1,7 @@
 include("${CMAKE_CURRENT_SOURCE_DIR}/CMake/hybridvrTesting.cmake")
 
-# Each module keeps its own tests in <module>/Testing/CMakeLists.txt.
+# Each module keeps its own tests in <module>/Testing: CMakeLists.txt adds Cxx/ (C++ tests) and
+# Python/ (pytest files), each with its CMakeLists.txt; baselines are in Testing/Data/Baseline.
 file(GLOB _hybridvr_module_tests
   "${HYBRIDVR_SOURCE_DIR}/Rendering/*/Testing/CMakeLists.txt")
 foreach (_f IN LISTS _hybridvr_module_tests)

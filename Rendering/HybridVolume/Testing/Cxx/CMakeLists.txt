@@ -1,0 +1,28 @@
+# C++ tests of HybridVR::RenderingHybridVolume: each case of TestHybridVolumeRayCastMapper is its
+# own ctest (the case is the argument), the baseline images of TestHybridVolumeRayCastMapperBaseline
+# likewise.
+set(_hybrid_cases composite nearest mip minip average additive shading gradient-opacity
+  scalar-types parallel inside cropping clipping geometry transforms multi-resize extremes
+  bad-input balance)
+foreach (_case IN LISTS _hybrid_cases)
+  hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-${_case}
+    TARGET TestHybridVolumeRayCastMapper
+    ARGS ${_case}
+    SOURCES TestHybridVolumeRayCastMapper.cxx
+    LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless
+      VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::FiltersSources VTK::TestingCore
+    LABELS mapper)
+endforeach ()
+
+hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-points
+  TARGET TestHybridVolumeRayCastMapper ARGS points LABELS mapper)
+
+foreach (_mode IN ITEMS composite shaded mip)
+  hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapperBaseline-${_mode}
+    TARGET TestHybridVolumeRayCastMapperBaseline
+    ARGS ${_mode}
+    SOURCES TestHybridVolumeRayCastMapperBaseline.cxx
+    LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless HybridVR::IOOIIO
+      VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
+    LABELS mapper baseline)
+endforeach ()
