@@ -3,7 +3,8 @@ include("${CMAKE_CURRENT_SOURCE_DIR}/CMake/hybridvrTesting.cmake")
 # Each module keeps its own tests in <module>/Testing: CMakeLists.txt adds Cxx/ (C++ tests) and
 # Python/ (pytest files), each with its CMakeLists.txt; baselines are in Testing/Data/Baseline.
 file(GLOB _hybridvr_module_tests
-  "${HYBRIDVR_SOURCE_DIR}/Rendering/*/Testing/CMakeLists.txt")
+  "${HYBRIDVR_SOURCE_DIR}/Rendering/*/Testing/CMakeLists.txt"
+  "${HYBRIDVR_SOURCE_DIR}/Testing/*/Testing/CMakeLists.txt")
 foreach (_f IN LISTS _hybridvr_module_tests)
   get_filename_component(_dir "${_f}" DIRECTORY)
   get_filename_component(_mod "${_dir}" DIRECTORY)
@@ -11,8 +12,8 @@ foreach (_f IN LISTS _hybridvr_module_tests)
   add_subdirectory("${_dir}" "${CMAKE_BINARY_DIR}/Testing/Modules/${_name}")
 endforeach ()
 
-# Cross-module tests: reference integrator, stability suite, CLI, benchmark smoke test.
-foreach (_sub IN ITEMS Cxx Python Stability Benchmark)
+# Programs with tests of their own: the stability suite, the benchmark (its smoke test).
+foreach (_sub IN ITEMS Stability Benchmark)
   if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt")
     add_subdirectory(${_sub})
   endif ()

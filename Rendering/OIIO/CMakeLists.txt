@@ -6,8 +6,9 @@ vtk_module_find_package(PRIVATE
 
 include("${CMAKE_CURRENT_SOURCE_DIR}/FixOpenImageIOTarget.cmake")
 
+# The regression check of the tests (vtkHybridImageRegression) is in HybridVR::TestingRendering
+# (Testing/Rendering), not here: applications link this library.
 set(classes
-  vtkHybridImageRegression
   vtkHybridWindowCapture
   vtkOIIOImageCompare
   vtkOIIOImageReader

@@ -1,6 +1,5 @@
 #include "vtkOIIOImageCompare.h"
 
-#include "vtkHybridImageRegression.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkOIIOImageReader.h"
@@ -284,27 +283,26 @@ std::string vtkOIIOImageCompare::GetSummary() const
 //------------------------------------------------------------------------------
 bool vtkOIIOImageCompare::IsBlank(vtkImageData* image)
 {
-  return vtkHybridImageRegression::IsBlank(image);
-}
-
-//------------------------------------------------------------------------------
-int vtkOIIOImageCompare::CompareToBaseline(
-  vtkImageData* image, const char* baselineName, double rmseTolerance, std::string* report)
-{
-  return vtkOIIOImageCompare::CompareToBaseline(image, baselineName, rmseTolerance, report, false);
-}
-
-//------------------------------------------------------------------------------
-int vtkOIIOImageCompare::CompareToBaseline(vtkImageData* image, const char* baselineName,
-  double rmseTolerance, std::string* report, bool blankExpected)
-{
-  vtkNew<vtkHybridImageRegression> regression;
-  const int ok = regression->Run(image, baselineName, rmseTolerance, blankExpected);
-  if (report)
+  hybridvr_oiio::FloatImage pixels;
+  std::string error;
+  if (!hybridvr_oiio::ToFloatImage(image, pixels, error))
   {
-    *report = regression->GetReport();
+    return true;
   }
-  return ok;
+  const int nc = pixels.Channels;
+  const int colours = (nc == 2 || nc == 4) ? nc - 1 : nc;
+  const size_t count = static_cast<size_t>(pixels.Width) * pixels.Height;
+  for (size_t p = 1; p < count; ++p)
+  {
+    for (int c = 0; c < colours; ++c)
+    {
+      if (!(pixels.Pixels[p * nc + c] == pixels.Pixels[c]))
+      {
+        return false;
+      }
+    }
+  }
+  return true;
 }
 
 //------------------------------------------------------------------------------

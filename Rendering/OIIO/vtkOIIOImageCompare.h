@@ -24,8 +24,9 @@
  * channel counts, unsupported type) returns 0, reports with vtkErrorMacro and leaves the
  * sentence in GetErrorMessage(); the metrics are then NaN.
  *
- * CompareToBaseline() is the regression check every image test of the project calls; it
- * is implemented by vtkHybridImageRegression (see there for the rules).
+ * IsBlank() says whether an image shows anything at all. The project's regression check
+ * (a test image against a baseline) is test-only code and is not here: it is
+ * vtkHybridImageRegression in HybridVR::TestingRendering, built on this class.
  *
  * @code
  * vtkNew<vtkOIIOImageCompare> compare;
@@ -33,7 +34,7 @@
  *   std::cout << compare->GetSummary() << "\n";  // RMSE=... max=... PSNR=... dB ...
  * @endcode
  *
- * @sa vtkHybridImageRegression vtkOIIOImageReader
+ * @sa vtkOIIOImageReader vtkOIIOImageWriter
  */
 
 #ifndef vtkOIIOImageCompare_h
@@ -109,24 +110,13 @@ public:
    */
   int WriteDiffImage(const char* fileName);
 
-  /** True when every pixel has the same colour (alpha ignored); see vtkHybridImageRegression. */
-  static bool IsBlank(vtkImageData* image);
-
-#if !defined(__VTK_WRAP__)
-  ///@{
   /**
-   * The project's regression check; a shortcut for vtkHybridImageRegression::Run(). Returns
-   * 1 when the image matches $HYBRIDVR_BASELINE_DIR/<baselineName>.png within rmseTolerance
-   * (or when the baseline was (re)written in update mode), else 0. `report` (may be null)
-   * receives a readable account with paths and metrics; print it on failure.
-   * blankExpected = false rejects an image whose pixels all have the same colour.
+   * True when every pixel of image has the same colour: all components for 1 and 3
+   * component images, alpha (the last component of 2 and 4 component images) ignored.
+   * An image that cannot be read as 1-4 component unsigned char/float/double counts as
+   * blank too.
    */
-  static int CompareToBaseline(
-    vtkImageData* image, const char* baselineName, double rmseTolerance, std::string* report);
-  static int CompareToBaseline(vtkImageData* image, const char* baselineName,
-    double rmseTolerance, std::string* report, bool blankExpected);
-  ///@}
-#endif
+  static bool IsBlank(vtkImageData* image);
 
 protected:
   vtkOIIOImageCompare();

@@ -1,8 +1,9 @@
 """Image regression helpers for hybridvr's Python tests.
 
-Thin wrappers over the wrapped C++ classes of HybridVR::IOOIIO: every metric is computed
-by vtkOIIOImageCompare and every baseline rule is vtkHybridImageRegression's, so C++ and
-Python tests judge images the same way.
+Thin wrappers over wrapped C++ classes: every metric is computed by vtkOIIOImageCompare
+(HybridVR::IOOIIO) and every baseline rule is vtkHybridImageRegression's (HybridVR::TestingRendering,
+the test-only module), so C++ and Python tests judge images the same way. Importing the hybridvr
+package does not load the test-only module; importing hybridvr.testing does.
 
     from hybridvr.testing import compare_to_baseline
     compare_to_baseline(image, "TestHybridMip", rmse_tolerance=0.01)  # AssertionError on failure
@@ -15,6 +16,7 @@ written and the check passes, saying so).
 """
 
 from . import hybridvrIOOIIO as _io
+from . import hybridvrTestingRendering as _testing
 
 __all__ = [
     "ImageMismatch",
@@ -23,6 +25,7 @@ __all__ = [
     "image_metrics",
     "file_metrics",
     "is_blank",
+    "image_from_array",
 ]
 
 
@@ -42,7 +45,7 @@ def check_baseline(image, baseline_name, rmse_tolerance, blank_expected=False,
     baseline_dir, temp_dir and update override $HYBRIDVR_BASELINE_DIR, $HYBRIDVR_TEMP_DIR and
     $HYBRIDVR_UPDATE_BASELINES for this call.
     """
-    regression = _io.vtkHybridImageRegression()
+    regression = _testing.vtkHybridImageRegression()
     if baseline_dir is not None:
         regression.SetBaselineDirectory(str(baseline_dir))
     if temp_dir is not None:
@@ -107,4 +110,19 @@ def file_metrics(image_file, reference_file, threshold=None):
 
 def is_blank(image):
     """True when every pixel of image has the same colour (alpha ignored)."""
-    return bool(_io.vtkHybridImageRegression.IsBlank(image))
+    return bool(_io.vtkOIIOImageCompare.IsBlank(image))
+
+
+def image_from_array(pixels, name="Pixels"):
+    """A vtkImageData from an (H, W, C) numpy array whose row 0 is VTK's row 0 (the bottom)."""
+    import numpy as np
+    from vtkmodules.util import numpy_support
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    h, w, c = pixels.shape
+    image = vtkImageData()
+    image.SetDimensions(w, h, 1)
+    array = numpy_support.numpy_to_vtk(np.ascontiguousarray(pixels).reshape(-1, c), deep=1)
+    array.SetName(name)
+    image.GetPointData().SetScalars(array)
+    return image

@@ -23,6 +23,6 @@ foreach (_mode IN ITEMS composite shaded mip)
     ARGS ${_mode}
     SOURCES TestHybridVolumeRayCastMapperBaseline.cxx
     LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless HybridVR::IOOIIO
-      VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
+      HybridVR::TestingRendering VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
     LABELS mapper baseline)
 endforeach ()

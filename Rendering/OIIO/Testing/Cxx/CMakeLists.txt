@@ -19,7 +19,7 @@ hybridvr_add_cxx_test(NAME TestOIIOImageCompare
 
 hybridvr_add_cxx_test(NAME TestHybridWindowCapture
   SOURCES   TestHybridWindowCapture.cxx
-  LIBRARIES HybridVR::IOOIIO VTK::RenderingCore VTK::RenderingOpenGL2
+  LIBRARIES HybridVR::IOOIIO HybridVR::TestingRendering VTK::RenderingCore VTK::RenderingOpenGL2
   LABELS    oiio gl
   TIMEOUT   60)
 vtk_module_autoinit(TARGETS TestHybridWindowCapture MODULES VTK::RenderingOpenGL2)

@@ -16,15 +16,7 @@ OpenImageIO = pytest.importorskip("OpenImageIO")
 W, H = 8, 6
 
 
-def make_image(pixels):
-    """vtkImageData from an (H, W, C) array whose row 0 is VTK's row 0 (bottom)."""
-    h, w, c = pixels.shape
-    image = vtkImageData()
-    image.SetDimensions(w, h, 1)
-    array = numpy_support.numpy_to_vtk(np.ascontiguousarray(pixels).reshape(-1, c), deep=1)
-    array.SetName("Pixels")
-    image.GetPointData().SetScalars(array)
-    return image
+make_image = testing.image_from_array  # (H, W, C) array, row 0 = VTK's row 0 (bottom)
 
 
 def to_numpy(image):
@@ -190,55 +182,3 @@ def test_file_metrics(tmp):
     assert metrics["rmse"] == pytest.approx(math.sqrt(0.25 / 48.0), abs=1e-15)
     with pytest.raises(ValueError, match="does not exist"):
         testing.file_metrics(tmp / "a.exr", tmp / "nope.exr")
-
-
-def gradient():
-    y, x = np.mgrid[0:32, 0:32]
-    return np.stack([x / 31.0, y / 31.0, np.full(x.shape, 0.5), np.ones(x.shape)],
-                    axis=-1).astype(np.float32)
-
-
-def test_regression_rules(tmp):
-    base, temp = tmp / "baselines", tmp / "temp"
-    base.mkdir()
-    temp.mkdir()
-    dirs = dict(baseline_dir=base, temp_dir=temp, update=False)
-    image = make_image(gradient())
-
-    black = make_image(np.zeros((32, 32, 4), np.float32))
-    assert testing.is_blank(black)
-    with pytest.raises(testing.ImageMismatch, match="blank"):
-        testing.compare_to_baseline(black, "Black", 0.5, **dirs)
-
-    with pytest.raises(testing.ImageMismatch, match="baseline is missing"):
-        testing.compare_to_baseline(image, "Gradient", 0.0, **dirs)
-    assert (temp / "Gradient.png").is_file()
-    assert not (base / "Gradient.png").exists()
-
-    passed, report, regression = testing.check_baseline(
-        image, "Gradient", 0.0, baseline_dir=base, temp_dir=temp, update=True)
-    assert passed and regression.GetBaselineWritten() and "baseline was written" in report
-    assert (base / "Gradient.png").is_file()
-
-    report = testing.compare_to_baseline(image, "Gradient", 0.0, **dirs)
-    assert "PASS" in report
-    assert (temp / "Gradient.diff.png").is_file()
-
-    changed = gradient()
-    changed[:8, :8, 0] = 1.0
-    with pytest.raises(testing.ImageMismatch) as failure:
-        testing.compare_to_baseline(make_image(changed), "Gradient", 0.01, **dirs)
-    assert "RMSE=" in failure.value.report and "PSNR=" in failure.value.report
-    assert failure.value.regression.GetComparison().GetRMSE() > 0.01
-
-    # The baseline written by the C++ class is a plain PNG OpenImageIO reads as such.
-    pixels, spec = read_oiio(base / "Gradient.png")
-    assert spec.format == OpenImageIO.UINT8
-    np.testing.assert_allclose(pixels, quantize8(gradient()[::-1]), atol=1e-6)
-
-
-def test_project_baseline():
-    """The committed Testing/Data/Baseline/TestOIIOImageCompare.png, via ctest's environment."""
-    if not os.environ.get("HYBRIDVR_BASELINE_DIR"):
-        pytest.skip("HYBRIDVR_BASELINE_DIR not set (run through ctest)")
-    print(testing.compare_to_baseline(make_image(gradient()), "TestOIIOImageCompare", 0.0))

@@ -2,15 +2,17 @@
  * @class vtkHybridImageRegression
  * @brief The project's image regression check: a test image against a PNG baseline.
  *
- * Every image test of hybridvr calls Run() (or its shortcuts
- * vtkOIIOImageCompare::CompareToBaseline() in C++ and hybridvr.testing.compare_to_baseline()
- * in Python). Run(image, "TestName", tolerance) does, in this order:
+ * Every image test of hybridvr calls Run() (or its shortcuts CompareToBaseline() in C++ and
+ * hybridvr.testing.compare_to_baseline() in Python). It lives in HybridVR::TestingRendering,
+ * the test-only module on top of HybridVR::IOOIIO: the comparison itself (metrics, diff image,
+ * blank test) is vtkOIIOImageCompare's. Run(image, "TestName", tolerance) does, in this order:
  *
  * 1. Writes the image as 8-bit PNG to <TemporaryDirectory>/TestName.png (always, so a person
  *    can look at it) and reads it back: the comparison sees exactly what the PNG holds, the
  *    same quantisation as the baseline.
- * 2. Fails when that image is blank, i.e. every pixel has the same colour (alpha is
- *    ignored, so a black image with varying alpha is blank too), unless blankExpected.
+ * 2. Fails when that image is blank (vtkOIIOImageCompare::IsBlank(): every pixel has the same
+ *    colour, alpha ignored, so a black image with varying alpha is blank too), unless
+ *    blankExpected.
  * 3. Looks for <BaselineDirectory>/TestName.png. When missing, fails with a message saying
  *    where the test image is, unless UpdateBaselines is on: then the baseline is written
  *    (from the same PNG) and Run() passes, saying so in the report.
@@ -39,13 +41,13 @@
  * }
  * @endcode
  *
- * @sa vtkOIIOImageCompare
+ * @sa vtkOIIOImageCompare vtkOIIOImageReader vtkOIIOImageWriter
  */
 
 #ifndef vtkHybridImageRegression_h
 #define vtkHybridImageRegression_h
 
-#include "hybridvrIOOIIOModule.h" // for export macro
+#include "hybridvrTestingRenderingModule.h" // for export macro
 #include "vtkObject.h"
 
 #include <string> // for std::string
@@ -53,7 +55,7 @@
 class vtkImageData;
 class vtkOIIOImageCompare;
 
-class HYBRIDVRIOOIIO_EXPORT vtkHybridImageRegression : public vtkObject
+class HYBRIDVRTESTINGRENDERING_EXPORT vtkHybridImageRegression : public vtkObject
 {
 public:
   static vtkHybridImageRegression* New();
@@ -114,13 +116,19 @@ public:
   /** The comparison of the last Run(), for its metrics (valid when one was made). */
   vtkOIIOImageCompare* GetComparison();
 
+#if !defined(__VTK_WRAP__)
+  ///@{
   /**
-   * True when every pixel of image has the same colour: all components for 1 and 3
-   * component images, alpha (the last component of 2 and 4 component images) ignored.
-   * An image that cannot be read as 1-4 component unsigned char/float/double counts as
-   * blank too.
+   * The check in one call, with the folders and update mode from the environment: returns
+   * Run()'s verdict; `report` (may be null) receives GetReport(). Print it on failure.
+   * blankExpected = false rejects an image whose pixels all have the same colour.
    */
-  static bool IsBlank(vtkImageData* image);
+  static int CompareToBaseline(
+    vtkImageData* image, const char* baselineName, double rmseTolerance, std::string* report);
+  static int CompareToBaseline(vtkImageData* image, const char* baselineName,
+    double rmseTolerance, std::string* report, bool blankExpected);
+  ///@}
+#endif
 
 protected:
   vtkHybridImageRegression();

@@ -1,13 +1,18 @@
 #include "vtkHybridImageRegression.h"
 
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
 #include "vtkImageData.h"
 #include "vtkNew.h"
 #include "vtkOIIOImageCompare.h"
 #include "vtkOIIOImageReader.h"
-#include "vtkOIIOImageUtilities.h"
 #include "vtkOIIOImageWriter.h"
 #include "vtkObjectFactory.h"
+#include "vtkPointData.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
@@ -24,11 +29,23 @@ const char* GetEnvironment(const char* name)
   return value && *value ? value : nullptr;
 }
 
+// The helper objects' errors end up in the report: not printed as well.
+void SilenceErrors(vtkObject* object)
+{
+  vtkNew<vtkCallbackCommand> ignore;
+  object->AddObserver(vtkCommand::ErrorEvent, ignore);
+  object->AddObserver(vtkCommand::WarningEvent, ignore);
+}
+
 // Writes image as PNG; returns "" or the writer's error.
 std::string WritePNG(vtkImageData* image, const std::string& fileName, const std::string& name)
 {
+  if (!image)
+  {
+    return "no image";
+  }
   vtkNew<vtkOIIOImageWriter> writer;
-  hybridvr_oiio::SilenceErrors(writer);
+  SilenceErrors(writer);
   writer->SetInputData(image);
   writer->SetFileName(fileName.c_str());
   writer->SetPixelTypeToUInt8();
@@ -36,16 +53,31 @@ std::string WritePNG(vtkImageData* image, const std::string& fileName, const std
   return writer->Write() ? std::string() : std::string(writer->GetErrorMessage());
 }
 
-std::string Describe(const hybridvr_oiio::FloatImage& image, int pixel)
+// The first pixel of an image read back from PNG, normalised (8-bit 255 = 1).
+std::string DescribeFirstPixel(vtkImageData* image)
 {
+  vtkDataArray* scalars = image->GetPointData()->GetScalars();
+  if (!scalars || scalars->GetNumberOfTuples() < 1)
+  {
+    return "(none)";
+  }
+  const double scale = scalars->GetDataType() == VTK_UNSIGNED_CHAR ? 1.0 / 255.0 : 1.0;
   std::ostringstream s;
   s << "(";
-  for (int c = 0; c < image.Channels; ++c)
+  for (int c = 0; c < scalars->GetNumberOfComponents(); ++c)
   {
-    s << (c ? ", " : "") << image.Pixels[static_cast<size_t>(pixel) * image.Channels + c];
+    s << (c ? ", " : "") << scale * scalars->GetComponent(0, c);
   }
   s << ")";
   return s.str();
+}
+
+std::string LowerExtension(const std::string& name)
+{
+  std::string extension = fs::path(name).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return extension;
 }
 }
 
@@ -58,7 +90,7 @@ vtkHybridImageRegression::vtkHybridImageRegression()
   this->SetTemporaryDirectory(GetEnvironment("HYBRIDVR_TEMP_DIR"));
   const char* update = GetEnvironment("HYBRIDVR_UPDATE_BASELINES");
   this->UpdateBaselines = update && std::string(update) == "1";
-  hybridvr_oiio::SilenceErrors(this->Comparison);
+  SilenceErrors(this->Comparison);
 }
 
 //------------------------------------------------------------------------------
@@ -73,31 +105,6 @@ vtkHybridImageRegression::~vtkHybridImageRegression()
 vtkOIIOImageCompare* vtkHybridImageRegression::GetComparison()
 {
   return this->Comparison;
-}
-
-//------------------------------------------------------------------------------
-bool vtkHybridImageRegression::IsBlank(vtkImageData* image)
-{
-  hybridvr_oiio::FloatImage pixels;
-  std::string error;
-  if (!hybridvr_oiio::ToFloatImage(image, pixels, error))
-  {
-    return true;
-  }
-  const int nc = pixels.Channels;
-  const int colours = (nc == 2 || nc == 4) ? nc - 1 : nc;
-  const size_t count = static_cast<size_t>(pixels.Width) * pixels.Height;
-  for (size_t p = 1; p < count; ++p)
-  {
-    for (int c = 0; c < colours; ++c)
-    {
-      if (!(pixels.Pixels[p * nc + c] == pixels.Pixels[c]))
-      {
-        return false;
-      }
-    }
-  }
-  return true;
 }
 
 //------------------------------------------------------------------------------
@@ -141,7 +148,7 @@ int vtkHybridImageRegression::Run(
 
   // The name.
   std::string name = this->Name;
-  if (name.size() > 4 && hybridvr_oiio::LowerExtension(name) == ".png")
+  if (name.size() > 4 && LowerExtension(name) == ".png")
   {
     name.resize(name.size() - 4);
   }
@@ -158,14 +165,7 @@ int vtkHybridImageRegression::Run(
   }
   this->Name = name;
 
-  // The image.
-  hybridvr_oiio::FloatImage pixels;
   std::string error;
-  if (!hybridvr_oiio::ToFloatImage(image, pixels, error))
-  {
-    return this->Finish(false, "unusable test image: " + error);
-  }
-
   // 1. Write the test image where a person can see it, and read back what the PNG holds.
   fs::path tempDir;
   if (this->TemporaryDirectory && *this->TemporaryDirectory)
@@ -191,10 +191,10 @@ int vtkHybridImageRegression::Run(
   error = WritePNG(image, this->TestImageFile, name);
   if (!error.empty())
   {
-    return this->Finish(false, "could not write the test image: " + error);
+    return this->Finish(false, "unusable test image: could not write it: " + error);
   }
   vtkNew<vtkOIIOImageReader> testReader;
-  hybridvr_oiio::SilenceErrors(testReader);
+  SilenceErrors(testReader);
   testReader->SetFileName(this->TestImageFile.c_str());
   testReader->Update();
   if (*testReader->GetErrorMessage())
@@ -205,12 +205,10 @@ int vtkHybridImageRegression::Run(
   vtkImageData* quantized = testReader->GetOutput();
 
   // 2. Blank images prove nothing.
-  if (!blankExpected && vtkHybridImageRegression::IsBlank(quantized))
+  if (!blankExpected && vtkOIIOImageCompare::IsBlank(quantized))
   {
-    hybridvr_oiio::FloatImage seen;
-    hybridvr_oiio::ToFloatImage(quantized, seen, error);
     return this->Finish(false,
-      "the image is blank: every pixel has the colour " + Describe(seen, 0) +
+      "the image is blank: every pixel has the colour " + DescribeFirstPixel(quantized) +
         " (8-bit, normalised); if that is what the test expects, pass blankExpected = true");
   }
 
@@ -249,7 +247,7 @@ int vtkHybridImageRegression::Run(
 
   // 4. Compare.
   vtkNew<vtkOIIOImageReader> baselineReader;
-  hybridvr_oiio::SilenceErrors(baselineReader);
+  SilenceErrors(baselineReader);
   baselineReader->SetFileName(this->BaselineFile.c_str());
   baselineReader->Update();
   if (*baselineReader->GetErrorMessage())
@@ -280,6 +278,27 @@ int vtkHybridImageRegression::Run(
   std::ostringstream why;
   why << "RMSE " << rmse << " <= " << rmseTolerance;
   return this->Finish(true, why.str());
+}
+
+//------------------------------------------------------------------------------
+int vtkHybridImageRegression::CompareToBaseline(
+  vtkImageData* image, const char* baselineName, double rmseTolerance, std::string* report)
+{
+  return vtkHybridImageRegression::CompareToBaseline(
+    image, baselineName, rmseTolerance, report, false);
+}
+
+//------------------------------------------------------------------------------
+int vtkHybridImageRegression::CompareToBaseline(vtkImageData* image, const char* baselineName,
+  double rmseTolerance, std::string* report, bool blankExpected)
+{
+  vtkNew<vtkHybridImageRegression> regression;
+  const int ok = regression->Run(image, baselineName, rmseTolerance, blankExpected);
+  if (report)
+  {
+    *report = regression->GetReport();
+  }
+  return ok;
 }
 
 //------------------------------------------------------------------------------
