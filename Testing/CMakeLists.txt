@@ -18,3 +18,9 @@ foreach (_sub IN ITEMS Stability Benchmark)
     add_subdirectory(${_sub})
   endif ()
 endforeach ()
+
+# The suite's own verdicts: hybridvr_pytest.py and the skip properties of every test.
+hybridvr_add_python_test(NAME TestHybridVRTestVerdicts
+  FILE "${CMAKE_CURRENT_SOURCE_DIR}/CMake/test_hybridvr_pytest.py"
+  LABELS meta
+  TIMEOUT 120)
