@@ -101,11 +101,7 @@ def test_bad_input_is_refused():
 def test_matches_vtk_gpu_mapper():
     """Same scene through vtkGPUVolumeRayCastMapper (small sample distance): the images agree
     to 8-bit quantization and the silhouettes pixel for pixel (up to edge pixels)."""
-    import os
-
-    if not os.environ.get("DISPLAY"):
-        pytest.skip("no X display for VTK's OpenGL window (run under xvfb-run to enable)")
-    from vtkmodules.vtkRenderingCore import vtkRenderer, vtkRenderWindow, vtkVolume, vtkWindowToImageFilter
+    from vtkmodules.vtkRenderingCore import vtkRenderer, vtkVolume, vtkWindowToImageFilter
     from vtkmodules.vtkRenderingVolume import vtkGPUVolumeRayCastMapper
 
     n = 24
@@ -129,9 +125,12 @@ def test_matches_vtk_gpu_mapper():
     prop.SetScalarOpacityUnitDistance(3.0)
     prop.SetInterpolationTypeToLinear()
     w, h = 96, 80
-    window = vtkRenderWindow()
+    # A headless window (EGL, or GLX where a display answers), as the C++ tests use.
+    window = hybridvr.vtkHybridRenderWindowFactory.CreateRenderWindow("auto")
+    if window is None:
+        pytest.skip("no headless OpenGL window: "
+                    + hybridvr.vtkHybridRenderWindowFactory.GetLastError())
     window.SetSize(w, h)
-    window.SetOffScreenRendering(1)
     renderer = vtkRenderer()
     renderer.SetBackground(0.1, 0.2, 0.3)
     window.AddRenderer(renderer)
