@@ -3,7 +3,7 @@
 # likewise.
 set(_hybrid_cases composite nearest mip minip average additive shading gradient-opacity
   scalar-types parallel inside cropping clipping geometry transforms multi-resize extremes
-  bad-input balance)
+  bad-input balance prediction-nonmonotonic nearest-boundaries)
 foreach (_case IN LISTS _hybrid_cases)
   hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-${_case}
     TARGET TestHybridVolumeRayCastMapper

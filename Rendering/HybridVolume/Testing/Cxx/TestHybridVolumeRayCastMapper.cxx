@@ -40,6 +40,21 @@ bool RanPass(const std::string& json, const std::string& pass)
   return b != std::string::npos && json.substr(b, e - b).find("\"" + pass + "\"") != std::string::npos;
 }
 
+// VerifyPrediction counts, in composite mode, the rays predicted saturated that the slab did
+// not saturate: there must be none, and the count must have been made (-1 means "not counted",
+// which must not pass for "none").
+void CheckNoMissedHoles(vtkHybridVolumeRayCastMapper* m, const std::string& what)
+{
+  if (m->GetBlendMode() != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return; // VerifyPrediction applies to composite only
+  }
+  const long long missed = m->GetNumberOfMissedHoles();
+  Check(m->GetVerifyPrediction() && missed == 0 && m->GetNumberOfFalseHoles() >= 0,
+    what + ": no missed holes (missed " + std::to_string(missed) + ", false holes " +
+      std::to_string(m->GetNumberOfFalseHoles()) + ")");
+}
+
 // Sphere-like density, 0 outside radius 0.8 (empty space around it), centred in the volume.
 vtkSmartPointer<vtkImageData> Blob(int n = 40, int type = VTK_FLOAT, double scale = 1.0, double shift = 0.0)
 {
@@ -90,9 +105,7 @@ struct Case
     Check(AllFinite(b), std::string(what) + ": finite");
     Check(Coverage(b) >= minCoverage, std::string(what) + ": not blank");
     Check(rmse <= tolerance, std::string(what) + ": rmse <= " + std::to_string(tolerance));
-    const std::string json = this->Hybrid->GetFrameStatisticsJSON();
-    Check(this->Hybrid->GetNumberOfMissedHoles() <= 0, std::string(what) + ": no missed holes");
-    (void)json;
+    CheckNoMissedHoles(this->Hybrid, what);
     return b;
   }
 };
@@ -402,21 +415,49 @@ int Extremes()
 int Balance()
 {
   Case c;
-  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4, 64))
     return 125;
   std::vector<float> ref = c.S.Render(c.Gpu);
+  // AutoBalance climbs on the frame time: it keeps moving N the same way while frames get
+  // faster and turns back after a slower one. Frame times on a shared machine are noise, so
+  // the test makes two of them certain: frame 3 renders 12x the pixels (slower: N must turn
+  // back), frame 4 the original size again (faster: N must keep going). Stages are
+  // synchronised so that the frame time includes the GPU's work.
+  c.Hybrid->SynchronizeStagesOn();
+  c.Hybrid->SetSlabSteps(64);
+  c.S.Render(c.Hybrid);
+  Check(c.Hybrid->GetSlabSteps() == 64, "SlabSteps stays without AutoBalance");
   c.Hybrid->AutoBalanceOn();
-  c.Hybrid->SetSlabSteps(16);
-  std::vector<int> steps;
-  std::vector<float> b;
+  const int sizes[] = { 64, 64, 64, 224, 64, 64 };
+  std::vector<int> before, after;
+  std::vector<double> ms;
   for (int f = 0; f < 6; ++f)
   {
-    b = c.S.Render(c.Hybrid);
-    steps.push_back(c.Hybrid->GetSlabSteps());
-    Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
-        std::to_string(steps.back()) + ") matches");
+    c.S.Window->SetSize(sizes[f], sizes[f]);
+    before.push_back(c.Hybrid->GetSlabSteps());
+    std::vector<float> b = c.S.Render(c.Hybrid);
+    after.push_back(c.Hybrid->GetSlabSteps());
+    ms.push_back(c.Hybrid->GetLastFrameMilliseconds());
+    std::cout << "  AutoBalance frame " << f << ": " << sizes[f] << "^2 pixels, N " << before[f]
+              << " -> " << after[f] << ", " << ms[f] << " ms\n";
+    if (sizes[f] == 64)
+    {
+      Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
+          std::to_string(before[f]) + ") matches");
+    }
   }
-  Check(steps.front() != 16, "AutoBalance changes SlabSteps");
+  auto sign = [](int d) { return d > 0 ? 1 : (d < 0 ? -1 : 0); };
+  Check(after[0] != before[0], "AutoBalance moves N after the first frame");
+  Check(after[1] != before[1] && after[2] != before[2],
+    "AutoBalance keeps moving N while it has not settled");
+  Check(ms[3] > 2.0 * ms[2], "frame 3 is slower (12x the pixels): the premise of the next check");
+  Check(sign(after[3] - before[3]) == -sign(after[2] - before[2]),
+    "after a slower frame AutoBalance turns N back");
+  Check(ms[4] < 0.5 * ms[3], "frame 4 is faster: the premise of the next check");
+  Check(sign(after[4] - before[4]) == sign(after[3] - before[3]) && after[4] != before[4],
+    "after a faster frame AutoBalance keeps N's direction");
+  c.Hybrid->SynchronizeStagesOff();
+  c.S.Window->SetSize(64, 64);
   // Jittering: noise instead of banding, same image on average, finite, named.
   c.Hybrid->AutoBalanceOff();
   c.Hybrid->UseJitteringOn();
@@ -436,6 +477,195 @@ int Balance()
   const std::string j = c.Hybrid->GetFrameStatisticsJSON();
   Check(j.find("\"sample_distance\": 0.5,") != std::string::npos,
     "AutoAdjustSampleDistances gives half the smallest world spacing");
+  return 0;
+}
+
+// Hole prediction adds, per sample, the smallest extinction of the transfer function over the
+// whole interval of values any interpolation around the sample can give: with a non-monotonic
+// function that is not the extinction at the interval's ends. Voxels alternate 0, 1 along x and
+// rays run along +x through the voxel boundaries (samples at x = k + 0.5: linear interpolation
+// gives 0.5 there, the voxels around are 0 and 1), in front of an opaque back. "dip" (opaque
+// at 0 and 1, transparent at 0.5): the rays cross the alternating voxels and end at the back; a
+// bound from the interval's ends would call them saturated after the slab and lose the back.
+// "peak" (transparent at 0 and 1, opaque at 0.5): opaque rays, so macro cells whose min and
+// max are both transparent must still count as visible. Then random voxels under a transfer function with
+// several peaks and dips, in perspective. Each image with prediction on must equal the image with
+// prediction off (a correct prediction never changes a pixel), with no missed hole.
+int PredictionNonMonotonic()
+{
+  Case c;
+  const int nx = 33, ny = 24, nz = 24;
+  // The upper half in y is constant 1. The lower half alternates for x < 24 and is constant 1
+  // behind: a ray there must reach the back, whatever the alternating part does.
+  auto alternating = MakeVolume(nx, ny, nz, [&](double x, double y, double) {
+    const int i = static_cast<int>(std::lround((x + 1.0) * 0.5 * (nx - 1)));
+    return (y > 0.0 || i >= 24) ? 1.0 : static_cast<double>(i % 2);
+  });
+  if (!c.Init(alternating, 0.0, 1.0, 1.0, 48))
+    return 125;
+  c.S.Color->RemoveAllPoints();
+  c.S.Color->AddRGBPoint(0.0, 1.0, 0.3, 0.2);
+  c.S.Color->AddRGBPoint(0.5, 0.2, 1.0, 0.3);
+  c.S.Color->AddRGBPoint(1.0, 0.3, 0.2, 1.0);
+  vtkCamera* cam = c.S.Renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetParallelScale(14);
+  cam->SetFocalPoint(0, 11.5, 11.5);
+  cam->SetPosition(-60, 11.5, 11.5);
+  cam->SetViewUp(0, 0, 1);
+  c.Hybrid->SetSampleDistance(1.0); // one voxel: every sample on a voxel boundary
+  c.Hybrid->SetSlabSteps(4);
+  auto renderBoth = [&](const std::string& what) {
+    c.Hybrid->HolePredictionOff();
+    std::vector<float> unpredicted = c.S.Render(c.Hybrid);
+    c.Hybrid->HolePredictionOn();
+    c.S.Render(c.Hybrid);
+    std::vector<float> predicted = c.S.Render(c.Hybrid);
+    const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+    std::cout << what << ": predicted saturated " << st.PredictedSaturated << " of "
+              << st.HoleCandidates << ", max |prediction on - off| "
+              << MaxAbs(predicted, unpredicted) << ", coverage " << Coverage(predicted) << "\n";
+    CheckNoMissedHoles(c.Hybrid, what);
+    Check(MaxAbs(predicted, unpredicted) <= 1e-6, what + ": prediction changes no pixel");
+    return predicted;
+  };
+  // The camera looks along +x with z up: world y grows to the left of the image. Pixel (12, 24)
+  // sees the constant half (y > 11.5), pixel (36, 24) the alternating one.
+  auto alphaAt = [&](const std::vector<float>& img, int x, int y) {
+    return img[4 * (static_cast<size_t>(y) * 48 + x) + 3];
+  };
+  // Dip: the alternating voxels are transparent between voxels, constant 1 is opaque: both halves
+  // end opaque, the lower one only after the alternating part (a wrong "saturated" after the
+  // slab's 4 samples leaves those pixels empty).
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 1.0);
+  c.S.Opacity->AddPoint(0.2, 1.0);
+  c.S.Opacity->AddPoint(0.3, 0.0);
+  c.S.Opacity->AddPoint(0.7, 0.0);
+  c.S.Opacity->AddPoint(0.8, 1.0);
+  c.S.Opacity->AddPoint(1.0, 1.0);
+  std::vector<float> dip = renderBoth("dip");
+  Check(alphaAt(dip, 36, 24) > 0.99 && alphaAt(dip, 12, 24) > 0.99,
+    "dip: rays through the alternating voxels reach the opaque back (alpha " +
+      std::to_string(alphaAt(dip, 36, 24)) + "), constant 1 opaque (" +
+      std::to_string(alphaAt(dip, 12, 24)) + ")");
+  Check(c.Hybrid->GetFrameStatistics().PredictedSaturated > 0,
+    "dip: the CPU proves the constant half saturated (the check is not vacuous)");
+  // Peak: the alternating voxels are opaque between voxels, constant 1 is transparent.
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(0.3, 0.0);
+  c.S.Opacity->AddPoint(0.4, 1.0);
+  c.S.Opacity->AddPoint(0.6, 1.0);
+  c.S.Opacity->AddPoint(0.7, 0.0);
+  c.S.Opacity->AddPoint(1.0, 0.0);
+  // (No ray can be proved saturated here: every interval of values reaches a transparent end.)
+  std::vector<float> peak = renderBoth("peak");
+  Check(alphaAt(peak, 36, 24) > 0.99 && alphaAt(peak, 12, 24) < 0.01,
+    "peak: alternating voxels opaque between voxels (alpha " + std::to_string(alphaAt(peak, 36, 24)) +
+      "), constant 1 transparent (" + std::to_string(alphaAt(peak, 12, 24)) + ")");
+
+  // Random voxels in [0.1, 1) inside a ball (0 outside), an opacity alternating between 1 and 0.5
+  // every 0.1, perspective, the default sample distance of the case. SlabSteps 32 (16 world
+  // units) lets the CPU prove central rays saturated with its bound of 0.5 per unit distance.
+  uint32_t state = 12345u;
+  auto random = MakeVolume(40, 40, 40, [&](double x, double y, double z) {
+    state = state * 1664525u + 1013904223u;
+    const double r2 = x * x + y * y + z * z;
+    return r2 < 0.8 ? 0.1 + 0.9 * (state >> 8) * (1.0 / 16777216.0) : 0.0;
+  });
+  random->SetOrigin(-19.5, -19.5, -19.5);
+  c.Hybrid->SetInputData(random);
+  c.S.Opacity->RemoveAllPoints();
+  for (int k = 0; k <= 10; ++k)
+  {
+    c.S.Opacity->AddPoint(0.1 * k, k == 0 ? 0.0 : (k % 2 ? 1.0 : 0.5));
+  }
+  cam->ParallelProjectionOff();
+  c.S.LookFrom(30, -110, 40);
+  c.Hybrid->SetSampleDistance(0.5);
+  c.Hybrid->SetSlabSteps(32);
+  for (bool linear : { true, false })
+  {
+    if (linear)
+      c.S.Property->SetInterpolationTypeToLinear();
+    else
+      c.S.Property->SetInterpolationTypeToNearest();
+    const std::string what = std::string("random voxels, oscillating opacity, ") +
+      (linear ? "linear" : "nearest");
+    std::vector<float> img = renderBoth(what);
+    Check(c.Hybrid->GetFrameStatistics().PredictedSaturated > 0 && Coverage(img) > 0.05,
+      what + ": some rays proved saturated, image not blank");
+  }
+  return 0;
+}
+
+// Nearest interpolation with samples exactly on voxel boundaries. The CPU's prediction takes the
+// voxel floor(x + 0.5) and has no slack in nearest mode; the GPU reads the texel of
+// (x + 0.5) / dims, whose rounding may pick the other voxel at x = k + 0.5. A volume opaque for
+// x >= m, rays along +x with samples at x = 0.5, 1.5, ... and SlabSteps m: the CPU sees the
+// opaque voxel m at the slab's last sample (x = m - 0.5) and predicts the ray saturated. If the
+// GPU took voxel m - 1 there, the slab ends transparent, the ray gets no hole work, and the
+// pixel stays empty although the ray goes through the opaque part: a missed hole and a wrong
+// image. Every (dims, m) is tried; the image must be opaque and no hole missed.
+int NearestBoundaries()
+{
+  Case c;
+  auto first = MakeVolume(8, 8, 8, [](double, double, double) { return 0.0; });
+  if (!c.Init(first, 0.0, 1.0, 1.0, 16))
+    return 125;
+  c.S.Property->SetInterpolationTypeToNearest();
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(0.5, 0.0);
+  c.S.Opacity->AddPoint(0.51, 1.0);
+  c.S.Opacity->AddPoint(1.0, 1.0);
+  vtkCamera* cam = c.S.Renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetParallelScale(3.0);
+  cam->SetFocalPoint(0, 3.5, 3.5);
+  cam->SetPosition(-60, 3.5, 3.5);
+  cam->SetViewUp(0, 0, 1);
+  c.Hybrid->SetSampleDistance(1.0);
+  c.Hybrid->EmptySpaceSkippingOff(); // one segment from x = 0: samples at x = k + 0.5
+  int tried = 0, wrong = 0;
+  std::string firstWrong;
+  for (int nx : { 9, 17, 24, 31, 50, 64, 97 })
+  {
+    for (int m = 1; m + 1 < nx; ++m)
+    {
+      auto img = vtkSmartPointer<vtkImageData>::New();
+      img->SetDimensions(nx, 8, 8);
+      img->AllocateScalars(VTK_FLOAT, 1);
+      float* v = static_cast<float*>(img->GetScalarPointer());
+      for (int k = 0; k < 8; ++k)
+        for (int j = 0; j < 8; ++j)
+          for (int i = 0; i < nx; ++i)
+            *v++ = i >= m ? 1.0f : 0.0f;
+      c.Hybrid->SetInputData(img);
+      c.Hybrid->SetSlabSteps(m);
+      std::vector<float> px = c.S.Render(c.Hybrid);
+      double minAlpha = 1.0;
+      for (size_t p = 3; p < px.size(); p += 4)
+        minAlpha = std::min(minAlpha, static_cast<double>(px[p]));
+      const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+      ++tried;
+      if (!(minAlpha > 0.99) || st.MissedHoles != 0)
+      {
+        ++wrong;
+        std::cout << "  wrong: dims " << nx << ", opaque from x = " << m << ": min alpha "
+                  << minAlpha << ", missed holes " << st.MissedHoles << "\n";
+        if (firstWrong.empty())
+          firstWrong = "dims " + std::to_string(nx) + ", opaque from x = " + std::to_string(m) +
+            ", SlabSteps " + std::to_string(m) + ": min alpha " + std::to_string(minAlpha) +
+            ", predicted saturated " + std::to_string(st.PredictedSaturated) + ", missed holes " +
+            std::to_string(st.MissedHoles);
+      }
+    }
+  }
+  std::cout << "nearest on voxel boundaries: " << wrong << " of " << tried
+            << " (dims, m) wrong" << (wrong ? ", first: " + firstWrong : std::string()) << "\n";
+  Check(wrong == 0, "nearest on voxel boundaries: opaque image, no missed hole in every case");
   return 0;
 }
 
@@ -515,6 +745,8 @@ int main(int argc, char* argv[])
   else if (which == "extremes") rc = Extremes();
   else if (which == "bad-input") rc = BadInput();
   else if (which == "balance") rc = Balance();
+  else if (which == "prediction-nonmonotonic") rc = PredictionNonMonotonic();
+  else if (which == "nearest-boundaries") rc = NearestBoundaries();
   else
   {
     std::cerr << "unknown case " << which << "\n";
