@@ -194,7 +194,7 @@ def write_report(path, cases, descriptions, results, mappers, renderer, elapsed,
                  "against the expected image (RMSE or max |d| over RGBA in [0,1] units, rel = "
                  "relative error); the frame time on this machine. Images are read from a float32 "
                  "framebuffer, so NaN/Inf are seen. The reference (adaptive, Tolerance 1e-4 per "
-                 "pixel and channel) is the continuous model of DESIGN.md section 3.")
+                 "pixel and channel) is the continuous model of Documentation/numerics.md.")
     lines.append("")
     header = "| case | " + " | ".join(mappers) + " |"
     lines.append(header)
