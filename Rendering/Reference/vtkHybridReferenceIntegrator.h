@@ -16,7 +16,7 @@
  * to the far plane. It is clipped to the box spanned by the voxel centers (extent, spacing,
  * origin and direction matrix of the image, then VolumeMatrix).
  *
- * The model (DESIGN.md section 3), for COMPOSITE_BLEND:
+ * The model (Documentation/numerics.md, "The model"), for COMPOSITE_BLEND:
  * - s(t): trilinear interpolation of the point scalars (nearest voxel when the property's
  *   interpolation type is VTK_NEAREST_INTERPOLATION);
  * - a(s), c(s): the scalar opacity function and the color function (RGB, or gray when the
