@@ -12,8 +12,8 @@ foreach (_f IN LISTS _hybridvr_module_tests)
   add_subdirectory("${_dir}" "${CMAKE_BINARY_DIR}/Testing/Modules/${_name}")
 endforeach ()
 
-# Programs with tests of their own: the stability suite, the benchmark (its smoke test).
-foreach (_sub IN ITEMS Stability Benchmark)
+# Programs with tests of their own: the stability suite, the benchmark (its smoke test), the soak.
+foreach (_sub IN ITEMS Stability Benchmark Soak)
   if (EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${_sub}/CMakeLists.txt")
     add_subdirectory(${_sub})
   endif ()
