@@ -4,6 +4,8 @@
 #   bash Utilities/run.sh test    # install, build, run the whole test suite (ctest)
 #   bash Utilities/run.sh build   # install and build only
 #   bash Utilities/run.sh bench   # install, build, run the benchmark (long)
+#   bash Utilities/run.sh asan    # install, build with AddressSanitizer + UBSan in build-asan/,
+#                                 # run the whole suite there (see README, "Sanitizers")
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${HYBRIDVR_BUILD_DIR:-$ROOT/build}"
@@ -12,6 +14,21 @@ cmd="${1:-demo}"
 
 bash "$ROOT/Utilities/setup.sh"
 /usr/bin/python3 "$ROOT/Utilities/prepare_data.py" "$ROOT/data" || echo "run.sh: some volumes could not be prepared (tests that need them will say so)"
+if [ "$cmd" = asan ]; then
+  # The sanitizer build has a directory of its own; the regular build is not needed.
+  ABUILD="${HYBRIDVR_ASAN_BUILD_DIR:-$ROOT/build-asan}"
+  start=$SECONDS
+  cmake -S "$ROOT" -B "$ABUILD" -G Ninja -C "$ROOT/Testing/CMake/hybridvrSanitizers.cmake" \
+    -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+  cmake --build "$ABUILD" -j "$JOBS"
+  built=$SECONDS
+  cd "$ABUILD"
+  source ./hybridvr-sanitizer-env.sh  # ASAN/UBSAN/LSAN_OPTIONS for every test
+  rc=0
+  ctest --output-on-failure -j "$JOBS" --timeout 1800 || rc=$?
+  echo "run.sh asan: build $((built - start)) s, suite $((SECONDS - built)) s (exit $rc)"
+  exit $rc
+fi
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 
@@ -35,5 +52,5 @@ case "$cmd" in
   bench)
     /usr/bin/python3 "$ROOT/Testing/Benchmark/benchmark.py" --build "$BUILD" "${@:2}"
     ;;
-  *) echo "usage: run.sh demo|test|build|bench" >&2; exit 2 ;;
+  *) echo "usage: run.sh demo|test|build|bench|asan" >&2; exit 2 ;;
 esac

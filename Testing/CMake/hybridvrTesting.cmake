@@ -32,7 +32,52 @@ set(_hybridvr_test_env
   "HYBRIDVR_BASELINE_DIR=${HYBRIDVR_BASELINE_DIR}"
   "HYBRIDVR_TEMP_DIR=${HYBRIDVR_TEMP_DIR}"
   "HYBRIDVR_CLI=${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}/hybridvr")
+# The sanitizer build (hybridvrSanitizers.cmake): every test stops at the first ASan or UBSan
+# error; C++ processes check for leaks at exit, with the project's suppressions. Python tests
+# preload the runtimes (the interpreter is not instrumented and must load them first) and do not
+# check leaks: the interpreter leaves the objects it still holds at exit unfreed by design (its
+# own, numpy's, OpenImageIO's, VTK's and ours), which LeakSanitizer cannot tell from leaks. The
+# programs that Python tests start inherit that; the C++ code they run is leak-checked by the
+# C++ tests, and in a sanitizer build the CLI also by tests of its own (Testing/CMakeLists.txt).
+# Every test process also preloads hybridvrKeepDriversLoaded.c (see there: Mesa's leaks at
+# driver unload, which no suppression can name).
+set(_hybridvr_python_env "")
+if (HYBRIDVR_SANITIZE)
+  add_library(hybridvr_keep_drivers_loaded MODULE "${CMAKE_CURRENT_LIST_DIR}/hybridvrKeepDriversLoaded.c")
+  target_compile_options(hybridvr_keep_drivers_loaded PRIVATE -fno-sanitize=all)
+  target_link_options(hybridvr_keep_drivers_loaded PRIVATE -fno-sanitize=all)
+  target_link_libraries(hybridvr_keep_drivers_loaded PRIVATE ${CMAKE_DL_LIBS})
+  set_target_properties(hybridvr_keep_drivers_loaded PROPERTIES PREFIX ""
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+  set(_keep "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/hybridvr_keep_drivers_loaded.so")
+  set(_asan "halt_on_error=1:abort_on_error=0:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=0:malloc_context_size=30:verify_asan_link_order=0")
+  set(HYBRIDVR_SANITIZER_OPTIONS
+    "LD_PRELOAD=${_keep}"
+    "ASAN_OPTIONS=detect_leaks=1:${_asan}"
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:report_error_type=1"
+    "LSAN_OPTIONS=suppressions=${HYBRIDVR_SOURCE_DIR}/Testing/CMake/hybridvr-lsan.supp:print_suppressions=0"
+    CACHE INTERNAL "Environment of the sanitizer build's tests")
+  list(APPEND _hybridvr_test_env ${HYBRIDVR_SANITIZER_OPTIONS})
+  # For tests registered without the helpers' environment (Examples/): run.sh sources this
+  # before ctest, so they inherit the same options.
+  set(_script "# Written by hybridvrTesting.cmake: the sanitizer options of every test.\n")
+  foreach (_option IN LISTS HYBRIDVR_SANITIZER_OPTIONS)
+    string(APPEND _script "export ${_option}\n")
+  endforeach ()
+  file(WRITE "${CMAKE_BINARY_DIR}/hybridvr-sanitizer-env.sh" "${_script}")
+  set(_preload "")
+  foreach (_rt IN ITEMS asan ubsan)
+    execute_process(COMMAND "${CMAKE_CXX_COMPILER}" "-print-file-name=lib${_rt}.so"
+      OUTPUT_VARIABLE _lib OUTPUT_STRIP_TRAILING_WHITESPACE)
+    get_filename_component(_lib "${_lib}" REALPATH)
+    list(APPEND _preload "${_lib}")
+  endforeach ()
+  string(REPLACE ";" ":" _preload "${_preload}")
+  # Later entries of ENVIRONMENT win: this ASAN_OPTIONS replaces the C++ one.
+  set(_hybridvr_python_env "LD_PRELOAD=${_preload}:${_keep}" "ASAN_OPTIONS=detect_leaks=0:${_asan}")
+endif ()
 set(_hybridvr_test_env "${_hybridvr_test_env}" CACHE INTERNAL "Environment of every test")
+set(_hybridvr_python_env "${_hybridvr_python_env}" CACHE INTERNAL "")
 
 function (hybridvr_add_cxx_test)
   cmake_parse_arguments(_t "" "NAME;TARGET;TIMEOUT" "SOURCES;LIBRARIES;ARGS;LABELS" ${ARGN})
@@ -67,8 +112,9 @@ function (hybridvr_add_python_test)
   add_test(NAME ${_t_NAME}
     COMMAND ${Python3_EXECUTABLE} "${HYBRIDVR_SOURCE_DIR}/Testing/CMake/hybridvr_pytest.py"
       "${_t_FILE}")
+  set(_env ${_hybridvr_test_env} "PYTHONPATH=${HYBRIDVR_PYTHON_DIR}" ${_hybridvr_python_env})
   set_tests_properties(${_t_NAME} PROPERTIES
-    ENVIRONMENT "${_hybridvr_test_env};PYTHONPATH=${HYBRIDVR_PYTHON_DIR}"
+    ENVIRONMENT "${_env}"
     SKIP_RETURN_CODE 125
     TIMEOUT ${_t_TIMEOUT}
     LABELS "python;${_t_LABELS}")

@@ -2,21 +2,24 @@
 // number, the process's memory, the OpenGL objects that exist and the frame time.
 //
 //   hybridvr-soak [--frames N] [--sample-every K] [--csv FILE] [--summary FILE.json] [--check]
-//                 [--warmup F] [--inject-leak heap|gl] [--expect-growth] [--quiet]
+//                 [--warmup F] [--release-every R] [--inject-leak heap|gl] [--expect-growth]
+//                 [--quiet]
 //
 // Every frame the camera moves (azimuth, and an elevation that swings up and down); every 5th
 // frame the transfer function is edited (an opacity node moves, a colour changes), so the table,
 // the macro-cell classification and the table texture are rebuilt; every 23rd frame the window
 // is resized (four sizes in turn); every 16th frame one setting changes in a fixed cycle of six
 // (plain, shading, nearest interpolation, hole filling by points, SlabSteps 8, MIP), so the
-// passes' shaders are recomposed; every 250th frame the mapper's graphics resources are released
-// (ReleaseGraphicsResources, the public way an application drops them). Every size and setting
+// passes' shaders are recomposed; every 250th frame (--release-every, 0: never) the mapper's
+// graphics resources are released (ReleaseGraphicsResources, the public way an application
+// drops them). Every size and setting
 // has been seen once within the first 96 frames, before the default warm-up ends. Only the
 // mapper's public API (vtkHybridVolumeRayCastMapper.h) is used.
 //
 // Measured per frame: the wall time of vtkRenderWindow::Render() followed by glFinish, the
 // mapper's own frame time, the resident set size (/proc/self/statm) and the bytes malloc has
-// handed out and not got back (mallinfo2: exact, no page rounding). Every K frames (default 10)
+// handed out and not got back (mallinfo2: exact, no page rounding; under AddressSanitizer its
+// allocator's own count, __sanitizer_get_current_allocated_bytes). Every K frames (default 10)
 // the OpenGL objects are counted: for each kind (texture, buffer, framebuffer, renderbuffer,
 // vertex array, query, program, shader) the driver's next free name is found by generating one
 // and deleting it again, and every name below it is probed with glIsTexture, glIsBuffer, ...
@@ -36,8 +39,7 @@
 // the maximum of the first half after the warm-up (the mapper makes per-tile textures as a view
 // needs them, so the count depends a little on the view). The RSS is reported, not judged (the
 // allocator keeps pages it got back, and llvmpipe's code memory grows with each new shader
-// variant). Under AddressSanitizer the heap criterion is left out (ASan's allocator keeps freed
-// memory in quarantine; LeakSanitizer checks leaks at exit instead).
+// variant; under AddressSanitizer it also holds the allocator's quarantine of freed blocks).
 // --inject-leak (tests of the check itself): heap leaks 64 KiB a frame, gl leaks one texture a
 // frame (created through VTK and never released). --expect-growth inverts the verdict: the run
 // passes only when --check found the growth.
@@ -94,6 +96,10 @@ VTK_MODULE_INIT(vtkRenderingVolumeOpenGL2);
 #ifndef HYBRIDVR_SOAK_ASAN
 #define HYBRIDVR_SOAK_ASAN 0
 #endif
+#if HYBRIDVR_SOAK_ASAN
+// From <sanitizer/allocator_interface.h> (exported by libasan; GCC ships no header for it).
+extern "C" size_t __sanitizer_get_current_allocated_bytes();
+#endif
 
 namespace
 {
@@ -104,6 +110,7 @@ struct Options
   int Frames = 500;
   int SampleEvery = 10;
   int Warmup = -1;
+  int ReleaseEvery = 250;
   std::string Csv;
   std::string Summary;
   bool Check = false;
@@ -235,8 +242,13 @@ long long ResidentKiB()
 
 long long HeapInUseKiB()
 {
+#if HYBRIDVR_SOAK_ASAN
+  // ASan's allocator replaces malloc: mallinfo2 would say 0.
+  return static_cast<long long>(__sanitizer_get_current_allocated_bytes() / 1024);
+#else
   const struct mallinfo2 info = mallinfo2();
   return static_cast<long long>((info.uordblks + info.hblkhd) / 1024);
+#endif
 }
 
 // A 64^3 float volume: two lobes and a shell with fine ripples, empty space around them.
@@ -357,8 +369,8 @@ int Usage(const char* why)
 {
   std::cerr << "hybridvr-soak: " << why << "\n"
             << "usage: hybridvr-soak [--frames N] [--sample-every K] [--csv FILE] [--summary "
-               "FILE.json] [--check] [--warmup F] [--inject-leak heap|gl] [--expect-growth] "
-               "[--quiet]\n";
+               "FILE.json] [--check] [--warmup F] [--release-every R] [--inject-leak heap|gl] "
+               "[--expect-growth] [--quiet]\n";
   return 2;
 }
 
@@ -396,6 +408,11 @@ int main(int argc, char* argv[])
     {
       if (!ParseInt(argv[++i], 0, o.Warmup))
         return Usage("--warmup needs an integer >= 0");
+    }
+    else if (a == "--release-every" && hasValue)
+    {
+      if (!ParseInt(argv[++i], 0, o.ReleaseEvery))
+        return Usage("--release-every needs an integer >= 0");
     }
     else if (a == "--csv" && hasValue)
       o.Csv = argv[++i];
@@ -523,7 +540,7 @@ int main(int argc, char* argv[])
     {
       configure(f / 16 + 1);
     }
-    if (f % 250 == 249)
+    if (o.ReleaseEvery > 0 && f % o.ReleaseEvery == o.ReleaseEvery - 1)
     {
       mapper->ReleaseGraphicsResources(window);
     }
@@ -618,26 +635,25 @@ int main(int argc, char* argv[])
   const Growth rssGrowth = Measure(frameNumber, rss, o.Warmup, o.Frames);
   const Growth glGrowth = Measure(glFrame, glTotal, o.Warmup, o.Frames);
   const Growth timeGrowth = Measure(frameNumber, wallMs, o.Warmup, o.Frames);
-  const bool checkHeap = !HYBRIDVR_SOAK_ASAN;
   const double heapSlopeLimit = 8.0;          // KiB a frame
   const double heapIncreaseLimit = 4096.0;    // KiB
   const double glSlopeLimit = 1.0 / 500.0;    // objects a frame
   const double glMaxIncrease = 4.0;           // objects
-  const bool heapOk = !checkHeap ||
-    (heapGrowth.Slope < heapSlopeLimit && heapGrowth.MedianIncrease < heapIncreaseLimit);
+  const bool heapOk =
+    heapGrowth.Slope < heapSlopeLimit && heapGrowth.MedianIncrease < heapIncreaseLimit;
   const bool glOk = glGrowth.Slope < glSlopeLimit &&
     glGrowth.LastQuarterMax <= glGrowth.FirstHalfMax + glMaxIncrease;
   const bool grew = !heapOk || !glOk;
 
   std::ostringstream s;
   s << "{\"frames\": " << o.Frames << ", \"warmup\": " << o.Warmup
-    << ", \"seconds\": " << runSeconds << ", \"errors\": " << errors
+    << ", \"release_every\": " << o.ReleaseEvery << ", \"seconds\": " << runSeconds
+    << ", \"errors\": " << errors
     << ", \"asan\": " << (HYBRIDVR_SOAK_ASAN ? "true" : "false")
     << ", \"inject_leak\": \"" << o.InjectLeak << "\""
     << ",\n \"heap_kib\": {\"first\": " << heap.front() << ", \"last\": " << heap.back()
     << ", \"slope_per_frame\": " << heapGrowth.Slope
-    << ", \"median_increase\": " << heapGrowth.MedianIncrease << ", \"judged\": "
-    << (checkHeap ? "true" : "false") << "}"
+    << ", \"median_increase\": " << heapGrowth.MedianIncrease << "}"
     << ",\n \"rss_kib\": {\"first\": " << rss.front() << ", \"last\": " << rss.back()
     << ", \"max\": " << *std::max_element(rss.begin(), rss.end())
     << ", \"slope_per_frame\": " << rssGrowth.Slope
@@ -664,7 +680,7 @@ int main(int argc, char* argv[])
     << ", \"slope_per_frame\": " << timeGrowth.Slope << "}";
   if (o.Check)
   {
-    s << ",\n \"check\": {\"heap\": \"" << (checkHeap ? (heapOk ? "flat" : "GROWS") : "not judged (ASan)")
+    s << ",\n \"check\": {\"heap\": \"" << (heapOk ? "flat" : "GROWS")
       << "\", \"gl\": \"" << (glOk ? "flat" : "GROWS") << "\", \"expect_growth\": "
       << (o.ExpectGrowth ? "true" : "false") << "}";
   }

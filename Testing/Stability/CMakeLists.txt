@@ -33,16 +33,28 @@ set(HYBRIDVR_STABILITY_CASES
   camera-inside camera-on-boundary grazing-face parallel image-1x1 image-4096 slab-steps-1
   slab-steps-huge all-transparent constant-shading)
 
+# The driver's own watchdog (--timeout) and ctest's; the sanitizer build runs several times
+# slower, more so beside other tests on two cores.
+set(_stability_timeout 55)
+set(_stability_report_run_timeout 60) # per (case, mapper) in the report
+set(_stability_report_timeout 300)
+if (HYBRIDVR_SANITIZE)
+  set(_stability_timeout 275)
+  set(_stability_report_run_timeout 300)
+  set(_stability_report_timeout 1500)
+endif ()
+math(EXPR _stability_ctest_timeout "${_stability_timeout} + 5")
+
 set(_stability_out "${CMAKE_BINARY_DIR}/Testing/Stability")
 file(MAKE_DIRECTORY "${_stability_out}/hybrid")
 foreach (_case IN LISTS HYBRIDVR_STABILITY_CASES)
   hybridvr_add_cxx_test(NAME Stability-${_case}
     TARGET hybridvr-stability
-    ARGS --case ${_case} --mapper hybrid --timeout 55
+    ARGS --case ${_case} --mapper hybrid --timeout ${_stability_timeout}
       --out "${_stability_out}/hybrid/${_case}.json"
       --write-image "${HYBRIDVR_TEMP_DIR}/Stability-${_case}.exr"
     LABELS stability
-    TIMEOUT 60)
+    TIMEOUT ${_stability_ctest_timeout})
 endforeach ()
 
 string(REPLACE ";" "," _stability_case_csv "${HYBRIDVR_STABILITY_CASES}")
@@ -52,11 +64,12 @@ set(_stability_runner
     --work "${_stability_out}/report"
     --report "${_stability_out}/REPORT.md"
     --expect-cases "${_stability_case_csv}"
+    --timeout ${_stability_report_run_timeout}
     --jobs 2)
 add_test(NAME StabilityReport COMMAND ${_stability_runner})
 set_tests_properties(StabilityReport PROPERTIES
   ENVIRONMENT "${_hybridvr_test_env}"
-  TIMEOUT 300
+  TIMEOUT ${_stability_report_timeout}
   LABELS "stability-report")
 
 # The documented command that refreshes the committed report in the source tree.
