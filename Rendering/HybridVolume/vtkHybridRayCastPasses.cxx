@@ -1,11 +1,11 @@
 #include "vtkHybridRayCastPasses.h"
 
+#include "vtkHybridPreIntegrationTable.h"
 #include "vtkHybridRayTile.h"
 #include "vtkHybridScalarVolume.h"
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLBufferObject.h"
-#include "vtkOpenGLError.h"
 #include "vtkOpenGLFramebufferObject.h"
 #include "vtkOpenGLQuadHelper.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -17,9 +17,45 @@
 #include "vtkVolumeMapper.h"
 #include "vtk_glew.h"
 
+#include <algorithm>
+#include <iomanip>
+#include <sstream>
+
 vtkStandardNewMacro(vtkHybridRayCastPasses);
 
-vtkHybridRayCastPasses::vtkHybridRayCastPasses() = default;
+// The GL objects of one tile of a frame: its packet index (integer texture), its spans (a
+// buffer texture) and the fence after its slab pass.
+struct vtkHybridRayCastPasses::TileSlot
+{
+  vtkNew<vtkTextureObject> Index;
+  vtkNew<vtkOpenGLBufferObject> SegmentBuffer;
+  vtkNew<vtkTextureObject> Segments;
+  GLsync Fence = nullptr;
+  int Width = 0, Height = 0;
+  int PacketSize = 1;
+
+  void Release(vtkWindow* win)
+  {
+    this->Index->ReleaseGraphicsResources(win);
+    this->Segments->ReleaseGraphicsResources(win);
+    this->SegmentBuffer->ReleaseGraphicsResources();
+    if (this->Fence)
+    {
+      glDeleteSync(this->Fence);
+      this->Fence = nullptr;
+    }
+    this->Width = this->Height = 0;
+  }
+};
+
+vtkHybridRayCastPasses::vtkHybridRayCastPasses()
+  : PointBuffer(vtkSmartPointer<vtkOpenGLBufferObject>::New())
+  , PointArray(vtkSmartPointer<vtkOpenGLVertexArrayObject>::New())
+{
+}
+
+// GL objects are released in ReleaseGraphicsResources (VTK calls it with the context current
+// when a window goes away); a destructor has no context to delete them in.
 vtkHybridRayCastPasses::~vtkHybridRayCastPasses() = default;
 
 namespace
@@ -111,6 +147,77 @@ private:
   vtkOpenGLState::ScopedglEnableDisable Depth;
   vtkOpenGLState::ScopedglEnableDisable ScissorTest;
 };
+
+const char* GLErrorName(GLenum e)
+{
+  switch (e)
+  {
+    case GL_INVALID_ENUM:
+      return "GL_INVALID_ENUM";
+    case GL_INVALID_VALUE:
+      return "GL_INVALID_VALUE";
+    case GL_INVALID_OPERATION:
+      return "GL_INVALID_OPERATION";
+    case GL_INVALID_FRAMEBUFFER_OPERATION:
+      return "GL_INVALID_FRAMEBUFFER_OPERATION";
+    case GL_OUT_OF_MEMORY:
+      return "GL_OUT_OF_MEMORY";
+    default:
+      return "GL error";
+  }
+}
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UseContext(vtkOpenGLRenderWindow* win)
+{
+  if (this->Context == win)
+  {
+    return true;
+  }
+  if (this->Context)
+  {
+    // Our objects live in another window's context: release them there, then rebuild here.
+    vtkOpenGLRenderWindow* old = this->Context;
+    old->MakeCurrent();
+    this->ReleaseGraphicsResources(old);
+    win->MakeCurrent();
+  }
+  else if (this->HasResources)
+  {
+    this->AbandonGraphicsResources(); // that context is gone, and its objects with it
+  }
+  this->Context = win;
+  this->HasResources = true;
+  this->Max3DSize = vtkTextureObject::GetMaximumTextureSize3D(win);
+  this->MaxTextureSize = vtkTextureObject::GetMaximumTextureSize(win);
+  GLint buffer = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &buffer);
+  this->MaxTextureBufferSize = buffer;
+  while (glGetError() != GL_NO_ERROR)
+  {
+    // errors raised before the mapper ran are not ours
+  }
+  return true;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::CheckGLErrors(const char* where)
+{
+  GLenum e = glGetError();
+  if (e == GL_NO_ERROR)
+  {
+    return true;
+  }
+  std::ostringstream os;
+  os << "OpenGL error in the " << where << ": " << GLErrorName(e) << " (0x" << std::hex << e
+     << ")";
+  while ((e = glGetError()) != GL_NO_ERROR)
+  {
+    os << ", " << GLErrorName(e);
+  }
+  this->Error = os.str();
+  return false;
 }
 
 //------------------------------------------------------------------------------
@@ -118,7 +225,7 @@ bool vtkHybridRayCastPasses::UploadVolume(
   vtkOpenGLRenderWindow* win, const vtkHybridScalarVolume* volume, bool linear)
 {
   this->Error.clear();
-  this->Max3DSize = vtkTextureObject::GetMaximumTextureSize3D(win);
+  this->UseContext(win);
   const int* dims = volume->GetDimensions();
   for (int a = 0; a < 3; ++a)
   {
@@ -129,18 +236,21 @@ bool vtkHybridRayCastPasses::UploadVolume(
       return false;
     }
   }
-  if (volume->GetBuildTime() != this->VolumeTime || !this->VolumeTexture->GetHandle() ||
-    this->VolumeTexture->GetContext() != win)
+  if (volume->GetBuildTime() != this->VolumeTime || !this->VolumeTexture->GetHandle())
   {
     this->VolumeTexture->ReleaseGraphicsResources(win);
     this->VolumeTexture->SetContext(win);
     this->VolumeTexture->SetWrapS(vtkTextureObject::ClampToEdge);
     this->VolumeTexture->SetWrapT(vtkTextureObject::ClampToEdge);
     this->VolumeTexture->SetWrapR(vtkTextureObject::ClampToEdge);
-    if (!this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_FLOAT,
-          const_cast<float*>(volume->GetData())))
+    if (!this->VolumeTexture->Create3DFromRaw(dims[0], dims[1], dims[2], 1, volume->GetGPUType(),
+          const_cast<void*>(volume->GetGPUData())) ||
+      !this->CheckGLErrors("volume upload"))
     {
-      this->Error = "could not create the volume's 3D texture (out of GPU memory?)";
+      this->Error = "could not create the volume's 3D texture of " + std::to_string(dims[0]) +
+        "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+        " voxels (out of GPU memory?)" + (this->Error.empty() ? "" : ": " + this->Error);
+      this->VolumeTexture->ReleaseGraphicsResources(win);
       return false;
     }
     this->VolumeTime = volume->GetBuildTime();
@@ -154,6 +264,8 @@ bool vtkHybridRayCastPasses::UploadVolume(
     this->VolumeLinear = linear;
   }
   std::copy(dims, dims + 3, this->Dims);
+  this->VolumeMap[0] = static_cast<float>(volume->GetGPUScale());
+  this->VolumeMap[1] = static_cast<float>(volume->GetGPUBias());
   return true;
 }
 
@@ -161,8 +273,8 @@ bool vtkHybridRayCastPasses::UploadVolume(
 bool vtkHybridRayCastPasses::UploadTable(
   vtkOpenGLRenderWindow* win, vtkHybridTransferFunctionTable* table)
 {
-  if (table->GetMTime() != this->TableTime || !this->TableTexture->GetHandle() ||
-    this->TableTexture->GetContext() != win)
+  this->UseContext(win);
+  if (table->GetMTime() != this->TableTime || !this->TableTexture->GetHandle())
   {
     this->TableTexture->ReleaseGraphicsResources(win);
     this->TableTexture->SetContext(win);
@@ -171,7 +283,8 @@ bool vtkHybridRayCastPasses::UploadTable(
     this->TableTexture->SetMinificationFilter(vtkTextureObject::Linear);
     this->TableTexture->SetMagnificationFilter(vtkTextureObject::Linear);
     if (!this->TableTexture->Create2DFromRaw(
-          table->GetSize(), 1, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())))
+          table->GetSize(), 1, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())) ||
+      !this->CheckGLErrors("transfer-function upload"))
     {
       this->Error = "could not create the transfer-function texture";
       return false;
@@ -186,6 +299,42 @@ bool vtkHybridRayCastPasses::UploadTable(
 }
 
 //------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UploadPreIntegrationTable(
+  vtkOpenGLRenderWindow* win, vtkHybridPreIntegrationTable* table)
+{
+  this->UseContext(win);
+  const int n = table->GetSize();
+  if (this->MaxTextureSize > 0 && n > this->MaxTextureSize)
+  {
+    this->Error = "the pre-integration table size " + std::to_string(n) +
+      " exceeds GL_MAX_TEXTURE_SIZE (" + std::to_string(this->MaxTextureSize) + ")";
+    return false;
+  }
+  if (table->GetBuildTime() != this->PreIntegrationTime ||
+    !this->PreIntegrationTexture->GetHandle())
+  {
+    vtkTextureObject* tex = this->PreIntegrationTexture;
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    tex->SetMinificationFilter(vtkTextureObject::Linear);
+    tex->SetMagnificationFilter(vtkTextureObject::Linear);
+    if (!tex->Create2DFromRaw(n, n, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())) ||
+      !this->CheckGLErrors("pre-integration table upload"))
+    {
+      this->Error = "could not create the pre-integration texture (" + std::to_string(n) + "x" +
+        std::to_string(n) + " RGBA floats)";
+      return false;
+    }
+    this->PreIntegrationTime = table->GetBuildTime();
+  }
+  this->PreIntegrationScale = table->GetScale();
+  this->PreIntegrationSize = static_cast<float>(n);
+  return true;
+}
+
+//------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::SetAverageRange(double lo, double hi, const double dataRange[2])
 {
   this->AverageMap[0] = static_cast<float>(dataRange[1] - dataRange[0]);
@@ -195,9 +344,10 @@ void vtkHybridRayCastPasses::SetAverageRange(double lo, double hi, const double 
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::SetShading(
+bool vtkHybridRayCastPasses::SetShading(
   vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p)
 {
+  this->UseContext(win);
   this->Shading = p;
   if (!p.GradientTable.empty() &&
     (p.GradientTable != this->UploadedGradientTable || !this->GradientTableTexture->GetHandle()))
@@ -209,38 +359,44 @@ void vtkHybridRayCastPasses::SetShading(
     tex->SetWrapT(vtkTextureObject::ClampToEdge);
     tex->SetMinificationFilter(vtkTextureObject::Linear);
     tex->SetMagnificationFilter(vtkTextureObject::Linear);
-    tex->Create2DFromRaw(static_cast<unsigned int>(p.GradientTable.size()), 1, 1, VTK_FLOAT,
-      const_cast<float*>(p.GradientTable.data()));
+    if (!tex->Create2DFromRaw(static_cast<unsigned int>(p.GradientTable.size()), 1, 1, VTK_FLOAT,
+          const_cast<float*>(p.GradientTable.data())))
+    {
+      this->Error = "could not create the gradient-opacity texture";
+      return false;
+    }
     this->UploadedGradientTable = p.GradientTable;
   }
+  return true;
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayCastPasses::ReadyPrograms(vtkOpenGLRenderWindow* win)
+vtkOpenGLQuadHelper* vtkHybridRayCastPasses::ReadySlabProgram(
+  vtkOpenGLRenderWindow* win, const vtkHybridShaderFeatures& f)
 {
-  if (this->ProgramsReady && this->ProgramFeatures == this->Features && this->SlabQuad)
+  // A few variants per frame at most (direct or not, unrolled or compensated for long rays):
+  // kept until the frame's other features change.
+  for (auto& entry : this->SlabPrograms)
   {
-    return true;
+    if (entry.first == f)
+    {
+      return entry.second.get();
+    }
   }
-  std::string slab, error;
-  if (!vtkHybridShaderComposer::FragmentShader(
-        vtkHybridShaderComposer::SLAB, this->Features, slab, error))
+  std::string fs;
+  if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::SLAB, f, fs, this->Error))
   {
-    this->Error = error;
-    return false;
+    return nullptr;
   }
-  this->SlabQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, slab.c_str(), ""));
-  this->CompositeQuad[0].reset();
-  this->CompositeQuad[1].reset();
-  if (!this->SlabQuad->Program)
+  std::unique_ptr<vtkOpenGLQuadHelper> quad(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
+  if (!quad->Program)
   {
     this->Error = "the slab shader failed to compile (see the log above)";
-    this->SlabQuad.reset();
-    return false;
+    return nullptr;
   }
-  this->ProgramFeatures = this->Features;
-  this->ProgramsReady = true;
-  return true;
+  this->Sources[SLAB] = fs;
+  this->SlabPrograms.emplace_back(f, std::move(quad));
+  return this->SlabPrograms.back().second.get();
 }
 
 //------------------------------------------------------------------------------
@@ -253,10 +409,19 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   const float dims[3] = { static_cast<float>(this->Dims[0]), static_cast<float>(this->Dims[1]),
     static_cast<float>(this->Dims[2]) };
   p->SetUniform3f("volumeDims", dims);
+  p->SetUniform2f("volumeMap", this->VolumeMap);
+  const float coord[2][3] = { { 1.0f / dims[0], 1.0f / dims[1], 1.0f / dims[2] },
+    { 0.5f / dims[0], 0.5f / dims[1], 0.5f / dims[2] } };
+  p->SetUniform3fv("volumeCoord", 2, coord);
+  const float n = this->TableSize;
+  const float table[4] = { this->TableMap[0] / n, (this->TableMap[1] + 0.5f) / n, 0.5f / n,
+    1.0f - 0.5f / n };
+  p->SetUniform4f("tableCoord", table);
   p->SetUniform2f("tableMap", this->TableMap);
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);
   p->SetUniformf("kahanOne", 1.0f);
+  p->SetUniformi("slabSteps", this->SlabSteps);
   if (this->Features.BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND)
   {
     p->SetUniform2f("averageMap", this->AverageMap);
@@ -265,6 +430,13 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   if (this->Features.BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
   {
     return;
+  }
+  if (this->Features.PreIntegration)
+  {
+    this->PreIntegrationTexture->Activate();
+    p->SetUniformi("preintTex", this->PreIntegrationTexture->GetTextureUnit());
+    p->SetUniformf("preintScale", this->PreIntegrationScale);
+    p->SetUniformf("preintSize", this->PreIntegrationSize);
   }
   vtkHybridShadingParameters& sh = this->Shading;
   if (this->Features.GradientOpacity)
@@ -298,8 +470,15 @@ void vtkHybridRayCastPasses::DeactivateIntegrationTextures()
 {
   this->VolumeTexture->Deactivate();
   this->TableTexture->Deactivate();
-  if (this->Features.GradientOpacity &&
-    this->Features.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
+  if (this->Features.BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return;
+  }
+  if (this->Features.PreIntegration)
+  {
+    this->PreIntegrationTexture->Deactivate();
+  }
+  if (this->Features.GradientOpacity)
   {
     this->GradientTableTexture->Deactivate();
   }
@@ -307,101 +486,355 @@ void vtkHybridRayCastPasses::DeactivateIntegrationTextures()
 
 //------------------------------------------------------------------------------
 bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, int height,
-  const vtkHybridShaderFeatures& features, float terminationDepth)
+  const vtkHybridShaderFeatures& features, float terminationDepth, int slabSteps,
+  long long frameId)
 {
+  this->UseContext(win);
   this->Features = features;
   this->TerminationDepth = terminationDepth;
-  if (!this->ReadyPrograms(win))
+  this->SlabSteps = slabSteps;
+  if (this->MaxTextureSize > 0 && (width > this->MaxTextureSize || height > this->MaxTextureSize))
   {
+    this->Error = "the viewport " + std::to_string(width) + "x" + std::to_string(height) +
+      " exceeds GL_MAX_TEXTURE_SIZE (" + std::to_string(this->MaxTextureSize) + ")";
     return false;
   }
+  this->Timer->Begin(win, frameId);
+  // Slab programs of other features than this frame's are not needed any more.
+  vtkHybridShaderFeatures base = features;
+  for (size_t k = 0; k < this->SlabPrograms.size();)
+  {
+    vtkHybridShaderFeatures g = this->SlabPrograms[k].first;
+    g.Direct = base.Direct;
+    g.Unroll = base.Unroll;
+    g.Compensated = base.Compensated;
+    if (g == base)
+    {
+      ++k;
+    }
+    else
+    {
+      this->SlabPrograms.erase(this->SlabPrograms.begin() + k);
+    }
+  }
+  this->SlabFeaturesUsed.clear();
   this->Width = width;
   this->Height = height;
-  if (!AllocateState(this->SlabTexture, win, width, height))
+  this->StateUsed = false;
+  return this->CheckGLErrors("frame set-up");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UseState(vtkOpenGLRenderWindow* win)
+{
+  // The ray state texture, sized and cleared the first time a frame needs it.
+  if (this->StateUsed)
   {
-    this->Error = "could not allocate the per-pixel ray textures";
+    return true;
+  }
+  if (!AllocateState(this->SlabTexture, win, this->Width, this->Height))
+  {
+    this->Error = "could not allocate the per-pixel ray state (" + std::to_string(this->Width) +
+      "x" + std::to_string(this->Height) + " RGBA floats)";
     return false;
   }
-  return AttachAndClear(this->SlabFramebuffer, this->SlabTexture, win, width, height, this->Error);
+  this->StateUsed = AttachAndClear(
+    this->SlabFramebuffer, this->SlabTexture, win, this->Width, this->Height, this->Error);
+  return this->StateUsed;
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::DrawSlab(
-  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, int tileSize)
+bool vtkHybridRayCastPasses::UploadTile(
+  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot)
 {
-  vtkOpenGLState* state = win->GetState();
-  while (static_cast<int>(this->TileTextures.size()) < 2 * (slot + 1))
+  while (static_cast<int>(this->Slots.size()) <= slot)
   {
-    this->TileTextures.push_back(vtkSmartPointer<vtkTextureObject>::New());
+    this->Slots.emplace_back(new TileSlot);
   }
-  vtkTextureObject* entry = this->TileTextures[2 * slot];
-  vtkTextureObject* direction = this->TileTextures[2 * slot + 1];
-  for (vtkTextureObject* tex : { entry, direction })
+  TileSlot& s = *this->Slots[slot];
+  if (s.Fence)
   {
-    if (!AllocateState(tex, win, tileSize, tileSize))
+    glDeleteSync(s.Fence); // last frame's: done (the frame that used it has been composited)
+    s.Fence = nullptr;
+  }
+  // Packet index: an integer texture of one texel a packet.
+  vtkTextureObject* index = s.Index;
+  if (s.Width != tile.PacketsX || s.Height != tile.PacketsY || !index->GetHandle())
+  {
+    index->ReleaseGraphicsResources(win);
+    index->SetContext(win);
+    index->SetInternalFormat(GL_RGBA32I);
+    index->SetFormat(GL_RGBA_INTEGER);
+    index->SetDataType(GL_INT);
+    index->SetMinificationFilter(vtkTextureObject::Nearest);
+    index->SetMagnificationFilter(vtkTextureObject::Nearest);
+    index->SetWrapS(vtkTextureObject::ClampToEdge);
+    index->SetWrapT(vtkTextureObject::ClampToEdge);
+    if (!index->Create2DFromRaw(tile.PacketsX, tile.PacketsY, vtkHybridRayTile::IndexComponents,
+          VTK_INT, const_cast<int32_t*>(tile.Index.data())))
     {
-      this->Error = "could not allocate the tile ray textures";
-      return;
+      this->Error = "could not create a tile's packet index texture";
+      return false;
     }
-    // (Rows of RGBA or RG floats are multiples of 8 bytes: right under any pack/unpack
-    // alignment, so the mapper leaves GL's pixel-store state as VTK set it.)
-    tex->Bind();
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.Width, tile.Height, GL_RGBA, GL_FLOAT,
-      (tex == entry ? tile.Entry : tile.Direction).data());
+    s.Width = tile.PacketsX;
+    s.Height = tile.PacketsY;
   }
-
+  else
   {
-    OffscreenPass pass(state, this->SlabFramebuffer, this->Width, this->Height);
-    pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
-    win->GetShaderCache()->ReadyShaderProgram(this->SlabQuad->Program);
-    vtkShaderProgram* p = this->SlabQuad->Program;
+    index->Bind();
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.PacketsX, tile.PacketsY, GL_RGBA_INTEGER, GL_INT,
+      tile.Index.data());
+  }
+  s.PacketSize = tile.PacketSize;
+  // Spans: a buffer texture of (lambda0, lambda1) floats.
+  const vtkIdType texels = std::max<vtkIdType>(tile.GetNumberOfSpans(), 1);
+  if (this->MaxTextureBufferSize > 0 && texels > this->MaxTextureBufferSize)
+  {
+    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSpans()) +
+      " ray spans, more than GL_MAX_TEXTURE_BUFFER_SIZE (" +
+      std::to_string(this->MaxTextureBufferSize) + " texels) holds: lower the TileSize";
+    return false;
+  }
+  static const std::vector<float> none(2, 0.0f);
+  if (!s.SegmentBuffer->Upload(tile.Spans.empty() ? none : tile.Spans,
+        vtkOpenGLBufferObject::TextureBuffer))
+  {
+    this->Error = "could not upload a tile's ray spans";
+    return false;
+  }
+  s.Segments->SetContext(win);
+  if (!s.Segments->CreateTextureBuffer(
+        static_cast<unsigned int>(texels), 2, VTK_FLOAT, s.SegmentBuffer))
+  {
+    this->Error = "could not create a tile's span buffer texture";
+    return false;
+  }
+  return this->CheckGLErrors("tile upload");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::SetRays(vtkOpenGLRenderWindow* win, const vtkHybridRayParameters& rays)
+{
+  this->Rays = rays;
+  this->Rays.Depth = nullptr;
+  if (!rays.Depth)
+  {
+    return true;
+  }
+  vtkTextureObject* tex = this->DepthTexture;
+  tex->SetContext(win);
+  if (static_cast<int>(tex->GetWidth()) != this->Width ||
+    static_cast<int>(tex->GetHeight()) != this->Height || !tex->GetHandle())
+  {
+    tex->ReleaseGraphicsResources(win);
+    tex->SetContext(win);
+    tex->SetMinificationFilter(vtkTextureObject::Nearest);
+    tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+    tex->SetWrapS(vtkTextureObject::ClampToEdge);
+    tex->SetWrapT(vtkTextureObject::ClampToEdge);
+    if (!tex->Create2DFromRaw(this->Width, this->Height, 1, VTK_FLOAT, const_cast<float*>(rays.Depth)))
+    {
+      this->Error = "could not create the opaque depth texture";
+      return false;
+    }
+  }
+  else
+  {
+    tex->Bind();
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RED, GL_FLOAT, rays.Depth);
+  }
+  return this->CheckGLErrors("depth upload");
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::UploadOccupancy(vtkOpenGLRenderWindow* win, const int dims[3],
+  double blockSize, const std::vector<uint8_t>& empty, vtkMTimeType time)
+{
+  this->BlockSize = static_cast<float>(blockSize);
+  if (time == this->OccupancyTime && this->OccupancyTexture->GetHandle())
+  {
+    return true;
+  }
+  std::vector<uint8_t> occupied(empty.size());
+  for (size_t i = 0; i < empty.size(); ++i)
+  {
+    occupied[i] = empty[i] ? 0 : 255;
+  }
+  vtkTextureObject* tex = this->OccupancyTexture;
+  tex->ReleaseGraphicsResources(win);
+  tex->SetContext(win);
+  tex->SetMinificationFilter(vtkTextureObject::Nearest);
+  tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+  tex->SetWrapS(vtkTextureObject::ClampToEdge);
+  tex->SetWrapT(vtkTextureObject::ClampToEdge);
+  tex->SetWrapR(vtkTextureObject::ClampToEdge);
+  if (!tex->Create3DFromRaw(dims[0], dims[1], dims[2], 1, VTK_UNSIGNED_CHAR, occupied.data()))
+  {
+    this->Error = "could not create the macro-cell occupancy texture";
+    return false;
+  }
+  std::copy(dims, dims + 3, this->OccupancyDims);
+  this->OccupancyTime = time;
+  return this->CheckGLErrors("occupancy upload");
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::SetRayUniforms(
+  vtkShaderProgram* p, const vtkHybridRayTile* tile, int slot)
+{
+  const vtkHybridRayParameters& r = this->Rays;
+  TileSlot& s = *this->Slots[slot];
+  p->SetUniformMatrix4x4("ndcToIndex", const_cast<float*>(r.NDCToIndex));
+  p->SetUniformMatrix3x3("indexToWorld", const_cast<float*>(r.IndexToWorld));
+  const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
+  p->SetUniform2f("viewSize", size);
+  p->SetUniformf("sampleDistance", r.SampleDistance);
+  p->SetUniform3f("boxMin", r.BoxMin);
+  p->SetUniform3f("boxMax", r.BoxMax);
+  p->SetUniformi("packetSize", s.PacketSize);
+  (void)tile;
+  if (this->Features.Planes > 0)
+  {
+    p->SetUniform4fv("clipPlanes", this->Features.Planes,
+      reinterpret_cast<const float(*)[4]>(r.Planes.data()));
+  }
+  if (this->Features.Depth)
+  {
+    this->DepthTexture->Activate();
+    p->SetUniformi("depthTex", this->DepthTexture->GetTextureUnit());
+  }
+  if (this->Features.Trim)
+  {
+    this->OccupancyTexture->Activate();
+    p->SetUniformi("occupancyTex", this->OccupancyTexture->GetTextureUnit());
+    const float dims[3] = { static_cast<float>(this->OccupancyDims[0]),
+      static_cast<float>(this->OccupancyDims[1]), static_cast<float>(this->OccupancyDims[2]) };
+    p->SetUniform3f("gridDims", dims);
+    p->SetUniformf("blockSize", this->BlockSize);
+  }
+  if (this->Features.Cropping)
+  {
+    p->SetUniform3f("cropLo", r.CropLo);
+    p->SetUniform3f("cropHi", r.CropHi);
+    p->SetUniformi("cropRegions", r.CropRegions);
+  }
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile,
+  int slot, bool direct, const int viewportOrigin[2])
+{
+  if (!this->UploadTile(win, tile, slot))
+  {
+    return false;
+  }
+  direct = direct && this->Features.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  // The program for this tile's rays: unrolled blocks or compensated sums only when its
+  // longest ray needs them.
+  vtkHybridShaderFeatures f = this->Features;
+  const double steps = std::min(static_cast<double>(this->SlabSteps), tile.LongestRay);
+  f.Direct = direct;
+  f.Unroll = vtkHybridShaderComposer::UnrollFor(steps);
+  f.Compensated = steps > vtkHybridShaderComposer::CompactSteps;
+  vtkOpenGLQuadHelper* quad = this->ReadySlabProgram(win, f);
+  if (!quad || (!direct && !this->UseState(win)))
+  {
+    return false;
+  }
+  if (std::find(this->SlabFeaturesUsed.begin(), this->SlabFeaturesUsed.end(), f) ==
+    this->SlabFeaturesUsed.end())
+  {
+    this->SlabFeaturesUsed.push_back(f);
+  }
+  TileSlot& s = *this->Slots[slot];
+  auto draw = [&]() {
+    win->GetShaderCache()->ReadyShaderProgram(quad->Program);
+    vtkShaderProgram* p = quad->Program;
     this->SetIntegrationUniforms(p);
-    entry->Activate();
-    direction->Activate();
-    p->SetUniformi("entryTex", entry->GetTextureUnit());
-    p->SetUniformi("directionTex", direction->GetTextureUnit());
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-    p->SetUniform2f("viewSize", size);
+    this->SetRayUniforms(p, &tile, slot);
+    s.Index->Activate();
+    s.Segments->Activate();
+    p->SetUniformi("packetTex", s.Index->GetTextureUnit());
+    p->SetUniformi("spanTex", s.Segments->GetTextureUnit());
     const int origin[2] = { tile.X0, tile.Y0 };
     p->SetUniform2i("tileOrigin", origin);
-    this->SlabQuad->Render();
-    entry->Deactivate();
-    direction->Deactivate();
+    quad->Render();
+    s.Index->Deactivate();
+    s.Segments->Deactivate();
+    if (this->Features.Depth)
+    {
+      this->DepthTexture->Deactivate();
+    }
+    if (this->Features.Trim)
+    {
+      this->OccupancyTexture->Deactivate();
+    }
     this->DeactivateIntegrationTextures();
+  };
+  if (direct)
+  {
+    // Premultiplied color over what the window holds, in the renderer's viewport.
+    vtkOpenGLState* state = win->GetState();
+    vtkOpenGLState::ScopedglBlendFuncSeparate sbf(state);
+    vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
+    vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
+    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
+    vtkOpenGLState::ScopedglScissor ssc(state);
+    vtkOpenGLState::ScopedglDepthMask sdm(state);
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    state->vtkglDepthMask(GL_FALSE);
+    state->vtkglEnable(GL_SCISSOR_TEST);
+    state->vtkglScissor(
+      viewportOrigin[0] + tile.X0, viewportOrigin[1] + tile.Y0, tile.Width, tile.Height);
+    draw();
   }
+  else
+  {
+    OffscreenPass pass(win->GetState(), this->SlabFramebuffer, this->Width, this->Height);
+    pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
+    draw();
+  }
+  s.Fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   glFlush(); // let the GPU start on this tile while the CPU goes on
+  return this->CheckGLErrors(direct ? "direct slab pass" : "slab pass");
 }
 
 //------------------------------------------------------------------------------
-void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
-  const std::vector<float>& points, const std::vector<float>& segments, bool pixels,
-  const std::vector<int>& rects, int unroll)
+bool vtkHybridRayCastPasses::IsSlabFinished(int slot)
 {
-  if (!AllocateState(this->HoleTexture, win, this->Width, this->Height) ||
-    !AttachAndClear(this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height,
-      this->Error))
+  if (slot < 0 || slot >= static_cast<int>(this->Slots.size()) || !this->Slots[slot]->Fence)
   {
-    return;
+    return true;
   }
-  if (points.empty())
-  {
-    return;
-  }
+  const GLenum r = glClientWaitSync(this->Slots[slot]->Fence, 0, 0);
+  return r == GL_ALREADY_SIGNALED || r == GL_CONDITION_SATISFIED;
+}
+
+//------------------------------------------------------------------------------
+vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
+  vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated)
+{
   vtkHybridShaderFeatures f = this->Features;
-  f.HolePixels = pixels;
   f.Unroll = unroll;
+  f.HolePixels = pixels;
+  f.Compensated = compensated;
   std::string fs;
   if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::HOLE, f, fs, this->Error))
   {
-    return;
+    return nullptr;
   }
+  this->Sources[HOLE] = fs;
   vtkShaderProgram* p = nullptr;
   if (pixels)
   {
-    if (!this->HoleQuad || this->HoleQuadFeatures != f)
+    if (!this->HoleQuad || this->HoleFeatures != f)
     {
       this->HoleQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
-      this->HoleQuadFeatures = f;
+      this->HoleFeatures = f;
     }
     p = this->HoleQuad->Program;
     if (p)
@@ -416,94 +849,102 @@ void vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
   }
   if (!p)
   {
-    this->Error = "the hole-filling shader failed to compile";
+    this->Error = "the hole-filling shader failed to compile (see the log above)";
     this->HoleQuad.reset();
-    return;
   }
+  return p;
+}
 
-  this->SegmentBuffer->Upload(segments, vtkOpenGLBufferObject::TextureBuffer);
-  this->SegmentTexture->SetContext(win);
-  this->SegmentTexture->CreateTextureBuffer(
-    static_cast<unsigned int>(segments.size() / 4), 4, VTK_FLOAT, this->SegmentBuffer);
-
-  if (pixels)
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
+  const std::vector<vtkHybridHoleDraw>& draws, const std::vector<float>& points, bool pixels,
+  int unroll, bool compensated)
+{
+  if (!AllocateState(this->HoleTexture, win, this->Width, this->Height))
   {
-    // (first segment, count) per pixel of the viewport; zero count: no hole.
-    this->HoleIndex.assign(2 * static_cast<size_t>(this->Width) * this->Height, 0.0f);
-    for (size_t i = 0; i + 3 < points.size(); i += 4)
-    {
-      const size_t pix = static_cast<size_t>(points[i + 1]) * this->Width +
-        static_cast<size_t>(points[i]);
-      this->HoleIndex[2 * pix] = points[i + 2];
-      this->HoleIndex[2 * pix + 1] = points[i + 3];
-    }
-    vtkTextureObject* tex = this->HoleIndexTexture;
-    tex->SetContext(win);
-    if (static_cast<int>(tex->GetWidth()) != this->Width ||
-      static_cast<int>(tex->GetHeight()) != this->Height || !tex->GetHandle())
-    {
-      tex->ReleaseGraphicsResources(win);
-      tex->SetContext(win);
-      tex->SetMinificationFilter(vtkTextureObject::Nearest);
-      tex->SetMagnificationFilter(vtkTextureObject::Nearest);
-      tex->Create2DFromRaw(this->Width, this->Height, 2, VTK_FLOAT, this->HoleIndex.data());
-    }
-    else
-    {
-      tex->Bind();
-      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RG, GL_FLOAT,
-        this->HoleIndex.data());
-    }
+    this->Error = "could not allocate the hole state texture";
+    return false;
   }
-  else
+  if (!AttachAndClear(
+        this->HoleFramebuffer, this->HoleTexture, win, this->Width, this->Height, this->Error))
   {
-    this->PointBuffer->Upload(points, vtkOpenGLBufferObject::ArrayBuffer);
+    return false;
+  }
+  if (draws.empty())
+  {
+    return true;
+  }
+  vtkShaderProgram* p = this->ReadyHoleProgram(win, pixels, unroll, compensated);
+  if (!p)
+  {
+    return false;
+  }
+  if (!pixels)
+  {
+    if (!this->PointBuffer->Upload(points, vtkOpenGLBufferObject::ArrayBuffer))
+    {
+      this->Error = "could not upload the hole points";
+      return false;
+    }
     this->PointArray->Bind();
     if (this->PointArrayProgram != p)
     {
       this->PointArray->ReleaseGraphicsResources();
       this->PointArray->Bind();
       if (!this->PointArray->AddAttributeArray(
-            p, this->PointBuffer, "holeVertex", 0, 4 * sizeof(float), VTK_FLOAT, 4, false))
+            p, this->PointBuffer, "holePixel", 0, 2 * sizeof(float), VTK_FLOAT, 2, false))
       {
         this->Error = "could not bind the hole points";
         this->PointArray->Release();
-        return;
+        return false;
       }
       this->PointArrayProgram = p;
     }
   }
 
-  vtkOpenGLState* state = win->GetState();
   {
-    OffscreenPass pass(state, this->HoleFramebuffer, this->Width, this->Height);
+    OffscreenPass pass(win->GetState(), this->HoleFramebuffer, this->Width, this->Height);
     this->SetIntegrationUniforms(p);
     this->SlabTexture->Activate();
-    this->SegmentTexture->Activate();
     p->SetUniformi("slabTex", this->SlabTexture->GetTextureUnit());
-    p->SetUniformi("segmentTex", this->SegmentTexture->GetTextureUnit());
-    const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-    p->SetUniform2f("viewSize", size);
-    if (pixels)
+    for (const vtkHybridHoleDraw& d : draws)
     {
-      this->HoleIndexTexture->Activate();
-      p->SetUniformi("holeIndexTex", this->HoleIndexTexture->GetTextureUnit());
-      for (size_t r = 0; r + 3 < rects.size(); r += 4)
+      TileSlot& s = *this->Slots[d.Slot];
+      this->SetRayUniforms(p, nullptr, d.Slot);
+      s.Index->Activate();
+      s.Segments->Activate();
+      p->SetUniformi("packetTex", s.Index->GetTextureUnit());
+      p->SetUniformi("spanTex", s.Segments->GetTextureUnit());
+      const int origin[2] = { d.Rect[0], d.Rect[1] };
+      p->SetUniform2i("tileOrigin", origin);
+      if (pixels)
       {
-        pass.Restrict(rects[r], rects[r + 1], rects[r + 2], rects[r + 3]);
+        pass.Restrict(d.Rect[0], d.Rect[1], d.Rect[2], d.Rect[3]);
         this->HoleQuad->Render();
       }
-      this->HoleIndexTexture->Deactivate();
+      else
+      {
+        glDrawArrays(GL_POINTS, d.FirstPoint, d.Points);
+      }
+      s.Index->Deactivate();
+      s.Segments->Deactivate();
     }
-    else
+    if (!pixels)
     {
-      glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(points.size() / 4));
       this->PointArray->Release();
     }
+    if (this->Features.Depth)
+    {
+      this->DepthTexture->Deactivate();
+    }
+    if (this->Features.Trim)
+    {
+      this->OccupancyTexture->Deactivate();
+    }
     this->SlabTexture->Deactivate();
-    this->SegmentTexture->Deactivate();
     this->DeactivateIntegrationTextures();
   }
+  return this->CheckGLErrors("hole-filling pass");
 }
 
 //------------------------------------------------------------------------------
@@ -516,8 +957,8 @@ bool vtkHybridRayCastPasses::Composite(
     vtkHybridShaderFeatures f = this->Features;
     f.Holes = holes;
     std::string fs;
-    if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::COMPOSITE, f, fs,
-          this->Error))
+    if (!vtkHybridShaderComposer::FragmentShader(
+          vtkHybridShaderComposer::COMPOSITE, f, fs, this->Error))
     {
       return false;
     }
@@ -528,6 +969,7 @@ bool vtkHybridRayCastPasses::Composite(
       quad.reset();
       return false;
     }
+    this->Sources[COMPOSITE] = fs;
   }
   vtkOpenGLState* state = win->GetState();
   vtkOpenGLState::ScopedglBlendFuncSeparate sbf(state);
@@ -573,13 +1015,75 @@ bool vtkHybridRayCastPasses::Composite(
   {
     this->TableTexture->Deactivate();
   }
-  return true;
+  return this->CheckGLErrors("composite pass");
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::EndFrame(vtkOpenGLRenderWindow* win)
+{
+  this->Timer->End(win);
+}
+
+//------------------------------------------------------------------------------
+std::vector<vtkHybridFrameTimer::Measurement> vtkHybridRayCastPasses::PollFrameTimes(
+  vtkOpenGLRenderWindow* win)
+{
+  if (this->Context != win)
+  {
+    return {};
+  }
+  return this->Timer->Poll(win);
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::Finish(vtkOpenGLRenderWindow*)
+{
+  glFinish();
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::Flush(vtkOpenGLRenderWindow*)
+{
+  glFlush();
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::ReadDepth(
+  vtkOpenGLRenderWindow* win, int x0, int y0, int w, int h, std::vector<float>& depth)
+{
+  depth.resize(static_cast<size_t>(w) * h);
+  vtkOpenGLState* state = win->GetState();
+  GLint samples = 0;
+  glGetIntegerv(GL_SAMPLES, &samples);
+  if (samples > 0)
+  {
+    // A multisampled target: VTK's read-back resolves it first.
+    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
+    win->GetZbufferData(x0, y0, x0 + w - 1, y0 + h - 1, depth.data());
+  }
+  else
+  {
+    // Whatever framebuffer the opaque pass drew into (a render pass's, or the window's).
+    GLint drawFbo = 0;
+    glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawFbo);
+    state->PushReadFramebufferBinding();
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, drawFbo);
+    // One float a pixel: rows need pack alignment 1 (VTK's own value) for any width.
+    state->vtkglPixelStorei(GL_PACK_ALIGNMENT, 1);
+    glReadPixels(x0, y0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+    state->PopReadFramebufferBinding();
+  }
+  return this->CheckGLErrors("depth read-back");
 }
 
 //------------------------------------------------------------------------------
 std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* win)
 {
-  std::vector<float> out(4 * static_cast<size_t>(this->Width) * this->Height);
+  std::vector<float> out(4 * static_cast<size_t>(this->Width) * this->Height, 0.0f);
+  if (!this->StateUsed)
+  {
+    return out; // every tile went straight to the window this frame
+  }
   vtkOpenGLState* state = win->GetState();
   state->PushFramebufferBindings();
   this->SlabFramebuffer->Bind(GL_READ_FRAMEBUFFER);
@@ -590,35 +1094,78 @@ std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* 
 }
 
 //------------------------------------------------------------------------------
+const std::string& vtkHybridRayCastPasses::GetShaderSource(int pass) const
+{
+  static const std::string none;
+  return pass >= SLAB && pass <= COMPOSITE ? this->Sources[pass] : none;
+}
+
+//------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
 {
-  this->SlabQuad.reset();
+  if (this->Context && this->Context != win)
+  {
+    return; // our objects live in another window's context
+  }
+  vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(win);
+  this->SlabPrograms.clear();
   this->HoleQuad.reset();
-  this->HoleIndexTexture->ReleaseGraphicsResources(win);
   this->CompositeQuad[0].reset();
   this->CompositeQuad[1].reset();
-  this->ProgramsReady = false;
   this->PointArrayProgram = nullptr;
   this->PointArray->ReleaseGraphicsResources();
   this->PointBuffer->ReleaseGraphicsResources();
-  this->SegmentTexture->ReleaseGraphicsResources(win);
-  this->SegmentBuffer->ReleaseGraphicsResources();
+  for (auto& slot : this->Slots)
+  {
+    slot->Release(win);
+  }
+  this->Slots.clear();
   this->SlabFramebuffer->ReleaseGraphicsResources(win);
   this->HoleFramebuffer->ReleaseGraphicsResources(win);
   this->VolumeTexture->ReleaseGraphicsResources(win);
   this->TableTexture->ReleaseGraphicsResources(win);
+  this->PreIntegrationTexture->ReleaseGraphicsResources(win);
   this->GradientTableTexture->ReleaseGraphicsResources(win);
+  this->DepthTexture->ReleaseGraphicsResources(win);
+  this->OccupancyTexture->ReleaseGraphicsResources(win);
+  this->OccupancyTime = 0;
   this->UploadedGradientTable.clear();
-  for (vtkTextureObject* tex : this->TileTextures)
-  {
-    tex->ReleaseGraphicsResources(win);
-  }
-  this->TileTextures.clear();
   this->SlabTexture->ReleaseGraphicsResources(win);
   this->HoleTexture->ReleaseGraphicsResources(win);
+  this->Timer->ReleaseGraphicsResources(context);
   this->VolumeTime = 0;
   this->TableTime = 0;
+  this->PreIntegrationTime = 0;
   this->Width = this->Height = 0;
+  this->Context = nullptr;
+  this->HasResources = false;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::AbandonGraphicsResources()
+{
+  // VTK released the textures, framebuffers and programs with their window; what is left holds
+  // handles of a context that no longer exists.
+  for (auto& slot : this->Slots)
+  {
+    slot->Fence = nullptr;
+    this->AbandonedSlots.push_back(std::move(slot));
+  }
+  this->Slots.clear();
+  this->Abandoned.push_back(this->PointBuffer);
+  this->Abandoned.push_back(this->PointArray);
+  this->PointBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+  this->PointArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
+  this->PointArrayProgram = nullptr;
+  this->SlabPrograms.clear();
+  this->HoleQuad.reset();
+  this->CompositeQuad[0].reset();
+  this->CompositeQuad[1].reset();
+  this->Timer->AbandonGraphicsResources();
+  this->VolumeTime = this->TableTime = this->PreIntegrationTime = this->OccupancyTime = 0;
+  this->UploadedGradientTable.clear();
+  this->Width = this->Height = 0;
+  this->HasResources = false;
 }
 
 //------------------------------------------------------------------------------
@@ -627,5 +1174,8 @@ void vtkHybridRayCastPasses::PrintSelf(ostream& os, vtkIndent indent)
   this->Superclass::PrintSelf(os, indent);
   os << indent << "Size: " << this->Width << " x " << this->Height << "\n";
   os << indent << "TerminationDepth: " << this->TerminationDepth << "\n";
+  os << indent << "SlabSteps: " << this->SlabSteps << "\n";
   os << indent << "Max3DSize: " << this->Max3DSize << "\n";
+  os << indent << "MaxTextureBufferSize: " << this->MaxTextureBufferSize << "\n";
+  os << indent << "TileSlots: " << this->Slots.size() << "\n";
 }

@@ -21,13 +21,24 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Holes = false;         ///< the frame has a hole-filling pass
   bool Shading = false;       ///< Blinn-Phong with the renderer's lights (composite only)
   bool GradientOpacity = false; ///< opacity scaled by the gradient-opacity function (composite)
+  bool PreIntegration = false; ///< steps integrated from both ends (composite only)
   bool HolePixels = false;    ///< hole filling as a viewport pass (else GL_POINTS)
+  bool Compensated = false;   ///< compensated (Kahan) sums: rays of more than CompactSteps steps
+  int Planes = 0;             ///< clipping planes (their count)
+  bool Depth = false;         ///< opaque geometry's depth clips the rays
+  bool Cropping = false;      ///< per-sample cropping-region test
+  bool Jitter = false;        ///< per-pixel jittered first sample
+  bool Trim = false;          ///< spans of the dilated grid trimmed to each ray's own macro cells
+  bool Direct = false;        ///< slab blended straight into the window (composite, no holes)
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
       this->Shading == o.Shading && this->GradientOpacity == o.GradientOpacity &&
-      this->HolePixels == o.HolePixels && this->Unroll == o.Unroll;
+      this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
+      this->Compensated == o.Compensated && this->Planes == o.Planes && this->Depth == o.Depth &&
+      this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Trim == o.Trim &&
+      this->Direct == o.Direct && this->Unroll == o.Unroll;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).
@@ -56,6 +67,12 @@ public:
    * have no such cap, and unrolling only costs compile time there.
    */
   static int UnrollFor(double samples);
+
+  /**
+   * Steps a ray may take with plain float sums (relative rounding under ~3e-4, far below an
+   * 8-bit pixel); longer rays get compensated sums.
+   */
+  static constexpr double CompactSteps = 4096.0;
 };
 
 #endif

@@ -3,6 +3,8 @@
 #   hybridvr_add_cxx_test(NAME <TestClassName> SOURCES <files...> LIBRARIES <targets...>
 #                         [TARGET <executable>] [ARGS <args...>] [LABELS <labels...>] [TIMEOUT <s>])
 #     TARGET: the executable (default NAME); several tests may share one, each with its ARGS.
+#     Every such executable links HybridVR::TestingRendering and sees every module's test
+#     helpers (Rendering/*/Testing/Cxx).
 #   hybridvr_add_python_test(NAME <name> FILE <test_file.py> [LABELS ...] [TIMEOUT <s>])
 #
 # Every test sees HYBRIDVR_SOURCE_DIR, HYBRIDVR_BINARY_DIR, HYBRIDVR_DATA_DIR,
@@ -79,6 +81,9 @@ endif ()
 set(_hybridvr_test_env "${_hybridvr_test_env}" CACHE INTERNAL "Environment of every test")
 set(_hybridvr_python_env "${_hybridvr_python_env}" CACHE INTERNAL "")
 
+file(GLOB _hybridvr_test_helper_dirs LIST_DIRECTORIES true
+  "${HYBRIDVR_SOURCE_DIR}/Rendering/*/Testing/Cxx")
+
 function (hybridvr_add_cxx_test)
   cmake_parse_arguments(_t "" "NAME;TARGET;TIMEOUT" "SOURCES;LIBRARIES;ARGS;LABELS" ${ARGN})
   if (NOT _t_TARGET)
@@ -87,6 +92,13 @@ function (hybridvr_add_cxx_test)
   if (NOT TARGET ${_t_TARGET})
     add_executable(${_t_TARGET} ${_t_SOURCES})
     target_link_libraries(${_t_TARGET} PRIVATE ${_t_LIBRARIES})
+    # Every C++ test may use the test-only module (the regression check) and the test helpers
+    # of every module (Rendering/*/Testing/Cxx/*.h: hybridTestUtilities.h, TestOIIOHelpers.h,
+    # ...), as VTK's tests see VTK::TestingCore and VTK::TestingRendering.
+    if (TARGET HybridVR::TestingRendering)
+      target_link_libraries(${_t_TARGET} PRIVATE HybridVR::TestingRendering)
+    endif ()
+    target_include_directories(${_t_TARGET} PRIVATE ${_hybridvr_test_helper_dirs})
     set_target_properties(${_t_TARGET} PROPERTIES
       RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/Testing/bin")
   endif ()

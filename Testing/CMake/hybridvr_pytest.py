@@ -80,7 +80,8 @@ def main(argv):
         print(__doc__, file=sys.stderr)
         return 2
     outcomes = Outcomes()
-    code = pytest.main(["-q", "-p", "no:cacheprovider", "-rs"] + argv[1:], plugins=[outcomes])
+    # No -rs: the skips are listed below, once, as "SKIP: <test>: <reason>".
+    code = pytest.main(["-q", "-p", "no:cacheprovider"] + argv[1:], plugins=[outcomes])
     result = verdict(code, outcomes)
     print("hybridvr_pytest: %d passed, %d failed, %d skipped (pytest exit %d) -> %s"
           % (len(outcomes.passed), len(outcomes.failed), len(outcomes.skipped), int(code),

@@ -3,7 +3,8 @@
 # likewise.
 set(_hybrid_cases composite nearest mip minip average additive shading gradient-opacity
   scalar-types parallel inside cropping clipping geometry transforms multi-resize extremes
-  bad-input balance prediction-nonmonotonic nearest-boundaries)
+  bad-input balance windows limits shader-source preintegration prediction-nonmonotonic
+  nearest-boundaries)
 foreach (_case IN LISTS _hybrid_cases)
   hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-${_case}
     TARGET TestHybridVolumeRayCastMapper
@@ -25,4 +26,12 @@ foreach (_mode IN ITEMS composite shaded mip)
     LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless HybridVR::IOOIIO
       HybridVR::TestingRendering VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
     LABELS mapper baseline)
+endforeach ()
+
+# Unit tests of the frame's helpers (no OpenGL).
+foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable TestHybridRayGenerator)
+  hybridvr_add_cxx_test(NAME ${_unit}
+    SOURCES ${_unit}.cxx
+    LIBRARIES HybridVR::RenderingHybridVolume VTK::RenderingCore VTK::CommonDataModel
+    LABELS mapper unit)
 endforeach ()

@@ -16,7 +16,10 @@
 #include "vtkTestErrorObserver.h"
 #include "vtkTransform.h"
 
+#include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <string>
@@ -90,6 +93,8 @@ struct Case
     this->Gpu->SetSampleDistance(this->SampleDistance);
     this->Hybrid->SetSampleDistance(this->SampleDistance);
     this->Hybrid->SetVerifyPrediction(true);
+    // Deterministic stages: every applicable stage runs (the governor has its own test).
+    this->Hybrid->AdaptiveStagesOff();
     this->S.LookFrom(30, -110, 40);
     return true;
   }
@@ -119,6 +124,7 @@ int Composite(bool nearest, bool points = false)
     c.Hybrid->SetHoleFillModeToPoints();
   if (nearest)
     c.S.Property->SetInterpolationTypeToNearest();
+  c.Hybrid->SetSlabSteps(8); // rays longer than the slab: holes
   c.Compare(0.01, nearest ? "composite nearest" : (points ? "composite, hole points" : "composite linear"));
   const std::string j = c.Hybrid->GetFrameStatisticsJSON();
   Check(j.find(points ? "\"hole_points\"" : "\"hole_pixels\"") != std::string::npos,
@@ -130,20 +136,16 @@ int Composite(bool nearest, bool points = false)
   Check(j.find("empty_space_skipping") != std::string::npos, "empty-space skipping ran");
   Check(c.Hybrid->GetNumberOfSkippedSamples() > 0, "samples were skipped");
   Check(RanPass(j, "slab"), "slab pass ran");
-  // Prediction runs on a frame of a changed scene; when it spared no hole, the next frame of
-  // the same scene leaves it out (the GPU checks every hole anyway).
-  c.S.Renderer->GetActiveCamera()->Azimuth(1.0);
-  c.S.Render(c.Hybrid);
-  const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
-  Check(RanPass(c.Hybrid->GetFrameStatisticsJSON(), "hole_prediction"),
-    "prediction ran after the camera moved");
-  const bool spared = st.PredictedSaturated * 100 >= st.HoleCandidates;
-  c.S.Render(c.Hybrid);
+  Check(RanPass(j, "hole_filling"), "hole pass ran");
+  // Opacity 0.4 per unit: 8 steps of 0.5 cannot saturate a ray, so no prediction runs.
+  Check(!RanPass(j, "hole_prediction") && j.find("\"cannot_saturate\"") != std::string::npos,
+    "no prediction when no ray can saturate within the slab");
+  // The slab covers every ray: neither holes nor their pass.
+  c.Hybrid->SetSlabSteps(100000);
+  c.Compare(0.01, "composite, one pass");
   const std::string j2 = c.Hybrid->GetFrameStatisticsJSON();
-  Check(spared == RanPass(j2, "hole_prediction") &&
-      (spared || j2.find("spared_nothing_last_frame") != std::string::npos),
-    "prediction repeated only if it spared holes (" + std::to_string(st.PredictedSaturated) + " of " +
-      std::to_string(st.HoleCandidates) + ")");
+  Check(!RanPass(j2, "hole_filling") && c.Hybrid->GetNumberOfHoleRays() == 0,
+    "no hole pass when the slab covers every ray");
   return 0;
 }
 
@@ -418,48 +420,88 @@ int Balance()
   if (!c.Init(Blob(), 0.0, 1.3, 0.4, 64))
     return 125;
   std::vector<float> ref = c.S.Render(c.Gpu);
-  // AutoBalance climbs on the frame time: it keeps moving N the same way while frames get
-  // faster and turns back after a slower one. Frame times on a shared machine are noise, so
-  // the test makes two of them certain: frame 3 renders 12x the pixels (slower: N must turn
-  // back), frame 4 the original size again (faster: N must keep going). Stages are
-  // synchronised so that the frame time includes the GPU's work.
+  // AutoBalance climbs on measured frame costs (GPU timer queries, read frames later): a cost
+  // of a frame rendered with the current N moves N on, in the same direction if it is lower
+  // than the cost that made the last move, back if it is higher. Frame costs on a shared machine
+  // are noise, so the test makes two of them certain: after N has moved twice at 64^2 pixels,
+  // the window grows to 224^2 (12x the pixels): the first move caused by the cost of such a
+  // frame must turn N back; then 64^2 again: the first move caused by the cost of a small frame
+  // must keep N's direction. Which frame's cost arrived with each render is in the statistics
+  // (MeasuredFrame, GPUFrameMs), the size of that frame in the test's own log.
   c.Hybrid->SynchronizeStagesOn();
   c.Hybrid->SetSlabSteps(64);
   c.S.Render(c.Hybrid);
   Check(c.Hybrid->GetSlabSteps() == 64, "SlabSteps stays without AutoBalance");
   c.Hybrid->AutoBalanceOn();
-  const int sizes[] = { 64, 64, 64, 224, 64, 64 };
-  std::vector<int> before, after;
-  std::vector<double> ms;
-  for (int f = 0; f < 6; ++f)
+  struct Move
   {
-    c.S.Window->SetSize(sizes[f], sizes[f]);
-    before.push_back(c.Hybrid->GetSlabSteps());
-    std::vector<float> b = c.S.Render(c.Hybrid);
-    after.push_back(c.Hybrid->GetSlabSteps());
-    ms.push_back(c.Hybrid->GetLastFrameMilliseconds());
-    std::cout << "  AutoBalance frame " << f << ": " << sizes[f] << "^2 pixels, N " << before[f]
-              << " -> " << after[f] << ", " << ms[f] << " ms\n";
-    if (sizes[f] == 64)
+    int Direction;  // +1 / -1
+    int Size;       // pixels a side of the frame whose cost made the move (-1: not logged)
+    double Cost;    // that cost (ms)
+  };
+  std::vector<Move> moves;
+  std::map<long long, int> sizeOfFrame;
+  auto renderUntil = [&](int size, const std::function<bool()>& done, const char* phase) {
+    c.S.Window->SetSize(size, size);
+    for (int f = 0; f < 30 && !done(); ++f)
     {
-      Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
-          std::to_string(before[f]) + ") matches");
+      const int before = c.Hybrid->GetSlabSteps();
+      std::vector<float> b = c.S.Render(c.Hybrid);
+      const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+      sizeOfFrame[st.FrameId] = size;
+      const int after = c.Hybrid->GetSlabSteps();
+      const auto measured = sizeOfFrame.find(st.MeasuredFrame);
+      std::cout << "  " << phase << ": frame " << st.FrameId << " (" << size << "^2), N "
+                << before << " -> " << after << ", cost of frame " << st.MeasuredFrame << " "
+                << st.GPUFrameMs << " ms\n";
+      if (after != before)
+      {
+        moves.push_back({ after > before ? 1 : -1,
+          measured != sizeOfFrame.end() ? measured->second : -1, st.GPUFrameMs });
+      }
+      if (size == 64)
+      {
+        Check(RMSE(ref, b) < 0.01, std::string(phase) + " frame " + std::to_string(st.FrameId) +
+            " (N " + std::to_string(before) + ") matches");
+      }
     }
+  };
+  renderUntil(64, [&] { return moves.size() >= 2; }, "small");
+  Check(moves.size() >= 2, "AutoBalance moves N, frame after frame");
+  const size_t beforeLarge = moves.size();
+  auto movedBy = [&](int size, size_t from) {
+    for (size_t m = from; m < moves.size(); ++m)
+      if (moves[m].Size == size)
+        return m;
+    return moves.size();
+  };
+  renderUntil(224, [&] { return movedBy(224, beforeLarge) < moves.size(); }, "large");
+  const size_t large = movedBy(224, beforeLarge);
+  Check(large < moves.size(), "the cost of a large frame moves N");
+  if (large < moves.size() && large > 0)
+  {
+    Check(moves[large].Cost > 2.0 * moves[large - 1].Cost,
+      "a large frame costs more than a small one: the premise of the next check");
+    Check(moves[large].Direction == -moves[large - 1].Direction,
+      "after a dearer frame AutoBalance turns N back");
   }
-  auto sign = [](int d) { return d > 0 ? 1 : (d < 0 ? -1 : 0); };
-  Check(after[0] != before[0], "AutoBalance moves N after the first frame");
-  Check(after[1] != before[1] && after[2] != before[2],
-    "AutoBalance keeps moving N while it has not settled");
-  Check(ms[3] > 2.0 * ms[2], "frame 3 is slower (12x the pixels): the premise of the next check");
-  Check(sign(after[3] - before[3]) == -sign(after[2] - before[2]),
-    "after a slower frame AutoBalance turns N back");
-  Check(ms[4] < 0.5 * ms[3], "frame 4 is faster: the premise of the next check");
-  Check(sign(after[4] - before[4]) == sign(after[3] - before[3]) && after[4] != before[4],
-    "after a faster frame AutoBalance keeps N's direction");
+  const size_t afterLarge = moves.size();
+  renderUntil(64, [&] { return movedBy(64, afterLarge) < moves.size(); }, "small again");
+  const size_t small = movedBy(64, afterLarge);
+  Check(small < moves.size(), "the cost of a small frame moves N again");
+  if (small < moves.size() && small > 0)
+  {
+    Check(moves[small].Cost < 0.5 * moves[small - 1].Cost,
+      "a small frame costs less than a large one: the premise of the next check");
+    Check(moves[small].Direction == moves[small - 1].Direction,
+      "after a cheaper frame AutoBalance keeps N's direction");
+  }
   c.Hybrid->SynchronizeStagesOff();
   c.S.Window->SetSize(64, 64);
-  // Jittering: noise instead of banding, same image on average, finite, named.
+  // Jittering (point sampling only): noise instead of banding, same image on average, finite,
+  // named.
   c.Hybrid->AutoBalanceOff();
+  c.Hybrid->PreIntegrationOff();
   c.Hybrid->UseJitteringOn();
   std::vector<float> jittered = c.S.Render(c.Hybrid);
   c.Hybrid->UseJitteringOff();
@@ -719,6 +761,164 @@ int BadInput()
 }
 }
 
+
+// One mapper rendered in two windows in turn (w1, w2, w1): each window gets the image, the
+// resources follow the context (released in the one, rebuilt in the other).
+int Windows()
+{
+  Scene a, b;
+  if (!a.Init(64, 64) || !b.Init(64, 64))
+    return 125;
+  for (Scene* s : { &a, &b })
+  {
+    s->Color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
+    s->Color->AddRGBPoint(1.3, 1.0, 1.0, 0.7);
+    s->Opacity->AddPoint(0.0, 0.0);
+    s->Opacity->AddPoint(0.1, 0.0);
+    s->Opacity->AddPoint(1.3, 0.5);
+    s->LookFrom(30, -110, 40);
+  }
+  vtkNew<vtkHybridVolumeRayCastMapper> m;
+  m->SetInputData(Blob());
+  m->SetSampleDistance(0.5);
+  const std::vector<float> first = a.Render(m);
+  const std::vector<float> other = b.Render(m);
+  b.Volume->SetMapper(nullptr);
+  const std::vector<float> again = a.Render(m);
+  std::cout << "w1 coverage " << Coverage(first) << ", w2 " << Coverage(other) << ", w1 again "
+            << Coverage(again) << ", w1 vs w1 rmse " << RMSE(first, again) << "\n";
+  Check(Coverage(first) > 0.05 && Coverage(other) > 0.05, "both windows get the image");
+  Check(Coverage(again) > 0.05 && RMSE(first, again) < 1e-3, "the first window again: same image");
+  Check(m->GetLastError().empty() && m->GetNumberOfRays() > 0, "no error, rays cast");
+  return 0;
+}
+
+// Limits and bad settings: a sample distance that is not a positive finite number is refused
+// (with an error) and changes nothing; a tiny one is raised to the per-ray and per-frame
+// sample limits with a warning instead of hanging.
+int Limits()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4, 48))
+    return 125;
+  vtkNew<vtkTest::ErrorObserver> obs;
+  c.Hybrid->AddObserver(vtkCommand::ErrorEvent, obs);
+  c.Hybrid->AddObserver(vtkCommand::WarningEvent, obs);
+  for (double bad : { std::nan(""), -1.0, 0.0, 1.0 / 0.0 })
+  {
+    obs->Clear();
+    c.Hybrid->SetSampleDistance(bad);
+    Check(c.Hybrid->GetSampleDistance() == 0.5 && obs->GetError(),
+      "SampleDistance(" + std::to_string(bad) + ") refused with an error");
+  }
+  c.Hybrid->SetSampleDistance(1e-9);
+  c.Hybrid->SetMaximumSamplesPerFrame(2e6);
+  obs->Clear();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<float> img = c.S.Render(c.Hybrid);
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+  std::cout << "sample distance 1e-9: frame " << seconds << " s, used " << st.SampleDistance
+            << ", steps " << st.SlabSamples + st.HoleSamples << "\n";
+  Check(obs->GetWarning() && st.SampleDistance > 1e-9, "a tiny sample distance is raised, with a warning");
+  Check(st.SlabSamples + st.HoleSamples <= 4e6 && seconds < 30.0, "the frame stays within the limit");
+  Check(Coverage(img) > 0.02 && AllFinite(img), "and still renders the volume");
+  // A very narrow view (far below float resolution across the viewport): the magnified point
+  // fills the view; never a silently black frame.
+  c.Hybrid->SetSampleDistance(0.5);
+  c.S.LookFrom(30, -110, 40, 1e-7);
+  img = c.S.Render(c.Hybrid);
+  Check(c.Hybrid->GetNumberOfRays() > 0 && Coverage(img) > 0.5 && AllFinite(img),
+    "view angle 1e-7 degrees: rays cast, the view is filled");
+  return 0;
+}
+
+// What a scene leaves out is absent from the shader source the mapper compiled.
+int ShaderSource()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+    return 125;
+  c.Hybrid->SetSlabSteps(8); // holes: the hole pass is composed too
+  c.Compare(0.01, "plain");
+  auto has = [&](int pass, const char* text) {
+    return c.Hybrid->GetShaderSource(pass).find(text) != std::string::npos;
+  };
+  const int slab = vtkHybridVolumeRayCastMapper::SLAB_PASS;
+  const int hole = vtkHybridVolumeRayCastMapper::HOLE_PASS;
+  Check(!c.Hybrid->GetShaderSource(slab).empty() && !c.Hybrid->GetShaderSource(hole).empty(),
+    "sources of the slab and hole passes are there");
+  for (const char* absent : { "#define HYBRID_SHADING", "hybridShade(", "#define HYBRID_GRADIENT",
+         "hybridGradient(", "#define HYBRID_PLANES", "clipPlanes", "#define HYBRID_DEPTH",
+         "depthTex", "#define HYBRID_CROPPING", "hybridCropped(", "#define HYBRID_PREINTEGRATED",
+         "preintTex", "#define HYBRID_JITTER", "#define HYBRID_COMPENSATED", "#define HYBRID_UNROLL" })
+  {
+    Check(!has(slab, absent) && !has(hole, absent), std::string("no ") + absent);
+  }
+  // Turned on, each is there.
+  c.S.Property->ShadeOn();
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(0, 0, 0);
+  plane->SetNormal(1, 0, 0.2);
+  vtkNew<vtkPlaneCollection> planes;
+  planes->AddItem(plane);
+  c.Hybrid->SetClippingPlanes(planes);
+  c.Hybrid->CroppingOn();
+  c.Hybrid->SetCroppingRegionPlanes(-10, 10, -10, 10, -10, 10);
+  c.Hybrid->SetCroppingRegionFlagsToSubVolume();
+  c.S.Render(c.Hybrid);
+  for (const char* present : { "#define HYBRID_SHADING", "hybridShade(", "#define HYBRID_PLANES 1",
+         "#define HYBRID_CROPPING", "hybridCropped(" })
+  {
+    Check(has(slab, present), std::string("with the feature: ") + present);
+  }
+  Check(c.Hybrid->GetLastError().empty(), "renders with them");
+  return 0;
+}
+
+// Pre-integration is exact for a scalar that varies linearly along the ray: a ramp at steps of
+// 16 voxels matches steps of a quarter voxel; point sampling at 16 voxels does not.
+int PreIntegration()
+{
+  Scene s;
+  if (!s.Init(32, 32))
+    return 125;
+  auto ramp = MakeVolume(64, 8, 8, [](double x, double, double) { return 127.0 * (x + 1.0); });
+  ramp->SetOrigin(-31.5, -3.5, -3.5);
+  s.Color->AddRGBPoint(0, 0, 0, 0);
+  s.Color->AddRGBPoint(80, 0.9, 0.3, 0.1);
+  s.Color->AddRGBPoint(160, 0.2, 0.9, 0.3);
+  s.Color->AddRGBPoint(254, 1, 1, 1);
+  s.Opacity->AddPoint(0, 0);
+  s.Opacity->AddPoint(120, 0.02);
+  s.Opacity->AddPoint(130, 0.9); // a sharp step between two samples of 16 voxels
+  s.Opacity->AddPoint(140, 0.02);
+  s.Opacity->AddPoint(254, 0.05);
+  vtkCamera* cam = s.Renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetFocalPoint(0, 0, 0);
+  cam->SetPosition(-200, 0, 0);
+  cam->SetViewUp(0, 0, 1);
+  cam->SetParallelScale(2);
+  auto render = [&](bool pre, double sd) {
+    vtkNew<vtkHybridVolumeRayCastMapper> m;
+    m->SetInputData(ramp);
+    m->SetPreIntegration(pre);
+    m->SetSampleDistance(sd);
+    return s.Render(m);
+  };
+  const std::vector<float> fine = render(false, 0.25);
+  const std::vector<float> pre = render(true, 16.0);
+  const std::vector<float> point = render(false, 16.0);
+  std::cout << "ramp: pre-integrated at 16 voxels rmse " << RMSE(fine, pre)
+            << ", point sampled " << RMSE(fine, point) << " (against a quarter voxel)\n";
+  Check(Coverage(fine) > 0.5, "the ramp is visible");
+  Check(RMSE(fine, pre) < 0.01, "pre-integration at 16 voxels matches fine sampling");
+  Check(RMSE(fine, point) > 3.0 * RMSE(fine, pre), "point sampling at 16 voxels does not");
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   const std::string which = argc > 1 ? argv[1] : "composite";
@@ -726,6 +926,10 @@ int main(int argc, char* argv[])
   if (which == "composite") rc = Composite(false);
   else if (which == "nearest") rc = Composite(true);
   else if (which == "points") rc = Composite(false, true);
+  else if (which == "windows") rc = Windows();
+  else if (which == "limits") rc = Limits();
+  else if (which == "shader-source") rc = ShaderSource();
+  else if (which == "preintegration") rc = PreIntegration();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
