@@ -45,12 +45,14 @@ set(_hybridvr_test_env
 # driver unload, which no suppression can name).
 set(_hybridvr_python_env "")
 if (HYBRIDVR_SANITIZE)
-  add_library(hybridvr_keep_drivers_loaded MODULE "${CMAKE_CURRENT_LIST_DIR}/hybridvrKeepDriversLoaded.c")
-  target_compile_options(hybridvr_keep_drivers_loaded PRIVATE -fno-sanitize=all)
-  target_link_options(hybridvr_keep_drivers_loaded PRIVATE -fno-sanitize=all)
-  target_link_libraries(hybridvr_keep_drivers_loaded PRIVATE ${CMAKE_DL_LIBS})
-  set_target_properties(hybridvr_keep_drivers_loaded PROPERTIES PREFIX ""
-    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+  if (NOT TARGET hybridvr_keep_drivers_loaded) # this file may be included more than once
+    add_library(hybridvr_keep_drivers_loaded MODULE "${CMAKE_CURRENT_LIST_DIR}/hybridvrKeepDriversLoaded.c")
+    target_compile_options(hybridvr_keep_drivers_loaded PRIVATE -fno-sanitize=all)
+    target_link_options(hybridvr_keep_drivers_loaded PRIVATE -fno-sanitize=all)
+    target_link_libraries(hybridvr_keep_drivers_loaded PRIVATE ${CMAKE_DL_LIBS})
+    set_target_properties(hybridvr_keep_drivers_loaded PROPERTIES PREFIX ""
+      LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
+  endif ()
   set(_keep "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/hybridvr_keep_drivers_loaded.so")
   set(_asan "halt_on_error=1:abort_on_error=0:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=0:malloc_context_size=30:verify_asan_link_order=0")
   set(HYBRIDVR_SANITIZER_OPTIONS
