@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Prepare the real volumes of shared/DATA.md under <repo>/data (idempotent).
+"""Prepare the real volumes the tests and the benchmark use under <repo>/data (idempotent).
 
 Sources (all from the package registries; nothing else is downloaded):
   brainsmall.vti   Debian libvolpack1-dev: examples/brainsmall.den (VolPack .den, 128x128x84 uint8)

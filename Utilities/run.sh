@@ -5,6 +5,8 @@
 #   bash Utilities/run.sh build   # install and build only
 #   bash Utilities/run.sh bench   # install, build, set up the vtk 9.7.2 peer, run the benchmark
 #                                 # (under an hour; bench --quick: a few minutes)
+#   bash Utilities/run.sh asan    # install, build with AddressSanitizer + UBSan in build-asan/,
+#                                 # run the whole suite there (see README, "Sanitizers")
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 BUILD="${HYBRIDVR_BUILD_DIR:-$ROOT/build}"
@@ -13,6 +15,21 @@ cmd="${1:-demo}"
 
 bash "$ROOT/Utilities/setup.sh"
 /usr/bin/python3 "$ROOT/Utilities/prepare_data.py" "$ROOT/data" || echo "run.sh: some volumes could not be prepared (tests that need them will say so)"
+if [ "$cmd" = asan ]; then
+  # The sanitizer build has a directory of its own; the regular build is not needed.
+  ABUILD="${HYBRIDVR_ASAN_BUILD_DIR:-$ROOT/build-asan}"
+  start=$SECONDS
+  cmake -S "$ROOT" -B "$ABUILD" -G Ninja -C "$ROOT/Testing/CMake/hybridvrSanitizers.cmake" \
+    -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
+  cmake --build "$ABUILD" -j "$JOBS"
+  built=$SECONDS
+  cd "$ABUILD"
+  source ./hybridvr-sanitizer-env.sh  # ASAN/UBSAN/LSAN_OPTIONS for every test
+  rc=0
+  ctest --output-on-failure -j "$JOBS" --timeout 1800 || rc=$?
+  echo "run.sh asan: build $((built - start)) s, suite $((SECONDS - built)) s (exit $rc)"
+  exit $rc
+fi
 cmake -S "$ROOT" -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 >/dev/null
 cmake --build "$BUILD" -j "$JOBS"
 
@@ -38,5 +55,5 @@ case "$cmd" in
     bash "$ROOT/Utilities/setup_bench.sh" "$BUILD" || echo "run.sh: no vtk 9.7.2 peer venv; the benchmark will skip those peers"
     /usr/bin/python3 "$ROOT/Testing/Benchmark/benchmark.py" --build "$BUILD" "${@:2}"
     ;;
-  *) echo "usage: run.sh demo|test|build|bench" >&2; exit 2 ;;
+  *) echo "usage: run.sh demo|test|build|bench|asan" >&2; exit 2 ;;
 esac

@@ -2,8 +2,9 @@
  * @class   vtkHybridFrameStatistics
  * @brief   What one hybrid frame did: per-stage times, rays, holes, samples, features, passes.
  *
- * `ToJSON()` writes the keys of DESIGN.md section 4 (stages_ms, rays, hole_rays, gpu_samples,
- * skipped_samples, shader_features, passes) plus the mapper's own (slab_steps, tiles, ...).
+ * `ToJSON()` writes the keys of Documentation/conventions.md, "Statistics" (stages_ms, rays,
+ * hole_rays, gpu_samples, skipped_samples, shader_features, passes) plus the mapper's own
+ * (slab_steps, tiles, ...).
  * Stage times are CPU wall-clock milliseconds of each step as the mapper issues it; GPU passes
  * run asynchronously, so "slab" and "hole_filling" are submission times unless
  * SynchronizeStages is on in the mapper (then each GPU pass is waited for). What a frame

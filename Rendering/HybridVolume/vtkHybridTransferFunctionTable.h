@@ -4,7 +4,7 @@
  *
  * The table holds, for `Size` scalars spread evenly over the transfer functions' range, the color
  * (r, g, b) and the extinction coefficient sigma = -ln(1 - a) / u per world unit, where a is the
- * scalar opacity and u the ScalarOpacityUnitDistance (VTK's convention, DESIGN.md section 3).
+ * scalar opacity and u the ScalarOpacityUnitDistance (VTK's convention, Documentation/numerics.md, "The model").
  * Opacity 1 gives a large finite sigma (SigmaLimit) so that no NaN or Inf ever enters a shader.
  *
  * The CPU look-up `SigmaAt` filters exactly like a GL_LINEAR texture fetch at the texel

@@ -9,9 +9,6 @@ foreach (_case IN LISTS _plugin_cases)
       HybridVR::IOOIIO VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::FiltersSources VTK::vtksys
     LABELS plugin)
 endforeach ()
-# The mapper tests' headless scene (hybridTestUtilities.h).
-target_include_directories(TestHybridGPUVolumeRayCastMapper PRIVATE
-  "${HYBRIDVR_SOURCE_DIR}/Rendering/HybridVolume/Testing")
 
 # The unmodified C++ program: VTK only, no hybridvr module.
 add_executable(VolumeRenderingProgram Cxx/VolumeRenderingProgram.cxx)
@@ -31,6 +28,4 @@ if (TEST PythonVTKObjectFactoryPlugin)
     "HYBRIDVR_VTK_PLUGIN_DIR=${HYBRIDVR_VTK_PLUGIN_DIR}"
     "HYBRIDVR_VTK_PLUGIN_PROGRAM=$<TARGET_FILE:VolumeRenderingProgram>"
     "PYTEST_ADDOPTS=-s") # the measured numbers in the log, passed or not
-  # pytest exits 0 when it skips; ctest must say "skipped".
-  set_property(TEST PythonVTKObjectFactoryPlugin PROPERTY SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
 endif ()

@@ -1,42 +1,6 @@
-set(_hybrid_cases composite nearest mip minip average additive shading gradient-opacity
-  scalar-types parallel inside cropping clipping geometry transforms multi-resize extremes
-  bad-input balance windows limits shader-source preintegration)
-foreach (_case IN LISTS _hybrid_cases)
-  hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-${_case}
-    TARGET TestHybridVolumeRayCastMapper
-    ARGS ${_case}
-    SOURCES TestHybridVolumeRayCastMapper.cxx
-    LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless
-      VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::FiltersSources VTK::TestingCore
-    LABELS mapper)
-endforeach ()
-
-hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-points
-  TARGET TestHybridVolumeRayCastMapper ARGS points LABELS mapper)
-
-foreach (_mode IN ITEMS composite shaded mip)
-  hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapperBaseline-${_mode}
-    TARGET TestHybridVolumeRayCastMapperBaseline
-    ARGS ${_mode}
-    SOURCES TestHybridVolumeRayCastMapperBaseline.cxx
-    LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless HybridVR::IOOIIO
-      VTK::RenderingVolumeOpenGL2 VTK::RenderingOpenGL2 VTK::IOXML VTK::vtksys
-    LABELS mapper baseline)
-endforeach ()
-
-hybridvr_add_python_test(NAME PythonHybridVolumeRayCastMapper
-  FILE "${CMAKE_CURRENT_SOURCE_DIR}/test_hybrid_mapper.py" LABELS mapper)
-
-# Unit tests of the frame's helpers (no OpenGL).
-foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable TestHybridRayGenerator)
-  hybridvr_add_cxx_test(NAME ${_unit}
-    SOURCES ${_unit}.cxx
-    LIBRARIES HybridVR::RenderingHybridVolume VTK::RenderingCore VTK::CommonDataModel
-    LABELS mapper unit)
-endforeach ()
-
-hybridvr_add_cxx_test(NAME TestHybridFrameTimer
-  SOURCES TestHybridFrameTimer.cxx
-  LIBRARIES HybridVR::RenderingHybridVolume HybridVR::RenderingHeadless
-    VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::glew VTK::opengl
-  LABELS mapper)
+# Every module's tests have one layout: Testing/Cxx (C++ tests and their helpers),
+# Testing/Python (pytest files); baselines are in Testing/Data/Baseline at the top.
+add_subdirectory(Cxx)
+if (HYBRIDVR_WRAP_PYTHON)
+  add_subdirectory(Python)
+endif ()

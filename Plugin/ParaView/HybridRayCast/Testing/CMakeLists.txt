@@ -8,8 +8,8 @@ if (NOT HYBRIDVR_PARAVIEW_PLUGIN_BUILT)
   # Reported as skipped, with the reason, where the plugin could not be built.
   foreach (_name IN ITEMS ParaViewHybridRayCast ParaViewHybridRayCastDistributed)
     add_test(NAME ${_name}
-      COMMAND "${CMAKE_COMMAND}" -E echo "SKIP: the ParaView plugin was not built: ${_hybridvr_pv_missing}")
-    set_tests_properties(${_name} PROPERTIES SKIP_REGULAR_EXPRESSION "SKIP:" LABELS "python;plugin;paraview")
+      COMMAND sh -c "echo 'SKIP: the ParaView plugin was not built: ${_hybridvr_pv_missing}'; exit 125")
+    set_tests_properties(${_name} PROPERTIES SKIP_RETURN_CODE 125 LABELS "python;plugin;paraview")
   endforeach ()
   return ()
 endif ()
@@ -24,7 +24,5 @@ while (_pv_tests)
       "HYBRIDVR_PVBATCH=${HYBRIDVR_PVBATCH}"
       "HYBRIDVR_MPIEXEC=${HYBRIDVR_MPIEXEC}"
       "PYTEST_ADDOPTS=-s") # the measured numbers in the log, passed or not
-    # pytest exits 0 when it skips; ctest must say "skipped".
-    set_property(TEST ${_name} PROPERTY SKIP_REGULAR_EXPRESSION "SKIPPED \\[")
   endif ()
 endwhile ()

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <string>
@@ -40,6 +41,21 @@ bool RanPass(const std::string& json, const std::string& pass)
   const size_t b = json.find("\"passes\": [");
   const size_t e = json.find(']', b);
   return b != std::string::npos && json.substr(b, e - b).find("\"" + pass + "\"") != std::string::npos;
+}
+
+// VerifyPrediction counts, in composite mode, the rays predicted saturated that the slab did
+// not saturate: there must be none, and the count must have been made (-1 means "not counted",
+// which must not pass for "none").
+void CheckNoMissedHoles(vtkHybridVolumeRayCastMapper* m, const std::string& what)
+{
+  if (m->GetBlendMode() != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    return; // VerifyPrediction applies to composite only
+  }
+  const long long missed = m->GetNumberOfMissedHoles();
+  Check(m->GetVerifyPrediction() && missed == 0 && m->GetNumberOfFalseHoles() >= 0,
+    what + ": no missed holes (missed " + std::to_string(missed) + ", false holes " +
+      std::to_string(m->GetNumberOfFalseHoles()) + ")");
 }
 
 // Sphere-like density, 0 outside radius 0.8 (empty space around it), centred in the volume.
@@ -94,9 +110,7 @@ struct Case
     Check(AllFinite(b), std::string(what) + ": finite");
     Check(Coverage(b) >= minCoverage, std::string(what) + ": not blank");
     Check(rmse <= tolerance, std::string(what) + ": rmse <= " + std::to_string(tolerance));
-    const std::string json = this->Hybrid->GetFrameStatisticsJSON();
-    Check(this->Hybrid->GetNumberOfMissedHoles() <= 0, std::string(what) + ": no missed holes");
-    (void)json;
+    CheckNoMissedHoles(this->Hybrid, what);
     return b;
   }
 };
@@ -403,22 +417,87 @@ int Extremes()
 int Balance()
 {
   Case c;
-  if (!c.Init(Blob(), 0.0, 1.3, 0.4))
+  if (!c.Init(Blob(), 0.0, 1.3, 0.4, 64))
     return 125;
   std::vector<float> ref = c.S.Render(c.Gpu);
+  // AutoBalance climbs on measured frame costs (GPU timer queries, read frames later): a cost
+  // of a frame rendered with the current N moves N on, in the same direction if it is lower
+  // than the cost that made the last move, back if it is higher. Frame costs on a shared machine
+  // are noise, so the test makes two of them certain: after N has moved twice at 64^2 pixels,
+  // the window grows to 224^2 (12x the pixels): the first move caused by the cost of such a
+  // frame must turn N back; then 64^2 again: the first move caused by the cost of a small frame
+  // must keep N's direction. Which frame's cost arrived with each render is in the statistics
+  // (MeasuredFrame, GPUFrameMs), the size of that frame in the test's own log.
+  c.Hybrid->SynchronizeStagesOn();
+  c.Hybrid->SetSlabSteps(64);
+  c.S.Render(c.Hybrid);
+  Check(c.Hybrid->GetSlabSteps() == 64, "SlabSteps stays without AutoBalance");
   c.Hybrid->AutoBalanceOn();
-  c.Hybrid->SetSlabSteps(16);
-  std::vector<int> steps;
-  std::vector<float> b;
-  for (int f = 0; f < 12; ++f) // frame costs arrive frames later
+  struct Move
   {
-    b = c.S.Render(c.Hybrid);
-    steps.push_back(c.Hybrid->GetSlabSteps());
-    Check(RMSE(ref, b) < 0.01, "AutoBalance frame " + std::to_string(f) + " (N " +
-        std::to_string(steps.back()) + ") matches");
+    int Direction;  // +1 / -1
+    int Size;       // pixels a side of the frame whose cost made the move (-1: not logged)
+    double Cost;    // that cost (ms)
+  };
+  std::vector<Move> moves;
+  std::map<long long, int> sizeOfFrame;
+  auto renderUntil = [&](int size, const std::function<bool()>& done, const char* phase) {
+    c.S.Window->SetSize(size, size);
+    for (int f = 0; f < 30 && !done(); ++f)
+    {
+      const int before = c.Hybrid->GetSlabSteps();
+      std::vector<float> b = c.S.Render(c.Hybrid);
+      const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+      sizeOfFrame[st.FrameId] = size;
+      const int after = c.Hybrid->GetSlabSteps();
+      const auto measured = sizeOfFrame.find(st.MeasuredFrame);
+      std::cout << "  " << phase << ": frame " << st.FrameId << " (" << size << "^2), N "
+                << before << " -> " << after << ", cost of frame " << st.MeasuredFrame << " "
+                << st.GPUFrameMs << " ms\n";
+      if (after != before)
+      {
+        moves.push_back({ after > before ? 1 : -1,
+          measured != sizeOfFrame.end() ? measured->second : -1, st.GPUFrameMs });
+      }
+      if (size == 64)
+      {
+        Check(RMSE(ref, b) < 0.01, std::string(phase) + " frame " + std::to_string(st.FrameId) +
+            " (N " + std::to_string(before) + ") matches");
+      }
+    }
+  };
+  renderUntil(64, [&] { return moves.size() >= 2; }, "small");
+  Check(moves.size() >= 2, "AutoBalance moves N, frame after frame");
+  const size_t beforeLarge = moves.size();
+  auto movedBy = [&](int size, size_t from) {
+    for (size_t m = from; m < moves.size(); ++m)
+      if (moves[m].Size == size)
+        return m;
+    return moves.size();
+  };
+  renderUntil(224, [&] { return movedBy(224, beforeLarge) < moves.size(); }, "large");
+  const size_t large = movedBy(224, beforeLarge);
+  Check(large < moves.size(), "the cost of a large frame moves N");
+  if (large < moves.size() && large > 0)
+  {
+    Check(moves[large].Cost > 2.0 * moves[large - 1].Cost,
+      "a large frame costs more than a small one: the premise of the next check");
+    Check(moves[large].Direction == -moves[large - 1].Direction,
+      "after a dearer frame AutoBalance turns N back");
   }
-  Check(std::any_of(steps.begin(), steps.end(), [](int n) { return n != 16; }),
-    "AutoBalance changes SlabSteps");
+  const size_t afterLarge = moves.size();
+  renderUntil(64, [&] { return movedBy(64, afterLarge) < moves.size(); }, "small again");
+  const size_t small = movedBy(64, afterLarge);
+  Check(small < moves.size(), "the cost of a small frame moves N again");
+  if (small < moves.size() && small > 0)
+  {
+    Check(moves[small].Cost < 0.5 * moves[small - 1].Cost,
+      "a small frame costs less than a large one: the premise of the next check");
+    Check(moves[small].Direction == moves[small - 1].Direction,
+      "after a cheaper frame AutoBalance keeps N's direction");
+  }
+  c.Hybrid->SynchronizeStagesOff();
+  c.S.Window->SetSize(64, 64);
   // Jittering (point sampling only): noise instead of banding, same image on average, finite,
   // named.
   c.Hybrid->AutoBalanceOff();
@@ -440,6 +519,223 @@ int Balance()
   const std::string j = c.Hybrid->GetFrameStatisticsJSON();
   Check(j.find("\"sample_distance\": 0.5,") != std::string::npos,
     "AutoAdjustSampleDistances gives half the smallest world spacing");
+  return 0;
+}
+
+// Hole prediction adds, per sample, the smallest extinction of the transfer function over the
+// whole interval of values any interpolation around the sample can give: with a non-monotonic
+// function that is not the extinction at the interval's ends. Voxels alternate 0, 1 along x and
+// rays run along +x through the voxel boundaries (samples at x = k + 0.5: linear interpolation
+// gives 0.5 there, the voxels around are 0 and 1), in front of an opaque back. "dip" (opaque
+// at 0 and 1, transparent at 0.5): the rays cross the alternating voxels and end at the back; a
+// bound from the interval's ends would call them saturated after the slab and lose the back.
+// "peak" (transparent at 0 and 1, opaque at 0.5): opaque rays, so macro cells whose min and
+// max are both transparent must still count as visible. Then random voxels under a transfer function with
+// several peaks and dips, in perspective. VerifyPrediction must count no missed hole, and the
+// image with prediction on must not lose what the image with prediction off shows: a wrong
+// "saturated" drops the rest of a ray, so no pixel may come out more transparent with it. (The
+// two images need not be equal: without prediction the mapper trims spans to each ray's own
+// macro cells, which shifts sample positions; in the aligned cases they agree to 2/255.)
+int PredictionNonMonotonic()
+{
+  Case c;
+  const int nx = 33, ny = 24, nz = 24;
+  // The upper half in y is constant 1. The lower half alternates for x < 24 and is constant 1
+  // behind: a ray there must reach the back, whatever the alternating part does.
+  auto alternating = MakeVolume(nx, ny, nz, [&](double x, double y, double) {
+    const int i = static_cast<int>(std::lround((x + 1.0) * 0.5 * (nx - 1)));
+    return (y > 0.0 || i >= 24) ? 1.0 : static_cast<double>(i % 2);
+  });
+  if (!c.Init(alternating, 0.0, 1.0, 1.0, 48))
+    return 125;
+  c.S.Color->RemoveAllPoints();
+  c.S.Color->AddRGBPoint(0.0, 1.0, 0.3, 0.2);
+  c.S.Color->AddRGBPoint(0.5, 0.2, 1.0, 0.3);
+  c.S.Color->AddRGBPoint(1.0, 0.3, 0.2, 1.0);
+  vtkCamera* cam = c.S.Renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetParallelScale(14);
+  cam->SetFocalPoint(0, 11.5, 11.5);
+  cam->SetPosition(-60, 11.5, 11.5);
+  cam->SetViewUp(0, 0, 1);
+  c.Hybrid->SetSampleDistance(1.0); // one voxel: every sample on a voxel boundary
+  c.Hybrid->SetSlabSteps(4);
+  auto renderBoth = [&](const std::string& what) {
+    c.Hybrid->HolePredictionOff();
+    std::vector<float> unpredicted = c.S.Render(c.Hybrid);
+    c.Hybrid->HolePredictionOn();
+    c.S.Render(c.Hybrid);
+    std::vector<float> predicted = c.S.Render(c.Hybrid);
+    const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+    std::cout << what << ": predicted saturated " << st.PredictedSaturated << " of "
+              << st.HoleCandidates << ", max |prediction on - off| "
+              << MaxAbs(predicted, unpredicted) << ", coverage " << Coverage(predicted) << "\n";
+    CheckNoMissedHoles(c.Hybrid, what);
+    int lost = 0;
+    for (size_t i = 3; i < predicted.size(); i += 4)
+    {
+      lost += predicted[i] < unpredicted[i] - 0.05f ? 1 : 0;
+    }
+    Check(lost == 0, what + ": prediction makes no pixel more transparent (" +
+        std::to_string(lost) + " do)");
+    return std::make_pair(predicted, MaxAbs(predicted, unpredicted));
+  };
+  // The camera looks along +x with z up: world y grows to the left of the image. Pixel (12, 24)
+  // sees the constant half (y > 11.5), pixel (36, 24) the alternating one.
+  auto alphaAt = [&](const std::vector<float>& img, int x, int y) {
+    return img[4 * (static_cast<size_t>(y) * 48 + x) + 3];
+  };
+  // Dip: the alternating voxels are transparent between voxels, constant 1 is opaque: both halves
+  // end opaque, the lower one only after the alternating part (a wrong "saturated" after the
+  // slab's 4 samples leaves those pixels empty).
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 1.0);
+  c.S.Opacity->AddPoint(0.2, 1.0);
+  c.S.Opacity->AddPoint(0.3, 0.0);
+  c.S.Opacity->AddPoint(0.7, 0.0);
+  c.S.Opacity->AddPoint(0.8, 1.0);
+  c.S.Opacity->AddPoint(1.0, 1.0);
+  auto dipResult = renderBoth("dip");
+  const std::vector<float>& dip = dipResult.first;
+  Check(dipResult.second <= 0.02, "dip: prediction on and off agree");
+  Check(alphaAt(dip, 36, 24) > 0.99 && alphaAt(dip, 12, 24) > 0.99,
+    "dip: rays through the alternating voxels reach the opaque back (alpha " +
+      std::to_string(alphaAt(dip, 36, 24)) + "), constant 1 opaque (" +
+      std::to_string(alphaAt(dip, 12, 24)) + ")");
+  Check(c.Hybrid->GetFrameStatistics().PredictedSaturated > 0,
+    "dip: the CPU proves the constant half saturated (the check is not vacuous)");
+  // Peak: the alternating voxels are opaque between voxels, constant 1 is transparent.
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(0.3, 0.0);
+  c.S.Opacity->AddPoint(0.4, 1.0);
+  c.S.Opacity->AddPoint(0.6, 1.0);
+  c.S.Opacity->AddPoint(0.7, 0.0);
+  c.S.Opacity->AddPoint(1.0, 0.0);
+  // (No ray can be proved saturated here: every interval of values reaches a transparent end.)
+  auto peakResult = renderBoth("peak");
+  const std::vector<float>& peak = peakResult.first;
+  Check(peakResult.second <= 0.02, "peak: prediction on and off agree");
+  Check(alphaAt(peak, 36, 24) > 0.99 && alphaAt(peak, 12, 24) < 0.01,
+    "peak: alternating voxels opaque between voxels (alpha " + std::to_string(alphaAt(peak, 36, 24)) +
+      "), constant 1 transparent (" + std::to_string(alphaAt(peak, 12, 24)) + ")");
+
+  // Random voxels in [0.1, 1) inside a ball (0 outside), an opacity alternating between 1 and 0.5
+  // every 0.1, perspective, the default sample distance of the case. SlabSteps 32 (16 world
+  // units) lets the CPU prove central rays saturated with its bound of 0.5 per unit distance.
+  uint32_t state = 12345u;
+  auto random = MakeVolume(40, 40, 40, [&](double x, double y, double z) {
+    state = state * 1664525u + 1013904223u;
+    const double r2 = x * x + y * y + z * z;
+    return r2 < 0.8 ? 0.1 + 0.9 * (state >> 8) * (1.0 / 16777216.0) : 0.0;
+  });
+  random->SetOrigin(-19.5, -19.5, -19.5);
+  c.Hybrid->SetInputData(random);
+  c.S.Opacity->RemoveAllPoints();
+  for (int k = 0; k <= 10; ++k)
+  {
+    c.S.Opacity->AddPoint(0.1 * k, k == 0 ? 0.0 : (k % 2 ? 1.0 : 0.5));
+  }
+  cam->ParallelProjectionOff();
+  c.S.LookFrom(30, -110, 40);
+  c.Hybrid->SetSampleDistance(0.5);
+  c.Hybrid->SetSlabSteps(32);
+  for (bool linear : { true, false })
+  {
+    if (linear)
+      c.S.Property->SetInterpolationTypeToLinear();
+    else
+      c.S.Property->SetInterpolationTypeToNearest();
+    const std::string what = std::string("random voxels, oscillating opacity, ") +
+      (linear ? "linear" : "nearest");
+    std::vector<float> img = renderBoth(what).first;
+    Check(c.Hybrid->GetFrameStatistics().PredictedSaturated > 0 && Coverage(img) > 0.05,
+      what + ": some rays proved saturated, image not blank");
+  }
+  return 0;
+}
+
+// Nearest interpolation with samples exactly on voxel boundaries. The GPU computes the sample
+// positions and the texel of (x + 0.5) / dims in float, so at x = k + 0.5 it may read either
+// voxel, and the CPU's prediction must count both there (a prediction from floor(x + 0.5) alone
+// has no slack: such a bound failed this test). A volume opaque for
+// x >= m, rays along +x with samples at x = 0.5, 1.5, ...: with SlabSteps m the slab's last
+// sample is x = m - 0.5, on the boundary, so the ray must not be predicted saturated (else, when
+// the GPU read voxel m - 1, the slab ends transparent, the ray gets no hole work and its pixel
+// stays empty: a missed hole); with SlabSteps m + 1 the sample x = m + 0.5 lies between two
+// opaque voxels, so the ray can be predicted saturated, and is (the check is not vacuous).
+// Every (dims, m) is tried; every image must be opaque and no hole missed.
+int NearestBoundaries()
+{
+  Case c;
+  auto first = MakeVolume(8, 8, 8, [](double, double, double) { return 0.0; });
+  if (!c.Init(first, 0.0, 1.0, 1.0, 16))
+    return 125;
+  c.S.Property->SetInterpolationTypeToNearest();
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(0.5, 0.0);
+  c.S.Opacity->AddPoint(0.51, 1.0);
+  c.S.Opacity->AddPoint(1.0, 1.0);
+  vtkCamera* cam = c.S.Renderer->GetActiveCamera();
+  cam->ParallelProjectionOn();
+  cam->SetParallelScale(3.0);
+  cam->SetFocalPoint(0, 3.5, 3.5);
+  cam->SetPosition(-60, 3.5, 3.5);
+  cam->SetViewUp(0, 0, 1);
+  c.Hybrid->SetSampleDistance(1.0);
+  c.Hybrid->EmptySpaceSkippingOff(); // one segment from x = 0: samples at x = k + 0.5
+  int tried = 0, wrong = 0, predictedPastBoundary = 0;
+  for (int nx : { 9, 17, 24, 31, 50, 64, 97 })
+  {
+    // The mapper widens the volume's box by a sliver; clipping planes at the first and the last
+    // voxel centre make each ray exactly nx - 1 voxels long again, from x = 0.
+    vtkNew<vtkPlane> front, back;
+    front->SetOrigin(0, 0, 0);
+    front->SetNormal(1, 0, 0);
+    back->SetOrigin(nx - 1, 0, 0);
+    back->SetNormal(-1, 0, 0);
+    vtkNew<vtkPlaneCollection> planes;
+    planes->AddItem(front);
+    planes->AddItem(back);
+    c.Hybrid->SetClippingPlanes(planes);
+    for (int m = 1; m + 1 < nx; ++m)
+    {
+      auto img = vtkSmartPointer<vtkImageData>::New();
+      img->SetDimensions(nx, 8, 8);
+      img->AllocateScalars(VTK_FLOAT, 1);
+      float* v = static_cast<float*>(img->GetScalarPointer());
+      for (int k = 0; k < 8; ++k)
+        for (int j = 0; j < 8; ++j)
+          for (int i = 0; i < nx; ++i)
+            *v++ = i >= m ? 1.0f : 0.0f;
+      c.Hybrid->SetInputData(img);
+      for (int n : { m, m + 1 })
+      {
+        c.Hybrid->SetSlabSteps(n);
+        std::vector<float> px = c.S.Render(c.Hybrid);
+        double minAlpha = 1.0;
+        for (size_t p = 3; p < px.size(); p += 4)
+          minAlpha = std::min(minAlpha, static_cast<double>(px[p]));
+        const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+        ++tried;
+        predictedPastBoundary += n == m + 1 && st.PredictedSaturated > 0 ? 1 : 0;
+        if (!(minAlpha > 0.99) || st.MissedHoles != 0)
+        {
+          ++wrong;
+          std::cout << "  wrong: dims " << nx << ", opaque from x = " << m << ", SlabSteps " << n
+                    << ": min alpha " << minAlpha << ", predicted saturated "
+                    << st.PredictedSaturated << ", missed holes " << st.MissedHoles << "\n";
+        }
+      }
+    }
+  }
+  std::cout << "nearest on voxel boundaries: " << wrong << " of " << tried
+            << " frames wrong; predicted saturated in " << predictedPastBoundary << " of "
+            << tried / 2 << " frames with SlabSteps m + 1\n";
+  Check(predictedPastBoundary > tried / 4,
+    "the CPU proves rays saturated one sample past the boundary (the check is not vacuous)");
+  Check(wrong == 0, "nearest on voxel boundaries: opaque image, no missed hole in every case");
   return 0;
 }
 
@@ -681,6 +977,8 @@ int main(int argc, char* argv[])
   else if (which == "extremes") rc = Extremes();
   else if (which == "bad-input") rc = BadInput();
   else if (which == "balance") rc = Balance();
+  else if (which == "prediction-nonmonotonic") rc = PredictionNonMonotonic();
+  else if (which == "nearest-boundaries") rc = NearestBoundaries();
   else
   {
     std::cerr << "unknown case " << which << "\n";
