@@ -7,6 +7,7 @@
 #   vtkHybridRenderSetup    a mapper by name, its sampling, the reference integrator, the window
 #   vtkHybridOutputWindow   VTK's messages collected as one-line errors and a log
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED) # vtkHybridVolumeReader reads NIfTI headers (.nii.gz) itself
 
 vtk_module_add_module(HybridVR::RenderingScene
   CLASSES
@@ -19,9 +20,11 @@ vtk_module_add_module(HybridVR::RenderingScene
   HEADERS
     vtkHybridSceneDescription.h
   PRIVATE_HEADERS
+    vtkHybridSceneFiles.h
     vtkHybridSceneStrings.h)
 
 # The JSON parser is an implementation detail: it never appears in a public header.
 vtk_module_link(HybridVR::RenderingScene
   PRIVATE
-    nlohmann_json::nlohmann_json)
+    nlohmann_json::nlohmann_json
+    ZLIB::ZLIB)

@@ -1,35 +1,52 @@
 #include "vtkHybridVolumeReader.h"
 
+#include "vtkAbstractArray.h"
 #include "vtkAlgorithm.h"
 #include "vtkCommand.h"
 #include "vtkDICOMImageReader.h"
 #include "vtkErrorCode.h"
 #include "vtkExecutive.h"
 #include "vtkHybridOutputWindow.h"
+#include "vtkHybridSceneFiles.h"
 #include "vtkHybridSceneStrings.h"
 #include "vtkImageData.h"
+#include "vtkInformation.h"
+#include "vtkInformationVector.h"
 #include "vtkMetaImageReader.h"
 #include "vtkNIFTIImageReader.h"
 #include "vtkNew.h"
 #include "vtkNrrdReader.h"
 #include "vtkObjectFactory.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkStructuredPointsReader.h"
 #include "vtkXMLImageDataReader.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <iterator>
+#include <new>
 #include <sstream>
 #include <stdexcept>
+#include <sys/resource.h>
+#include <unistd.h>
 #include <vector>
+#include <zlib.h>
 
 vtkStandardNewMacro(vtkHybridVolumeReader);
 
 namespace
 {
 namespace fs = std::filesystem;
+using vtkHybridSceneFiles::Bytes;
 using vtkHybridSceneStrings::EndsWith;
 using vtkHybridSceneStrings::Lower;
+using vtkHybridSceneStrings::Number;
 
 // Why a file of a known format cannot be read: Read() puts "cannot read volume PATH: " in front.
 struct Unreadable : public std::runtime_error
@@ -190,11 +207,20 @@ vtkSmartPointer<vtkAlgorithm> OpenStructuredPoints(
 
 vtkSmartPointer<vtkAlgorithm> OpenDICOMSeries(const std::string& path, vtkHybridVolumeReaderErrors* errors)
 {
+  // vtkDICOMImageReader opens every file of the folder: a FIFO there would block it, a device
+  // would read without end.
   std::error_code ec;
   size_t files = 0;
   for (const auto& entry : fs::directory_iterator(path, ec))
   {
-    files += entry.is_regular_file(ec) ? 1 : 0;
+    std::string what;
+    const auto kind = vtkHybridSceneFiles::Classify(entry.path().string(), what);
+    if (kind == vtkHybridSceneFiles::Kind::Other)
+    {
+      throw Unreadable("the folder holds " + entry.path().filename().string() +
+        ", which is not a regular file (" + what + ")");
+    }
+    files += kind == vtkHybridSceneFiles::Kind::Regular ? 1 : 0;
   }
   if (files == 0)
   {
@@ -220,24 +246,625 @@ void DICOMRescale(vtkAlgorithm* reader, double& slope, double& intercept)
   intercept = dicom->GetRescaleOffset();
 }
 
+//------------------------------------------------------------------------------
+// Checks before a reader opens anything: the files a header names, and the size it declares.
+
+// Refuses a data file that is missing or not a regular file (`what`: how the message names
+// it). Missing ones too: vtkNrrdReader reads through a null stream when a file of a
+// "pattern min max step" list is absent (found by the fuzzer).
+void RequireRegular(const std::string& file, const std::string& what)
+{
+  std::string kind;
+  switch (vtkHybridSceneFiles::Classify(file, kind))
+  {
+    case vtkHybridSceneFiles::Kind::Missing:
+      throw Unreadable(what + " does not exist");
+    case vtkHybridSceneFiles::Kind::Other:
+      throw Unreadable(what + " is not a regular file (" + kind + ")");
+    case vtkHybridSceneFiles::Kind::Folder:
+      throw Unreadable(what + " is a folder, not a file");
+    case vtkHybridSceneFiles::Kind::Regular:
+      break;
+  }
+}
+
+std::string Trim(const std::string& text)
+{
+  const size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos)
+  {
+    return std::string();
+  }
+  return text.substr(first, text.find_last_not_of(" \t\r\n") - first + 1);
+}
+
+std::vector<std::string> Words(const std::string& text)
+{
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  std::string word;
+  while (in >> word)
+  {
+    words.push_back(word);
+  }
+  return words;
+}
+
+bool IsInteger(const std::string& text, long long& value)
+{
+  if (text.empty() || text.size() > 18)
+  {
+    return false;
+  }
+  size_t i = (text[0] == '-' || text[0] == '+') ? 1 : 0;
+  if (i == text.size())
+  {
+    return false;
+  }
+  for (size_t j = i; j < text.size(); ++j)
+  {
+    if (!std::isdigit(static_cast<unsigned char>(text[j])))
+    {
+      return false;
+    }
+  }
+  value = std::stoll(text);
+  return true;
+}
+
+// One name of a "pattern min max step" list (NRRD, MetaImage): the pattern's one %d (with an
+// optional 0 flag and width) replaced by `number`. The pattern comes from the file: it is
+// expanded here, never given to printf. False when it is not such a pattern.
+bool ExpandPattern(const std::string& pattern, long long number, std::string& name)
+{
+  const size_t percent = pattern.find('%');
+  if (percent == std::string::npos || pattern.find('%', percent + 1) != std::string::npos)
+  {
+    return false;
+  }
+  size_t i = percent + 1;
+  const bool zero = i < pattern.size() && pattern[i] == '0';
+  i += zero ? 1 : 0;
+  size_t width = 0;
+  while (i < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[i])) && width < 10)
+  {
+    width = width * 10 + static_cast<size_t>(pattern[i] - '0');
+    ++i;
+  }
+  if (i >= pattern.size() || pattern[i] != 'd' || width >= 10)
+  {
+    return false;
+  }
+  std::string digits = std::to_string(number < 0 ? -number : number);
+  if (digits.size() + (number < 0 ? 1 : 0) < width)
+  {
+    digits.insert(0, width - digits.size() - (number < 0 ? 1 : 0), zero ? '0' : ' ');
+  }
+  name = pattern.substr(0, percent) + (number < 0 ? "-" : "") + digits + pattern.substr(i + 1);
+  return true;
+}
+
+// MetaImage: the files named by "ElementDataFile = VALUE" ("name", "LIST" + the lines after
+// it, or "pattern min max step"), relative to `folder`. A value with a '%' must be a pattern
+// this check can expand (one %d, width < 10, step >= 1, at most 4096 files): MetaIO prints the
+// pattern with sprintf.
+std::vector<std::string> DataFileNames(const std::string& value,
+  const std::vector<std::string>& following, const fs::path& folder, const char* inlineName)
+{
+  std::vector<std::string> names;
+  const std::vector<std::string> words = Words(value);
+  if (words.empty() || (inlineName && words[0] == inlineName))
+  {
+    return names;
+  }
+  if (words[0] == "LIST")
+  {
+    for (const std::string& line : following)
+    {
+      if (!Trim(line).empty())
+      {
+        names.push_back(Trim(line));
+      }
+    }
+  }
+  else
+  {
+    long long first = 0, last = 0, step = 0;
+    std::string name;
+    if (value.find('%') == std::string::npos)
+    {
+      names.push_back(Trim(value));
+    }
+    else if (words.size() >= 4 && IsInteger(words[1], first) && IsInteger(words[2], last) &&
+      IsInteger(words[3], step) && std::abs(first) <= VTK_INT_MAX / 2 &&
+      std::abs(last) <= VTK_INT_MAX / 2 && step >= 1 && step <= VTK_INT_MAX / 2 &&
+      ExpandPattern(words[0], first, name) && name.size() <= words[0].size() + 10 &&
+      (last < first || (last - first) / step < 4096))
+    {
+      for (long long n = first; n <= last; n += step)
+      {
+        ExpandPattern(words[0], n, name);
+        names.push_back(name);
+      }
+    }
+    else
+    {
+      throw Unreadable("its data file pattern \"" + Trim(value).substr(0, 60) +
+        "\" is not supported (one %d of width < 10, integers min max step, step >= 1, at most "
+        "4096 files)");
+    }
+  }
+  for (std::string& name : names)
+  {
+    fs::path file(name);
+    name = (file.is_relative() ? folder / file : file).string();
+  }
+  return names;
+}
+
+// The first `most` bytes of a (regular) file, as lines.
+std::vector<std::string> HeaderLines(const std::string& path, size_t most)
+{
+  std::ifstream in(path, std::ios::binary);
+  std::string text(most, '\0');
+  in.read(&text[0], static_cast<std::streamsize>(most));
+  text.resize(static_cast<size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  std::vector<std::string> lines;
+  std::istringstream all(text);
+  std::string line;
+  while (std::getline(all, line))
+  {
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+void RequireRegularFiles(const std::vector<std::string>& files)
+{
+  for (const std::string& file : files)
+  {
+    RequireRegular(file, "its data file " + file);
+  }
+}
+
+// NRRD. vtkNrrdReader (VTK 9.1) parses its header in ways that hang or crash on a hostile
+// file, so the header is checked first, read as it reads it: the first 4 MiB as a C string, up to
+// the first empty line, "field: description" lines. Refused (each found by the fuzzer or by
+// reading vtkNrrdReader):
+// - a NUL byte in the header, or a header that does not end with a newline: its getline() loop
+//   never ends on a last line without one;
+// - no "sizes", or "sizes" before "dimension" (or with another count): it reads dimSizes[0] of
+//   an empty vector, and the data through a null stream;
+// - a "dimension" or "space dimension" outside [1, 16] (it resizes vectors to it);
+// - an empty "data file" (it reads word 0 of none), a "pattern min max step" other than one %d
+//   with a width below 10, a step below 1 or more than 4096 files (it runs snprintf on the
+//   pattern into a buffer 20 bytes longer, and loops forever on step 0);
+// - a data file it would open that is missing or not a regular file, names taken as it takes
+//   them (a LIST line is not trimmed).
+void CheckNrrdHeader(const std::string& path)
+{
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    text.resize(0x400000 - 1);
+    in.read(&text[0], static_cast<std::streamsize>(text.size()));
+    text.resize(static_cast<size_t>(std::max<std::streamsize>(in.gcount(), 0)));
+  }
+  if (text.rfind("NRRD", 0) != 0)
+  {
+    return; // CanReadFile() says why
+  }
+  size_t end = std::string::npos; // the header's end, after its empty line
+  for (size_t nl = text.find('\n', 1); nl != std::string::npos; nl = text.find('\n', nl + 1))
+  {
+    if (nl + 1 < text.size() && text[nl + 1] == '\n')
+    {
+      end = nl + 2;
+      break;
+    }
+    if (nl + 2 < text.size() && text[nl + 1] == '\r' && text[nl + 2] == '\n')
+    {
+      end = nl + 3;
+      break;
+    }
+  }
+  const std::string header = text.substr(0, end);
+  const size_t nul = header.find('\0');
+  if (nul != std::string::npos)
+  {
+    throw Unreadable("its NRRD header holds a NUL byte (at byte " + std::to_string(nul) + ")");
+  }
+  if (header.empty() || header.back() != '\n')
+  {
+    throw Unreadable("its NRRD header does not end with a newline");
+  }
+  std::vector<std::string> lines;
+  {
+    std::istringstream all(header);
+    std::string line;
+    while (std::getline(all, line))
+    {
+      lines.push_back(line);
+    }
+  }
+  const fs::path folder = fs::path(path).parent_path();
+  auto resolve = [&folder](const std::string& name) {
+    const fs::path file(name);
+    return (file.is_relative() ? folder / file : file).string();
+  };
+  long long dimensions = 0;
+  bool hasSizes = false;
+  std::vector<std::string> dataFiles;
+  auto dimensionField = [](const std::string& field, const std::string& description) {
+    long long value = 0;
+    const std::vector<std::string> words = Words(description);
+    if (words.size() != 1 || !IsInteger(words[0], value) || value < 1 || value > 16)
+    {
+      throw Unreadable("its NRRD header's \"" + field + "\" must be an integer in [1, 16], got \"" +
+        description.substr(0, 40) + "\"");
+    }
+    return value;
+  };
+  for (size_t i = 1; i < lines.size() && !lines[i].empty(); ++i)
+  {
+    const std::string& line = lines[i];
+    const size_t delimiter = line.find(": ");
+    if (line[0] == '#' || delimiter == std::string::npos)
+    {
+      continue;
+    }
+    const std::string field = line.substr(0, delimiter);
+    const std::string description = Trim(line.substr(delimiter + 2));
+    if (field == "dimension" || field == "space dimension")
+    {
+      dimensions = dimensionField(field, description);
+    }
+    else if (field == "space")
+    {
+      dimensions = 3;
+    }
+    else if (field == "sizes" || field == "spacings")
+    {
+      if (dimensions < 1)
+      {
+        throw Unreadable("its NRRD header gives \"" + field + "\" before \"dimension\"");
+      }
+    }
+    if (field == "sizes")
+    {
+      const std::vector<std::string> sizes = Words(description);
+      long long size = 0;
+      bool good = static_cast<long long>(sizes.size()) == dimensions;
+      for (size_t k = 0; good && k < sizes.size(); ++k)
+      {
+        good = IsInteger(sizes[k], size) && size >= 1 && size <= VTK_INT_MAX;
+      }
+      if (!good)
+      {
+        throw Unreadable("its NRRD header's \"sizes\" must be " + std::to_string(dimensions) +
+          " integers in [1, 2147483647] (\"dimension\" is " + std::to_string(dimensions) + ")");
+      }
+      hasSizes = true;
+    }
+    else if (field == "data file" || field == "datafile")
+    {
+      const std::vector<std::string> words = Words(description);
+      if (words.empty())
+      {
+        throw Unreadable("its NRRD header's \"" + field + "\" is empty");
+      }
+      if (words[0] == "LIST")
+      {
+        for (size_t j = i + 1; j < lines.size() && !lines[j].empty(); ++j)
+        {
+          dataFiles.push_back(resolve(lines[j]));
+        }
+        break; // the list ends the header
+      }
+      if (words.size() >= 4)
+      {
+        long long first = 0, last = 0, step = 0;
+        std::string name;
+        if (!IsInteger(words[1], first) || !IsInteger(words[2], last) ||
+          !IsInteger(words[3], step) || std::abs(first) > VTK_INT_MAX / 2 ||
+          std::abs(last) > VTK_INT_MAX / 2 || step < 1 || step > VTK_INT_MAX / 2 ||
+          !ExpandPattern(words[0], first, name) || name.size() > words[0].size() + 10 ||
+          (last >= first && (last - first) / step >= 4096))
+        {
+          throw Unreadable("its NRRD data file pattern \"" + description.substr(0, 60) +
+            "\" is not supported (one %d of width < 10, integers min max step, step >= 1, at most "
+            "4096 files)");
+        }
+        for (long long n = first; n <= last; n += step)
+        {
+          ExpandPattern(words[0], n, name);
+          dataFiles.push_back(resolve(name));
+        }
+      }
+      else
+      {
+        dataFiles.push_back(resolve(description));
+      }
+    }
+  }
+  if (!hasSizes)
+  {
+    throw Unreadable("its NRRD header has no \"sizes\" field");
+  }
+  RequireRegularFiles(dataFiles);
+}
+
+// MetaImage: "ElementDataFile = VALUE", the header's last line (LOCAL: the data follow in this
+// file; LIST: the lines after it name the files).
+std::vector<std::string> MetaImageDataFiles(const std::string& path)
+{
+  const std::vector<std::string> lines = HeaderLines(path, 1 << 20);
+  for (size_t i = 0; i < lines.size(); ++i)
+  {
+    const std::string line = Trim(lines[i]);
+    const size_t eq = line.find('=');
+    if (eq == std::string::npos || Trim(line.substr(0, eq)) != "ElementDataFile")
+    {
+      continue;
+    }
+    std::vector<std::string> following(lines.begin() + static_cast<long>(i) + 1, lines.end());
+    return DataFileNames(
+      line.substr(eq + 1), following, fs::path(path).parent_path(), "LOCAL");
+  }
+  return {};
+}
+
+// MetaImage: the files that the header names must be regular files.
+void CheckMetaImageHeader(const std::string& path)
+{
+  RequireRegularFiles(MetaImageDataFiles(path));
+}
+
+// NIfTI-1 (348-byte header) and NIfTI-2 (540 bytes), either byte order, plain or gzip: the
+// header's dimensions and data type must be sound before vtkNIFTIImageReader sees them (its
+// information pass reads out of bounds on dim[0] = 0: found by the fuzzer).
+template <class T>
+T FromBytes(const unsigned char* bytes, bool swap)
+{
+  unsigned char copy[sizeof(T)];
+  for (size_t i = 0; i < sizeof(T); ++i)
+  {
+    copy[i] = bytes[swap ? sizeof(T) - 1 - i : i];
+  }
+  T value;
+  std::memcpy(&value, copy, sizeof(T));
+  return value;
+}
+
+void CheckNIfTIHeader(const std::string& path)
+{
+  unsigned char header[540] = { 0 };
+  gzFile file = ::gzopen(path.c_str(), "rb");
+  if (!file)
+  {
+    return; // the reader says why
+  }
+  const int got = ::gzread(file, header, sizeof(header));
+  ::gzclose(file);
+  if (got < 348)
+  {
+    throw Unreadable("its NIfTI header is cut short (" + std::to_string(std::max(got, 0)) +
+      " of at least 348 bytes)");
+  }
+  const int32_t size = FromBytes<int32_t>(header, false);
+  const int32_t swapped = FromBytes<int32_t>(header, true);
+  const bool swap = size != 348 && size != 540;
+  const int32_t version = swap ? swapped : size;
+  if (version != 348 && version != 540)
+  {
+    return; // not NIfTI: CanReadFile() says so
+  }
+  if (version == 540 && got < 540)
+  {
+    throw Unreadable("its NIfTI-2 header is cut short (" + std::to_string(got) + " of 540 bytes)");
+  }
+  long long dims[8];
+  for (int i = 0; i < 8; ++i)
+  {
+    dims[i] = version == 348 ? FromBytes<int16_t>(header + 40 + 2 * i, swap)
+                             : FromBytes<int64_t>(header + 16 + 8 * i, swap);
+  }
+  if (dims[0] < 1 || dims[0] > 7)
+  {
+    throw Unreadable("its NIfTI header's dim[0] (the number of dimensions) must be in [1, 7], "
+                     "got " + std::to_string(dims[0]));
+  }
+  for (int i = 1; i <= dims[0]; ++i)
+  {
+    if (dims[i] < 1 || dims[i] > VTK_INT_MAX)
+    {
+      throw Unreadable("its NIfTI header's dim[" + std::to_string(i) + "] must be in [1, " +
+        std::to_string(VTK_INT_MAX) + "], got " + std::to_string(dims[i]));
+    }
+  }
+  // vtkNIFTIImageReader indexes a table with the datatype (an unknown one reads out of bounds:
+  // found by the fuzzer).
+  const int datatype = version == 348 ? FromBytes<int16_t>(header + 70, swap)
+                                      : FromBytes<int16_t>(header + 12, swap);
+  static const int known[] = { 1, 2, 4, 8, 16, 32, 64, 128, 256, 512, 768, 1024, 1280, 1536, 1792,
+    2048, 2304 };
+  if (std::find(std::begin(known), std::end(known), datatype) == std::end(known))
+  {
+    throw Unreadable(
+      "its NIfTI header's datatype " + std::to_string(datatype) + " is not a NIfTI data type");
+  }
+  const double offset = version == 348 ? FromBytes<float>(header + 108, swap)
+                                       : static_cast<double>(FromBytes<int64_t>(header + 168, swap));
+  if (!std::isfinite(offset) || offset < 0.0)
+  {
+    throw Unreadable("its NIfTI header's vox_offset must be a number >= 0");
+  }
+}
+
+// Legacy VTK: the counts of its data sections come after the header, between the data, and
+// vtkStructuredPointsReader allocates what they say (a FIELD array line "name 1000000 1000000
+// float" in a 300-byte file asks for 4 TB: found by the fuzzer). Every such count is checked
+// against the file's size: a value takes at least one byte (one bit in a bit array), so no
+// count may exceed 8 x the file's bytes.
+bool IsLegacyType(const std::string& word)
+{
+  static const char* const types[] = { "bit", "unsigned_char", "char", "unsigned_short", "short",
+    "unsigned_int", "int", "unsigned_long", "long", "float", "double", "vtkIdType",
+    "vtktypeint64", "vtktypeuint64", "string", "utf8_string", "variant" };
+  return std::find_if(std::begin(types), std::end(types), [&](const char* t) {
+    return word == t;
+  }) != std::end(types);
+}
+
+void CheckLegacyCounts(const std::string& path)
+{
+  const long long fileBytes = vtkHybridSceneFiles::Size(path);
+  std::ifstream in(path, std::ios::binary);
+  const double bound = 8.0 * static_cast<double>(std::max(fileBytes, 0LL));
+  std::string line;
+  while (std::getline(in, line))
+  {
+    if (line.size() > 256 || line.empty())
+    {
+      continue; // data, not a section line
+    }
+    const std::vector<std::string> w = Words(line);
+    double values = 0.0;
+    long long a = 0, b = 0;
+    if (w.size() == 2 && (w[0] == "POINT_DATA" || w[0] == "CELL_DATA") && IsInteger(w[1], a))
+    {
+      values = static_cast<double>(a);
+    }
+    else if (w.size() == 3 && w[0] == "LOOKUP_TABLE" && IsInteger(w[2], a))
+    {
+      values = 4.0 * static_cast<double>(a);
+    }
+    else if (w.size() == 4 && IsInteger(w[1], a) && IsInteger(w[2], b) && IsLegacyType(w[3]))
+    {
+      values = static_cast<double>(a) * static_cast<double>(b); // a FIELD array
+    }
+    else if (w.size() == 3 && w[0] == "FIELD" && IsInteger(w[2], a))
+    {
+      values = static_cast<double>(a);
+    }
+    if (values < 0.0)
+    {
+      throw Unreadable("its line \"" + line + "\" declares a negative count");
+    }
+    if (values > bound)
+    {
+      throw Unreadable("its line \"" + line + "\" declares " + Number(values) +
+        " values, more than a file of " + Bytes(static_cast<double>(fileBytes)) + " can hold");
+    }
+  }
+}
+
+// Half of what this process may allocate; `reason` says which bound it is.
+double MemoryBound(std::string& reason)
+{
+  const long pages = ::sysconf(_SC_PHYS_PAGES);
+  const long pageSize = ::sysconf(_SC_PAGE_SIZE);
+  double memory = (pages > 0 && pageSize > 0) ? static_cast<double>(pages) * pageSize
+                                              : 4.0 * 1024 * 1024 * 1024;
+  reason = "half of this machine's memory";
+  for (int resource : { RLIMIT_AS, RLIMIT_DATA })
+  {
+    struct rlimit limit;
+    if (::getrlimit(resource, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY &&
+      static_cast<double>(limit.rlim_cur) < memory)
+    {
+      memory = static_cast<double>(limit.rlim_cur);
+      reason = "half of this process's memory limit";
+    }
+  }
+  return 0.5 * memory;
+}
+
+// Bytes per voxel of the arrays an information vector (POINT_DATA_VECTOR, CELL_DATA_VECTOR)
+// announces.
+double ArrayBytes(vtkInformationVector* arrays)
+{
+  double bytes = 0.0;
+  for (int i = 0; arrays && i < arrays->GetNumberOfInformationObjects(); ++i)
+  {
+    vtkInformation* array = arrays->GetInformationObject(i);
+    const int type = array->Has(vtkDataObject::FIELD_ARRAY_TYPE())
+      ? array->Get(vtkDataObject::FIELD_ARRAY_TYPE())
+      : VTK_DOUBLE;
+    const int components = array->Has(vtkDataObject::FIELD_NUMBER_OF_COMPONENTS())
+      ? array->Get(vtkDataObject::FIELD_NUMBER_OF_COMPONENTS())
+      : 1;
+    const int size = vtkAbstractArray::GetDataTypeSize(type);
+    bytes += static_cast<double>(std::max(components, 1)) * (size > 0 ? size : 8);
+  }
+  return bytes;
+}
+
+// The size the reader's information pass announces (extent x arrays), against the limit:
+// Unreadable before the reader allocates anything.
+void CheckDeclaredSize(vtkAlgorithm* reader, vtkTypeInt64 maximum, bool defaultMaximum)
+{
+  vtkInformation* info = reader->GetOutputInformation(0);
+  if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    return;
+  }
+  int extent[6];
+  info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
+  double dims[3];
+  double voxels = 1.0, cells = 1.0;
+  for (int i = 0; i < 3; ++i)
+  {
+    dims[i] = std::max(0.0, static_cast<double>(extent[2 * i + 1]) - extent[2 * i] + 1.0);
+    voxels *= dims[i];
+    cells *= std::max(1.0, dims[i] - 1.0);
+  }
+  double perVoxel = ArrayBytes(info->Get(vtkDataObject::POINT_DATA_VECTOR()));
+  if (perVoxel == 0.0)
+  {
+    const int size = vtkAbstractArray::GetDataTypeSize(vtkImageData::GetScalarType(info));
+    perVoxel = std::max(1, vtkImageData::GetNumberOfScalarComponents(info)) * (size > 0 ? size : 8);
+  }
+  const double perCell = ArrayBytes(info->Get(vtkDataObject::CELL_DATA_VECTOR()));
+  const double bytes = voxels * perVoxel + (voxels > 0.0 ? cells * perCell : 0.0);
+  if (bytes <= static_cast<double>(maximum))
+  {
+    return;
+  }
+  std::string reason = "MaximumVolumeBytes";
+  if (defaultMaximum)
+  {
+    MemoryBound(reason);
+  }
+  std::ostringstream message;
+  message.precision(15);
+  message << "its " << dims[0] << " x " << dims[1] << " x " << dims[2] << " voxels of "
+          << perVoxel << (perVoxel == 1.0 ? " byte" : " bytes")
+          << (perCell > 0.0 ? " (and cell arrays)" : "") << " need " << Bytes(bytes)
+          << ", more than the volume size limit of " << Bytes(static_cast<double>(maximum))
+          << " (" << reason << ")";
+  throw Unreadable(message.str());
+}
+
 struct VolumeFormat
 {
   const char* Name;
   std::vector<const char*> Suffixes; // lower case; none: a folder
   vtkSmartPointer<vtkAlgorithm> (*Open)(const std::string&, vtkHybridVolumeReaderErrors*);
   void (*Rescale)(vtkAlgorithm*, double&, double&); // nullptr: the format has no rescaling
+  void (*CheckHeader)(const std::string&); // Unreadable before the reader opens the file
   bool IsSeries; // DICOM: errors read "not a readable DICOM series (...)"; std::cerr is ignored
 };
 
 const std::vector<VolumeFormat>& Formats()
 {
   static const std::vector<VolumeFormat> formats = {
-    { "VTK XML image data", { ".vti" }, OpenXMLImage, nullptr, false },
-    { "MetaImage", { ".mhd", ".mha" }, OpenMetaImage, nullptr, false },
-    { "NIfTI", { ".nii", ".nii.gz" }, OpenNIfTI, NIfTIRescale, false },
-    { "NRRD", { ".nrrd", ".nhdr" }, OpenNrrd, nullptr, false },
-    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, false },
-    { "DICOM series", {}, OpenDICOMSeries, DICOMRescale, true },
+    { "VTK XML image data", { ".vti" }, OpenXMLImage, nullptr, nullptr, false },
+    { "MetaImage", { ".mhd", ".mha" }, OpenMetaImage, nullptr, CheckMetaImageHeader, false },
+    { "NIfTI", { ".nii", ".nii.gz" }, OpenNIfTI, NIfTIRescale, CheckNIfTIHeader, false },
+    { "NRRD", { ".nrrd", ".nhdr" }, OpenNrrd, nullptr, CheckNrrdHeader, false },
+    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, CheckLegacyCounts, false },
+    { "DICOM series", {}, OpenDICOMSeries, DICOMRescale, nullptr, true },
   };
   return formats;
 }
@@ -267,15 +894,10 @@ const VolumeFormat* FindFormat(const std::string& path, bool isDirectory)
 }
 
 // Reads a file of a known format; Unreadable with the reason when it cannot.
-vtkSmartPointer<vtkImageData> ReadFormat(
-  const VolumeFormat& format, const std::string& path, double& slope, double& intercept)
+// The reader's errors so far, and what its library printed, as Unreadable.
+void ThrowIfReaderFailed(const VolumeFormat& format, vtkHybridVolumeReaderErrors* errors,
+  const ScopedCerrCapture& cerrText)
 {
-  ScopedCerrCapture cerrText;
-  vtkNew<vtkHybridVolumeReaderErrors> errors;
-  vtkSmartPointer<vtkAlgorithm> reader = format.Open(path, errors);
-  errors->Observe(reader->GetExecutive());
-  reader->Update();
-
   if (errors->Any())
   {
     throw Unreadable(format.IsSeries ? "not a readable DICOM series (" + errors->First() + ")"
@@ -288,6 +910,34 @@ vtkSmartPointer<vtkImageData> ReadFormat(
   {
     throw Unreadable(printed);
   }
+}
+
+vtkSmartPointer<vtkImageData> ReadFormat(const VolumeFormat& format, const std::string& path,
+  vtkTypeInt64 maximumBytes, double& slope, double& intercept)
+{
+  if (format.CheckHeader)
+  {
+    format.CheckHeader(path);
+  }
+  ScopedCerrCapture cerrText;
+  vtkNew<vtkHybridVolumeReaderErrors> errors;
+  vtkSmartPointer<vtkAlgorithm> reader = format.Open(path, errors);
+  errors->Observe(reader->GetExecutive());
+  // The header first (no voxel is allocated): the size it declares must fit the limit.
+  reader->UpdateInformation();
+  ThrowIfReaderFailed(format, errors, cerrText);
+  CheckDeclaredSize(
+    reader, maximumBytes, maximumBytes == vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes());
+  try
+  {
+    reader->Update();
+  }
+  catch (const std::bad_alloc&)
+  {
+    throw Unreadable("out of memory while reading it (the volume size limit is " +
+      Bytes(static_cast<double>(maximumBytes)) + ")");
+  }
+  ThrowIfReaderFailed(format, errors, cerrText);
   if (reader->GetErrorCode() != vtkErrorCode::NoError)
   {
     throw Unreadable(vtkErrorCode::GetStringFromErrorCode(reader->GetErrorCode()));
@@ -318,6 +968,7 @@ vtkHybridVolumeReader::vtkHybridVolumeReader()
   : FileName(nullptr)
   , RescaleSlope(1.0)
   , RescaleIntercept(0.0)
+  , MaximumVolumeBytes(vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes())
 {
 }
 
@@ -325,6 +976,13 @@ vtkHybridVolumeReader::vtkHybridVolumeReader()
 vtkHybridVolumeReader::~vtkHybridVolumeReader()
 {
   this->SetFileName(nullptr);
+}
+
+//------------------------------------------------------------------------------
+vtkTypeInt64 vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes()
+{
+  std::string reason;
+  return static_cast<vtkTypeInt64>(MemoryBound(reason));
 }
 
 //------------------------------------------------------------------------------
@@ -357,16 +1015,22 @@ int vtkHybridVolumeReader::Read()
     this->ErrorMessage = vtkHybridOutputWindow::OneLine(message);
     return 0;
   };
-  std::error_code ec;
   if (given.empty())
   {
     return fail("no volume file given");
   }
-  if (!fs::exists(given, ec))
+  // What the path is, from stat() alone: a device or a FIFO is never opened.
+  std::string kind;
+  const vtkHybridSceneFiles::Kind what = vtkHybridSceneFiles::Classify(given, kind);
+  if (what == vtkHybridSceneFiles::Kind::Missing)
   {
     return fail("volume file not found: " + path);
   }
-  const VolumeFormat* format = FindFormat(path, fs::is_directory(given, ec));
+  if (what == vtkHybridSceneFiles::Kind::Other)
+  {
+    return fail("cannot read volume " + path + ": not a regular file (" + kind + ")");
+  }
+  const VolumeFormat* format = FindFormat(path, what == vtkHybridSceneFiles::Kind::Folder);
   if (!format)
   {
     return fail("unsupported volume format: " + path + " (" +
@@ -375,7 +1039,8 @@ int vtkHybridVolumeReader::Read()
   this->FormatName = format->Name;
   try
   {
-    this->Output = ReadFormat(*format, path, this->RescaleSlope, this->RescaleIntercept);
+    this->Output = ReadFormat(
+      *format, path, this->MaximumVolumeBytes, this->RescaleSlope, this->RescaleIntercept);
   }
   catch (const std::exception& e) // Unreadable, and what a reader throws (std::bad_alloc)
   {
@@ -399,5 +1064,6 @@ void vtkHybridVolumeReader::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Output: " << this->Output.Get() << "\n";
   os << indent << "RescaleSlope: " << this->RescaleSlope << "\n";
   os << indent << "RescaleIntercept: " << this->RescaleIntercept << "\n";
+  os << indent << "MaximumVolumeBytes: " << this->MaximumVolumeBytes << "\n";
   os << indent << "ErrorMessage: " << this->ErrorMessage << "\n";
 }

@@ -20,6 +20,18 @@
  * by GetRescaleSlope() and GetRescaleIntercept() (1 and 0 when the file has none, when the slope
  * is 0 or either is not finite).
  *
+ * Before a reader opens anything, the path is checked: it must be a regular file (a folder for
+ * DICOM), symbolic links followed, and so must the data files that a .nhdr or .mhd header names;
+ * a device (/dev/zero), a FIFO or a socket is refused without being opened (`cannot read volume
+ * PATH: not a regular file (a FIFO)`), and so is a DICOM folder that holds one. Then the
+ * reader's information pass (UpdateInformation: the header only) gives the extent and the
+ * arrays; their size in bytes (voxels x components x bytes per value, every point and cell array)
+ * must be at most GetMaximumVolumeBytes(), or the volume is refused before a voxel is
+ * allocated: `cannot read volume PATH: its 100000 x 100000 x 100000 voxels of 1 byte need
+ * 909.5 TiB, more than the volume size limit of 11.7 GiB (half of this machine's memory)`.
+ * Should an allocation fail all the same, the message says so: `cannot read volume PATH: out of
+ * memory while reading it (it needs ...)`.
+ *
  * The errors of VTK's readers (their executives and XML parsers included) are caught by
  * observers and become the message; so does the first line that a reader's library prints on
  * std::cerr while it reads (MetaIO, NRRD), which std::cerr holds in a buffer meanwhile (the DICOM
@@ -89,6 +101,23 @@ public:
    */
   const char* GetErrorMessage() { return this->ErrorMessage.c_str(); }
 
+  ///@{
+  /**
+   * The largest volume Read() accepts, in bytes of the file's arrays as its header declares them
+   * (voxels x components x bytes per value, every point and cell array). Default:
+   * GetDefaultMaximumVolumeBytes().
+   */
+  vtkSetClampMacro(MaximumVolumeBytes, vtkTypeInt64, 1, VTK_TYPE_INT64_MAX);
+  vtkGetMacro(MaximumVolumeBytes, vtkTypeInt64);
+  ///@}
+
+  /**
+   * Half of the memory this process may use: the machine's physical memory, or the address-space
+   * or data-segment limit (setrlimit) when lower. The other half is for the copies that come
+   * after reading (rescaling, the mapper's textures).
+   */
+  static vtkTypeInt64 GetDefaultMaximumVolumeBytes();
+
   /**
    * The names this reader takes, as error messages list them: "supported: .vti, .mhd, .mha,
    * .nii, .nii.gz, .nrrd, .nhdr, .vtk, or a folder of DICOM files".
@@ -103,6 +132,7 @@ protected:
   vtkSmartPointer<vtkImageData> Output;
   double RescaleSlope;
   double RescaleIntercept;
+  vtkTypeInt64 MaximumVolumeBytes;
   std::string FormatName;
   std::string ErrorMessage;
 
