@@ -9,6 +9,7 @@
 #include "vtkFloatArray.h"
 #include "vtkHybridOutputWindow.h"
 #include "vtkHybridRenderSetup.h"
+#include "vtkHybridSceneFiles.h"
 #include "vtkHybridSceneParser.h"
 #include "vtkHybridSceneStrings.h"
 #include "vtkHybridVolumeRayCastMapper.h"
@@ -55,16 +56,30 @@ struct SceneError : public std::runtime_error
   throw SceneError(message);
 }
 
+// The largest scene file read (a scene is a few hundred bytes; this only bounds what a wrong
+// path costs).
+constexpr long long MaximumSceneBytes = 16LL * 1024 * 1024;
+
 std::string ReadTextFile(const std::string& path)
 {
-  std::error_code ec;
-  if (!fs::exists(path, ec))
+  // stat() alone decides: a FIFO would block the first read, a device would read without end.
+  std::string kind;
+  switch (vtkHybridSceneFiles::Classify(path, kind))
   {
-    Fail("scene file not found: " + path);
+    case vtkHybridSceneFiles::Kind::Missing:
+      Fail("scene file not found: " + path);
+    case vtkHybridSceneFiles::Kind::Folder:
+      Fail("the scene is a folder, not a file: " + path);
+    case vtkHybridSceneFiles::Kind::Other:
+      Fail("the scene is not a regular file: " + path + " (" + kind + ")");
+    case vtkHybridSceneFiles::Kind::Regular:
+      break;
   }
-  if (fs::is_directory(path, ec))
+  if (vtkHybridSceneFiles::Size(path) > MaximumSceneBytes)
   {
-    Fail("the scene is a folder, not a file: " + path);
+    Fail("the scene file " + path + " is larger than the limit of " +
+      vtkHybridSceneFiles::Bytes(static_cast<double>(MaximumSceneBytes)) + " (" +
+      vtkHybridSceneFiles::Bytes(static_cast<double>(vtkHybridSceneFiles::Size(path))) + ")");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in)
@@ -305,6 +320,64 @@ vtkSmartPointer<vtkVolumeProperty> MakeProperty(
   return property;
 }
 
+// `v` scaled to length 1, computed without overflow or underflow (divided by its largest
+// component first); false when it is 0 or not finite.
+bool UnitVector(const double v[3], double unit[3])
+{
+  const double largest = std::max({ std::fabs(v[0]), std::fabs(v[1]), std::fabs(v[2]) });
+  if (!(largest > 0.0) || !std::isfinite(largest))
+  {
+    return false;
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    unit[i] = v[i] / largest;
+  }
+  const double norm = vtkMath::Norm(unit);
+  for (int i = 0; i < 3; ++i)
+  {
+    unit[i] /= norm;
+  }
+  return true;
+}
+
+// Camera lengths stay within the parser's bound (1e18: a squared distance stays finite in
+// float32): what is derived from the volume must too.
+constexpr double CameraLengthLimit = 1e18;
+
+bool WithinCameraLimit(const double v[3])
+{
+  for (int i = 0; i < 3; ++i)
+  {
+    if (!(std::fabs(v[i]) <= CameraLengthLimit))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string Vector(const double v[3])
+{
+  return "[" + Number(v[0]) + ", " + Number(v[1]) + ", " + Number(v[2]) + "]";
+}
+
+// A ray through the volume is at most its world diagonal long: sample_distance must not ask for
+// more samples on it than the mappers take (vtkHybridScene::GetMaximumSamplesPerRay()).
+void CheckSamplesPerRay(double sampleDistance, const double bounds[6])
+{
+  const double dx = bounds[1] - bounds[0], dy = bounds[3] - bounds[2], dz = bounds[5] - bounds[4];
+  const double diagonal = std::sqrt(dx * dx + dy * dy + dz * dz);
+  const double limit = vtkHybridScene::GetMaximumSamplesPerRay();
+  if (std::isfinite(diagonal) && diagonal / sampleDistance > limit)
+  {
+    Fail("\"sampling.sample_distance\" " + Number(sampleDistance) + " asks for up to " +
+      Number(diagonal / sampleDistance) + " samples per ray across the volume (its diagonal is " +
+      Number(diagonal) + "); the limit is " + Number(limit) + " samples per ray: use at least " +
+      Number(diagonal / limit));
+  }
+}
+
 // The camera with its defaults resolved against the volume's world bounds
 // (vtkRenderer::ResetCamera's distance and parallel scale).
 struct ResolvedCamera
@@ -318,6 +391,16 @@ struct ResolvedCamera
 ResolvedCamera ResolveCamera(const vtkHybridSceneDescription& spec, const double bounds[6])
 {
   ResolvedCamera camera;
+  for (int i = 0; i < 6; ++i)
+  {
+    if (!(std::fabs(bounds[i]) <= CameraLengthLimit))
+    {
+      Fail("the volume's world bounds [" + Number(bounds[0]) + ", " + Number(bounds[1]) + "] x [" +
+        Number(bounds[2]) + ", " + Number(bounds[3]) + "] x [" + Number(bounds[4]) + ", " +
+        Number(bounds[5]) + "] go beyond the camera's limit of 1e+18 (origin, spacing or "
+        "\"volume_matrix\" too large)");
+    }
+  }
   const double center[3] = { 0.5 * (bounds[0] + bounds[1]), 0.5 * (bounds[2] + bounds[3]),
     0.5 * (bounds[4] + bounds[5]) };
   double radius = 0.0;
@@ -328,7 +411,6 @@ ResolvedCamera ResolveCamera(const vtkHybridSceneDescription& spec, const double
   radius = radius > 0.0 ? 0.5 * std::sqrt(radius) : 0.5;
   const double* focal = spec.HasFocalPoint ? spec.FocalPoint : center;
   std::copy(focal, focal + 3, camera.FocalPoint);
-  std::copy(spec.ViewUp, spec.ViewUp + 3, camera.ViewUp);
   camera.ParallelScale = spec.ParallelScale;
   if (spec.HasPosition)
   {
@@ -337,8 +419,8 @@ ResolvedCamera ResolveCamera(const vtkHybridSceneDescription& spec, const double
   else
   {
     double toCamera[3] = { 0.0, -1.0, 0.0 };
-    double upUnit[3] = { spec.ViewUp[0], spec.ViewUp[1], spec.ViewUp[2] };
-    vtkMath::Normalize(upUnit);
+    double upUnit[3];
+    UnitVector(spec.ViewUp, upUnit);
     if (std::fabs(vtkMath::Dot(upUnit, toCamera)) > 0.999)
     {
       toCamera[1] = 0.0;
@@ -357,27 +439,42 @@ ResolvedCamera ResolveCamera(const vtkHybridSceneDescription& spec, const double
     {
       camera.Position[i] = camera.FocalPoint[i] + distance * toCamera[i];
     }
+    if (!WithinCameraLimit(camera.Position))
+    {
+      Fail("the default \"camera.position\" " + Vector(camera.Position) +
+        " goes beyond the camera's limit of 1e+18 (give \"camera.position\", or a larger "
+        "\"camera.view_angle\" than " + Number(spec.ViewAngle) + ")");
+    }
     if (!spec.HasParallelScale)
     {
-      camera.ParallelScale = fitScale;
+      camera.ParallelScale = std::min(std::max(fitScale, 1.0 / CameraLengthLimit), CameraLengthLimit);
     }
   }
-  double view[3] = { camera.FocalPoint[0] - camera.Position[0],
+  // The view direction: position and focal point are within 1e18, so their difference is
+  // finite; it must not be 0 (nor vanish in the camera's own arithmetic).
+  const double difference[3] = { camera.FocalPoint[0] - camera.Position[0],
     camera.FocalPoint[1] - camera.Position[1], camera.FocalPoint[2] - camera.Position[2] };
-  if (vtkMath::Normalize(view) == 0.0)
+  double view[3];
+  const double distance = std::sqrt(vtkMath::Dot(difference, difference));
+  if (!UnitVector(difference, view))
   {
-    Fail("\"camera.position\" must differ from \"camera.focal_point\" (both are [" +
-      Number(camera.FocalPoint[0]) + ", " + Number(camera.FocalPoint[1]) + ", " +
-      Number(camera.FocalPoint[2]) + "])");
+    Fail("\"camera.position\" must differ from \"camera.focal_point\" (both are " +
+      Vector(camera.FocalPoint) + ")");
   }
-  double upUnit[3] = { spec.ViewUp[0], spec.ViewUp[1], spec.ViewUp[2] };
-  vtkMath::Normalize(upUnit);
+  if (!(distance >= 1.0 / CameraLengthLimit))
+  {
+    Fail("\"camera.position\" must be at least 1e-18 away from \"camera.focal_point\" (it is " +
+      Number(distance) + " away)");
+  }
+  double upUnit[3];
+  UnitVector(spec.ViewUp, upUnit); // the parser refused a view_up of 0
+  std::copy(upUnit, upUnit + 3, camera.ViewUp);
   double side[3];
   vtkMath::Cross(view, upUnit, side);
   if (vtkMath::Norm(side) < 1e-6)
   {
-    Fail("\"camera.view_up\" must not be parallel to the view direction (focal_point - "
-         "position)");
+    Fail("\"camera.view_up\" must not be parallel to the view direction (view_up " +
+      Vector(spec.ViewUp) + ", focal_point - position " + Vector(difference) + ")");
   }
   return camera;
 }
@@ -510,6 +607,7 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
     // 4. The camera, its defaults resolved against the volume's world bounds.
     double bounds[6];
     this->GetWorldBounds(bounds);
+    CheckSamplesPerRay(spec.SampleDistance, bounds);
     const ResolvedCamera camera = ResolveCamera(spec, bounds);
     std::copy(camera.Position, camera.Position + 3, this->CameraPosition);
     std::copy(camera.FocalPoint, camera.FocalPoint + 3, this->CameraFocalPoint);
@@ -528,6 +626,12 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
   this->ErrorMessage.clear();
   this->Modified();
   return 1;
+}
+
+//------------------------------------------------------------------------------
+double vtkHybridScene::GetMaximumSamplesPerRay()
+{
+  return 16777216.0; // 2^24: vtkHybridVolumeRayCastMapper's MaximumSamplesPerRay
 }
 
 //------------------------------------------------------------------------------

@@ -58,15 +58,19 @@
  * - "blend_mode": composite, mip, minip, average, additive (vtkVolumeMapper::*_BLEND).
  *   "interpolation": linear, nearest.
  * - "shading": ambient, diffuse, specular in [0, 1], specular_power in [0, 128].
- * - "camera": view_angle in (0, 180) degrees (vertical, as vtkCamera), parallel_scale > 0.
+ * - "camera": view_angle in [1e-8, 179] degrees (vertical; vtkCamera's range), parallel_scale in
+ *   [1e-18, 1e18], position and focal_point coordinates in [-1e18, 1e18] (so that squared
+ *   distances stay finite in float32), at least 1e-18 apart; view_up is normalized.
  *   "focal_point" left out: the center of the volume's world bounds. "position" left out: the
  *   camera looks at the focal point from -y (from +z when view_up is along y) at the distance at
  *   which vtkRenderer::ResetCamera() would put it for this view angle and the image's aspect
  *   ratio (the bounding sphere fits the view). "parallel_scale" left out: 1.0 when "position" is
  *   given, else the ResetCamera() value (bounding sphere radius, divided by the aspect ratio
  *   when the image is taller than wide). view_up must not be parallel to the view direction.
- * - "image": width and height integers in [1, 16384]; background RGB in [0, 1].
- * - "sampling": sample_distance > 0 in world units; slab_steps integer >= 1 (N of the hybrid
+ * - "image": width and height integers in [1, 16384], at most 2^26 pixels (8192 x 8192);
+ *   background RGB in [0, 1].
+ * - "sampling": sample_distance > 0 in world units, at least the volume's world diagonal / 2^24
+ *   (GetMaximumSamplesPerRay()); slab_steps integer >= 1 (N of the hybrid
  *   mapper, ignored by the others); jitter: true or false.
  *
  * Error messages start with the scene's name (the path given to LoadFile, or "scene" for
@@ -181,6 +185,13 @@ public:
   int GetImageHeight() { return this->ImageHeight; }
   vtkGetVector3Macro(Background, double);
   ///@}
+
+  /**
+   * The most samples a ray may take across the volume (2^24, the hybrid mapper's
+   * MaximumSamplesPerRay, where float step counts stay exact): a "sample_distance" smaller than
+   * the volume's world diagonal / 2^24 is refused by Load*(), for every mapper.
+   */
+  static double GetMaximumSamplesPerRay();
 
   ///@{
   /**

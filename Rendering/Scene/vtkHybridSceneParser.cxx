@@ -94,6 +94,12 @@ std::string Shown(const Json& value)
   return text;
 }
 
+// A key as a message shows it: at most 60 characters (a key may be a megabyte long).
+std::string Cut(const std::string& key)
+{
+  return key.size() <= 60 ? key : key.substr(0, 57) + "...";
+}
+
 std::string Join(const std::string& path, const std::string& key)
 {
   return path.empty() ? key : path + "." + key;
@@ -151,7 +157,7 @@ void CheckKeys(const Json& object, const std::string& path, const std::vector<st
         best = candidate;
       }
     }
-    std::string message = "unknown key " + Quote(Join(path, key));
+    std::string message = "unknown key " + Quote(Cut(Join(path, key)));
     if (!best.empty())
     {
       message += " (did you mean " + Quote(best) + "?)";
@@ -388,7 +394,7 @@ Json ParseJson(const std::string& text)
   }
   if (!duplicate.empty())
   {
-    Fail("duplicate key " + Quote(duplicate));
+    Fail("duplicate key " + Quote(Cut(duplicate)));
   }
   return root;
 }
@@ -484,35 +490,47 @@ void ParseShading(const Json& shading, vtkHybridSceneDescription& spec)
   }
 }
 
+// Camera lengths (coordinates, parallel scale) are at most 1e18 in magnitude, so that a
+// distance squared (at most (2e18)^2 = 4e36) stays finite even in float32 (3.4e38), where the
+// GPU computes; 1e300 would overflow to inf and a view direction of 0.
+constexpr double CameraLengthLimit = 1e18;
+
+bool CameraCoordinate(double x)
+{
+  return std::fabs(x) <= CameraLengthLimit;
+}
+
 void ParseCamera(const Json& camera, vtkHybridSceneDescription& spec)
 {
   RequireObject(camera, "camera");
   CheckKeys(camera, "camera",
     { "position", "focal_point", "view_up", "view_angle", "parallel_projection",
       "parallel_scale" });
-  const std::string xyz = "[x, y, z] (3 numbers)";
+  const std::string point = "[x, y, z] (3 numbers in [-1e+18, 1e+18])";
   if (const Json* v = Find(camera, "position"))
   {
     spec.HasPosition = true;
-    GetVector3(*v, "camera.position", xyz, Any, spec.Position);
+    GetVector3(*v, "camera.position", point, CameraCoordinate, spec.Position);
   }
   if (const Json* v = Find(camera, "focal_point"))
   {
     spec.HasFocalPoint = true;
-    GetVector3(*v, "camera.focal_point", xyz, Any, spec.FocalPoint);
+    GetVector3(*v, "camera.focal_point", point, CameraCoordinate, spec.FocalPoint);
   }
   if (const Json* v = Find(camera, "view_up"))
   {
-    GetVector3(*v, "camera.view_up", xyz + " not all 0", Any, spec.ViewUp);
-    if (vtkMath::Norm(spec.ViewUp) == 0.0)
+    const std::string direction = "[x, y, z] (3 numbers) not all 0";
+    GetVector3(*v, "camera.view_up", direction, Any, spec.ViewUp);
+    if (spec.ViewUp[0] == 0.0 && spec.ViewUp[1] == 0.0 && spec.ViewUp[2] == 0.0)
     {
-      Fail("\"camera.view_up\" must be " + xyz + " not all 0, got " + Shown(*v));
+      Fail("\"camera.view_up\" must be " + direction + ", got " + Shown(*v));
     }
   }
   if (const Json* v = Find(camera, "view_angle"))
   {
-    spec.ViewAngle = GetNumber(*v, "camera.view_angle", "a number in (0, 180)",
-      [](double x) { return x > 0.0 && x < 180.0; });
+    // vtkCamera's own range: it clamps SetViewAngle() to [1e-8, 179] without a word.
+    spec.ViewAngle = GetNumber(*v, "camera.view_angle", "a number in [1e-08, 179]",
+      [](double x) { return x >= 1e-8 && x <= 179.0; });
   }
   if (const Json* v = Find(camera, "parallel_projection"))
   {
@@ -521,7 +539,8 @@ void ParseCamera(const Json& camera, vtkHybridSceneDescription& spec)
   if (const Json* v = Find(camera, "parallel_scale"))
   {
     spec.HasParallelScale = true;
-    spec.ParallelScale = GetNumber(*v, "camera.parallel_scale", "a number > 0", Positive);
+    spec.ParallelScale = GetNumber(*v, "camera.parallel_scale", "a number in [1e-18, 1e+18]",
+      [](double x) { return x >= 1.0 / CameraLengthLimit && x <= CameraLengthLimit; });
   }
 }
 
@@ -540,6 +559,14 @@ void ParseImage(const Json& image, vtkHybridSceneDescription& spec)
   if (const Json* v = Find(image, "background"))
   {
     GetVector3(*v, "image.background", "[r, g, b] with values in [0, 1]", InUnit, spec.Background);
+  }
+  // A frame is read back as float RGBA: 2^26 pixels are 1 GiB of it (and of the GL buffers).
+  constexpr long long maximumPixels = 1LL << 26;
+  if (static_cast<long long>(spec.Width) * spec.Height > maximumPixels)
+  {
+    Fail("\"image.width\" x \"image.height\" must be at most " + std::to_string(maximumPixels) +
+      " pixels (8192 x 8192), got " + std::to_string(spec.Width) + " x " +
+      std::to_string(spec.Height));
   }
 }
 

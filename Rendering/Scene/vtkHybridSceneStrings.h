@@ -11,10 +11,39 @@
 
 namespace vtkHybridSceneStrings
 {
-// "text" in double quotes, as keys and names appear in messages.
+// "text" in double quotes, as keys and names appear in messages; control characters (a key
+// may hold "\n") are written as JSON escapes, so that a message stays one line.
 inline std::string Quote(const std::string& text)
 {
-  return "\"" + text + "\"";
+  std::string quoted = "\"";
+  for (const char c : text)
+  {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '\n')
+    {
+      quoted += "\\n";
+    }
+    else if (c == '\r')
+    {
+      quoted += "\\r";
+    }
+    else if (c == '\t')
+    {
+      quoted += "\\t";
+    }
+    else if (u < 0x20 || u == 0x7f)
+    {
+      const char* hex = "0123456789abcdef";
+      quoted += "\\u00";
+      quoted += hex[u >> 4];
+      quoted += hex[u & 15];
+    }
+    else
+    {
+      quoted += c;
+    }
+  }
+  return quoted + "\"";
 }
 
 // A number as it appears in messages: up to 10 significant digits.

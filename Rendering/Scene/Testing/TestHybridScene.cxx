@@ -347,14 +347,14 @@ void TestErrors(const std::string& dir)
   ExpectError(Scene("sphere.vti", R"("camera": {"fov": 30})"), dir, "unknown key \"camera.fov\"");
   // Types and ranges.
   ExpectError(Scene("sphere.vti", R"("camera": {"view_angle": "abc"})"), dir,
-    "\"camera.view_angle\" must be a number in (0, 180), got \"abc\"");
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got \"abc\"");
   ExpectError(Scene("sphere.vti", R"("camera": {"view_angle": 180})"), dir,
-    "\"camera.view_angle\" must be a number in (0, 180), got 180");
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got 180");
   ExpectError(Scene("sphere.vti", R"("camera": {"position": [1, 2]})"), dir,
-    "\"camera.position\" must be [x, y, z] (3 numbers), got [1,2]");
+    "\"camera.position\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1,2]");
   ExpectError(Scene("sphere.vti", R"("camera": {"view_up": [0, 0, 0]})"), dir, "\"camera.view_up\" must be");
   ExpectError(Scene("sphere.vti", R"("camera": {"parallel_scale": 0})"), dir,
-    "\"camera.parallel_scale\" must be a number > 0, got 0");
+    "\"camera.parallel_scale\" must be a number in [1e-18, 1e+18], got 0");
   ExpectError(Scene("sphere.vti", R"("camera": {"parallel_projection": 1})"), dir,
     "\"camera.parallel_projection\" must be true or false, got 1");
   ExpectError(Scene("sphere.vti", R"("camera": {"position": [1, 2, 3], "focal_point": [1, 2, 3]})"),
@@ -444,7 +444,7 @@ void TestErrors(const std::string& dir)
     WriteText(dir + "/bad.json", "{\"volume\": {\"file\": \"sphere.vti\"},\n \"camera\": {\"view_angle\": \"abc\"}}");
     CHECK(scene->LoadFile((dir + "/bad.json").c_str()) == 0);
     CHECK(std::string(scene->GetErrorMessage()) ==
-      dir + "/bad.json: \"camera.view_angle\" must be a number in (0, 180), got \"abc\"");
+      dir + "/bad.json: \"camera.view_angle\" must be a number in [1e-08, 179], got \"abc\"");
     // A failure clears what a success loaded.
     WriteText(dir + "/good.json", Scene("sphere.vti"));
     CHECK(scene->LoadFile((dir + "/good.json").c_str()) == 1);

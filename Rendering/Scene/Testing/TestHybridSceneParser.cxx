@@ -158,16 +158,16 @@ void TestErrors()
   ExpectError(R"({"volume": {"file": 3}})", "\"volume.file\" must be a non-empty string, got 3");
   ExpectError(R"({"volume": {"file": "a.vti", "array": 1}})", "\"volume.array\" must be a non-empty string, got 1");
   ExpectError(With(R"("camera": {"view_angle": "abc"})"),
-    "\"camera.view_angle\" must be a number in (0, 180), got \"abc\"");
-  ExpectError(With(R"("camera": {"view_angle": 180})"), "\"camera.view_angle\" must be a number in (0, 180), got 180");
-  ExpectError(With(R"("camera": {"view_angle": 0})"), "\"camera.view_angle\" must be a number in (0, 180), got 0");
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got \"abc\"");
+  ExpectError(With(R"("camera": {"view_angle": 180})"), "\"camera.view_angle\" must be a number in [1e-08, 179], got 180");
+  ExpectError(With(R"("camera": {"view_angle": 0})"), "\"camera.view_angle\" must be a number in [1e-08, 179], got 0");
   ExpectError(With(R"("camera": {"position": [1, 2]})"),
-    "\"camera.position\" must be [x, y, z] (3 numbers), got [1,2]");
+    "\"camera.position\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1,2]");
   ExpectError(With(R"("camera": {"focal_point": [1, 2, "x"]})"),
-    "\"camera.focal_point\" must be [x, y, z] (3 numbers), got [1,2,\"x\"]");
+    "\"camera.focal_point\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1,2,\"x\"]");
   ExpectError(With(R"("camera": {"view_up": [0, 0, 0]})"),
     "\"camera.view_up\" must be [x, y, z] (3 numbers) not all 0, got [0,0,0]");
-  ExpectError(With(R"("camera": {"parallel_scale": 0})"), "\"camera.parallel_scale\" must be a number > 0, got 0");
+  ExpectError(With(R"("camera": {"parallel_scale": 0})"), "\"camera.parallel_scale\" must be a number in [1e-18, 1e+18], got 0");
   ExpectError(With(R"("camera": {"parallel_projection": 1})"),
     "\"camera.parallel_projection\" must be true or false, got 1");
   ExpectError(With(R"("image": {"width": 0})"), "\"image.width\" must be an integer in [1, 16384], got 0");
@@ -247,7 +247,7 @@ void TestShownValues()
       sixtyOne.substr(0, 57) + "...");
   // Objects: keys quoted, compact separators.
   ExpectError(With(R"("camera": {"view_angle": {"a": [1, {"b": null}], "c": true}})"),
-    "\"camera.view_angle\" must be a number in (0, 180), got {\"a\":[1,{\"b\":null}],\"c\":true}");
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got {\"a\":[1,{\"b\":null}],\"c\":true}");
 }
 
 // 100,000 nested arrays or objects: the parser is iterative, and so must every message that
@@ -270,7 +270,7 @@ void TestDeepNesting()
     shownObjects += "{\"a\":";
   }
   ExpectError(With("\"camera\": {\"view_angle\": " + objects + "}"),
-    "\"camera.view_angle\" must be a number in (0, 180), got " + shownObjects.substr(0, 57) + "...");
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got " + shownObjects.substr(0, 57) + "...");
   // Unclosed: a syntax error, not a crash.
   ExpectError(std::string(depth, '['), "invalid JSON: parse error", true);
 }

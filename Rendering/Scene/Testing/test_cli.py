@@ -265,7 +265,7 @@ BAD_CASES = {
         1, 'unknown key "transfer_function.colour"'),
     "wrong type": (lambda t, d: ([write(t / "s.json", json.dumps(
         scene_dict(volume=str(d / "ball.vti"), camera={"view_angle": "abc"})))], None, None),
-        1, '"camera.view_angle" must be a number in (0, 180), got "abc"'),
+        1, '"camera.view_angle" must be a number in [1e-08, 179], got "abc"'),
     "bad range": (lambda t, d: ([write(t / "s.json", json.dumps(
         scene_dict(volume=str(d / "ball.vti"), image={"width": 0})))], None, None),
         1, '"image.width" must be an integer in [1, 16384], got 0'),
