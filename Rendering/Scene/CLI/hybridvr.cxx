@@ -47,10 +47,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <exception>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <sys/stat.h>
@@ -114,6 +116,12 @@ char TempImagePath[4096] = "";
 char TempStatsPath[4096] = "";
 const char* Stage = "starting";
 
+// While the files are written, SIGINT and SIGTERM only set PendingSignal: the image writer
+// keeps temporary files of its own that only it knows, so it is let finish, and WriteFiles()
+// then removes what was written and dies of the signal (ThrowIfInterrupted).
+volatile std::sig_atomic_t Writing = 0;
+volatile std::sig_atomic_t PendingSignal = 0;
+
 void WriteAll(int fd, const char* text)
 {
   size_t left = std::strlen(text);
@@ -129,8 +137,26 @@ void WriteAll(int fd, const char* text)
   }
 }
 
+// Dies of `sig` as if it had not been caught (the conventional status: a shell shows 128 + sig,
+// 130 for SIGINT and 143 for SIGTERM). Async-signal-safe.
+[[noreturn]] void DieOfSignal(int sig)
+{
+  std::signal(sig, SIG_DFL);
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, sig);
+  ::sigprocmask(SIG_UNBLOCK, &set, nullptr);
+  ::raise(sig);
+  ::_exit(128 + sig);
+}
+
 extern "C" void hybridvrSignalHandler(int sig)
 {
+  if ((sig == SIGINT || sig == SIGTERM) && Writing)
+  {
+    PendingSignal = sig;
+    return;
+  }
   if (TempImagePath[0])
   {
     ::unlink(TempImagePath);
@@ -150,7 +176,11 @@ extern "C" void hybridvrSignalHandler(int sig)
     : sig == SIGILL                ? " (illegal instruction)\n"
                                    : "\n";
   WriteAll(ErrorFd, name);
-  ::_exit(sig == SIGINT || sig == SIGTERM ? 130 : 1);
+  if (sig == SIGINT || sig == SIGTERM)
+  {
+    DieOfSignal(sig);
+  }
+  ::_exit(1);
 }
 
 std::string OneLine(const std::string& text)
@@ -311,6 +341,19 @@ void CheckWritable(const std::string& path, const char* what)
   if (fs::is_directory(p, ec))
   {
     throw RunError(std::string(what) + " " + path + " is a folder");
+  }
+  // The file is replaced by rename(): a device (/dev/null, as root) or a FIFO would be replaced
+  // by a regular file. Only regular files are written over.
+  struct stat existing;
+  if (::stat(p.c_str(), &existing) == 0 && !S_ISREG(existing.st_mode))
+  {
+    throw RunError(std::string(what) + " " + path + " is not a regular file (" +
+      (S_ISCHR(existing.st_mode)    ? "a character device"
+        : S_ISBLK(existing.st_mode) ? "a block device"
+        : S_ISFIFO(existing.st_mode) ? "a FIFO"
+        : S_ISSOCK(existing.st_mode) ? "a socket"
+                                     : "not a file") +
+      "); hybridvr writes regular files only");
   }
   if (!fs::exists(dir, ec))
   {
@@ -493,6 +536,8 @@ Frame RenderWithWindow(vtkHybridScene* scene, const Options& options,
   return frame;
 }
 
+double SampleDistanceUsed(vtkHybridScene* scene, const Frame& frame);
+
 //------------------------------------------------------------------------------
 Json Statistics(const Options& options, vtkHybridScene* scene, const WindowInfo& info,
   const Frame& frame)
@@ -548,6 +593,7 @@ Json Statistics(const Options& options, vtkHybridScene* scene, const WindowInfo&
   stats["array"] = scene->GetArrayName();
   stats["blend_mode"] = scene->GetBlendModeName();
   stats["sample_distance"] = scene->GetSampleDistance();
+  stats["sample_distance_used"] = SampleDistanceUsed(scene, frame);
   stats["slab_steps"] = stats.contains("slab_steps") ? stats["slab_steps"] : Json(scene->GetSlabSteps());
   stats["camera"] = frame.CameraUsed;
   stats["hybridvr_version"] = HYBRIDVR_VERSION;
@@ -600,15 +646,51 @@ void CheckOutputs(const Options& options)
 #endif
 }
 
+void RemoveTemporaries();
+
+// A SIGINT or SIGTERM that came while the files were written: remove them, say so, die of it.
+void ThrowIfInterrupted()
+{
+  const int sig = PendingSignal;
+  if (!sig)
+  {
+    return;
+  }
+  RemoveTemporaries();
+  WriteAll(ErrorFd, "hybridvr: error: interrupted while ");
+  WriteAll(ErrorFd, Stage);
+  WriteAll(ErrorFd, "\n");
+  DieOfSignal(sig);
+}
+
+// While it lives, SIGINT and SIGTERM wait for ThrowIfInterrupted() (see PendingSignal).
+class ScopedDeferSignals
+{
+public:
+  ScopedDeferSignals() { Writing = 1; }
+  ~ScopedDeferSignals()
+  {
+    Writing = 0;
+    if (PendingSignal && !std::uncaught_exceptions())
+    {
+      ThrowIfInterrupted();
+    }
+  }
+  ScopedDeferSignals(const ScopedDeferSignals&) = delete;
+  void operator=(const ScopedDeferSignals&) = delete;
+};
+
 // The files: temporary names first (removed by the signal handler if the process dies),
 // renamed when both are complete.
 void WriteFiles(
   const Options& options, vtkHybridScene* scene, const WindowInfo& info, const Frame& frame)
 {
+  ScopedDeferSignals deferred;
   Stage = "writing the image";
   const std::string tempImage = TempName(options.Output);
   std::snprintf(TempImagePath, sizeof(TempImagePath), "%s", tempImage.c_str());
   WriteImage(frame, tempImage, options, info, frame.CameraUsed);
+  ThrowIfInterrupted();
   std::string tempStats;
   if (!options.Stats.empty())
   {
@@ -623,6 +705,7 @@ void WriteFiles(
       throw RunError("cannot write " + options.Stats + ": " + std::strerror(errno));
     }
   }
+  ThrowIfInterrupted();
   Stage = "renaming the files";
   if (std::rename(tempImage.c_str(), options.Output.c_str()) != 0)
   {
@@ -638,6 +721,36 @@ void WriteFiles(
       throw RunError("cannot write " + options.Stats + ": " + why);
     }
     TempStatsPath[0] = '\0';
+  }
+}
+
+// The sample distance a frame used, where the mapper says (the hybrid mapper raises it for a
+// frame that would take more than its MaximumSamplesPerFrame); the scene's otherwise.
+double SampleDistanceUsed(vtkHybridScene* scene, const Frame& frame)
+{
+  const auto it = frame.Statistics.find("sample_distance");
+  if (frame.Statistics.is_object() && it != frame.Statistics.end() && it->is_number())
+  {
+    return it->get<double>();
+  }
+  return scene->GetSampleDistance();
+}
+
+// One line on stderr when the frame was sampled more coarsely than the scene asked: the image
+// is written, but the user is told what it used.
+void WarnIfSamplingRaised(vtkHybridScene* scene, const Frame& frame)
+{
+  const double wanted = scene->GetSampleDistance();
+  const double used = SampleDistanceUsed(scene, frame);
+  if (used > wanted * (1.0 + 1e-9))
+  {
+    std::ostringstream line;
+    line.precision(6);
+    line << "hybridvr: warning: \"sampling.sample_distance\" " << wanted
+         << " exceeds the mapper's sample limit per frame (MaximumSamplesPerFrame); the frame "
+            "used "
+         << used << "\n";
+    WriteAll(ErrorFd, line.str().c_str());
   }
 }
 
@@ -664,6 +777,7 @@ void Render(const Options& options)
   {
     throw RunError("rendering produced no image");
   }
+  WarnIfSamplingRaised(scene, frame);
   WriteFiles(options, scene, info, frame);
   messages->Uninstall();
 }
@@ -794,6 +908,10 @@ int RenderAndReport(const Options& options)
     RemoveTemporaries();
     PrintError(e.what());
     status = 1;
+  }
+  if (PendingSignal)
+  {
+    DieOfSignal(PendingSignal); // a signal deferred while writing, then the write failed
   }
   vtkOutputWindow::SetInstance(nullptr);
   return status;
