@@ -87,6 +87,11 @@ if (HYBRIDVR_WRAP_PYTHON)
 endif ()
 
 add_subdirectory(Rendering/Scene/CLI)
+# libFuzzer targets (clang only, off by default): Testing/Fuzz/README.md.
+option(HYBRIDVR_BUILD_FUZZERS "Build the libFuzzer targets of the scene layer (clang)" OFF)
+if (HYBRIDVR_BUILD_FUZZERS)
+  add_subdirectory(Testing/Fuzz)
+endif ()
 add_subdirectory(Plugin)
 if (BUILD_TESTING)
   add_subdirectory(Testing)
