@@ -11,6 +11,7 @@ PKGS=(
   python3-numpy python3-pytest python3-matplotlib
   libvolpack1-dev mricron-data      # real volumes (brainsmall, Colin27)
   python3-pip
+  clang-14 libclang-rt-14-dev       # libFuzzer: the suite's short fuzz run (Testing/Fuzz)
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -77,9 +77,8 @@ std::string ReadTextFile(const std::string& path)
   }
   if (vtkHybridSceneFiles::Size(path) > MaximumSceneBytes)
   {
-    Fail("the scene file " + path + " is larger than the limit of " +
-      vtkHybridSceneFiles::Bytes(static_cast<double>(MaximumSceneBytes)) + " (" +
-      vtkHybridSceneFiles::Bytes(static_cast<double>(vtkHybridSceneFiles::Size(path))) + ")");
+    Fail("the scene file " + path + " holds " + std::to_string(vtkHybridSceneFiles::Size(path)) +
+      " bytes, more than the limit of " + std::to_string(MaximumSceneBytes) + " (16 MiB)");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in)
@@ -607,8 +606,8 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
     // 4. The camera, its defaults resolved against the volume's world bounds.
     double bounds[6];
     this->GetWorldBounds(bounds);
-    CheckSamplesPerRay(spec.SampleDistance, bounds);
     const ResolvedCamera camera = ResolveCamera(spec, bounds);
+    CheckSamplesPerRay(spec.SampleDistance, bounds);
     std::copy(camera.Position, camera.Position + 3, this->CameraPosition);
     std::copy(camera.FocalPoint, camera.FocalPoint + 3, this->CameraFocalPoint);
     std::copy(camera.ViewUp, camera.ViewUp + 3, this->CameraViewUp);

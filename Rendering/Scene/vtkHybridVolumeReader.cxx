@@ -24,6 +24,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -46,7 +47,6 @@ namespace fs = std::filesystem;
 using vtkHybridSceneFiles::Bytes;
 using vtkHybridSceneStrings::EndsWith;
 using vtkHybridSceneStrings::Lower;
-using vtkHybridSceneStrings::Number;
 
 // Why a file of a known format cannot be read: Read() puts "cannot read volume PATH: " in front.
 struct Unreadable : public std::runtime_error
@@ -614,9 +614,60 @@ std::vector<std::string> MetaImageDataFiles(const std::string& path)
   return {};
 }
 
-// MetaImage: the files that the header names must be regular files.
+// MetaImage: MetaIO reads as many values for a field as "NDims" says (NDims^2 for
+// TransformMatrix): an NDims of 10^50 kept vtkMetaImageReader's information pass busy for ever
+// (found by the fuzzer). NDims must be in [1, 10] (MetaIO's own maximum), DimSize that many
+// integers in [1, 2^31 - 1], ElementNumberOfChannels in [1, 1024]; and the files that the
+// header names must be regular files.
 void CheckMetaImageHeader(const std::string& path)
 {
+  long long dimensions = 0;
+  for (const std::string& raw : HeaderLines(path, 1 << 20))
+  {
+    const std::string line = Trim(raw);
+    const size_t eq = line.find('=');
+    if (eq == std::string::npos)
+    {
+      continue;
+    }
+    const std::string key = Trim(line.substr(0, eq));
+    const std::vector<std::string> words = Words(line.substr(eq + 1));
+    long long value = 0;
+    if (key == "NDims")
+    {
+      if (words.size() != 1 || !IsInteger(words[0], value) || value < 1 || value > 10)
+      {
+        throw Unreadable("its MetaImage header's NDims must be an integer in [1, 10], got \"" +
+          Trim(line.substr(eq + 1)).substr(0, 40) + "\"");
+      }
+      dimensions = value;
+    }
+    else if (key == "DimSize")
+    {
+      bool good = dimensions > 0 && static_cast<long long>(words.size()) == dimensions;
+      for (size_t i = 0; good && i < words.size(); ++i)
+      {
+        good = IsInteger(words[i], value) && value >= 1 && value <= VTK_INT_MAX;
+      }
+      if (!good)
+      {
+        throw Unreadable("its MetaImage header's DimSize must follow NDims with NDims integers in "
+                         "[1, 2147483647], got \"" + Trim(line.substr(eq + 1)).substr(0, 40) + "\"");
+      }
+    }
+    else if (key == "ElementNumberOfChannels")
+    {
+      if (words.size() != 1 || !IsInteger(words[0], value) || value < 1 || value > 1024)
+      {
+        throw Unreadable("its MetaImage header's ElementNumberOfChannels must be an integer in "
+                         "[1, 1024], got \"" + Trim(line.substr(eq + 1)).substr(0, 40) + "\"");
+      }
+    }
+    else if (key == "ElementDataFile")
+    {
+      break; // the header's last line; binary data may follow (.mha)
+    }
+  }
   RequireRegularFiles(MetaImageDataFiles(path));
 }
 
@@ -651,28 +702,47 @@ void CheckNIfTIHeader(const std::string& path)
     throw Unreadable("its NIfTI header is cut short (" + std::to_string(std::max(got, 0)) +
       " of at least 348 bytes)");
   }
+  // NIfTI-2 by its magic or its size; the byte order from dim[0] (as the standard says), and
+  // sizeof_hdr must agree with both. A file with neither a NIfTI magic nor a NIfTI size is left
+  // to CanReadFile(). (A magic with a wrong size crashed vtkNIFTIImageReader: found by the
+  // fuzzer.)
   const int32_t size = FromBytes<int32_t>(header, false);
-  const int32_t swapped = FromBytes<int32_t>(header, true);
-  const bool swap = size != 348 && size != 540;
-  const int32_t version = swap ? swapped : size;
-  if (version != 348 && version != 540)
+  const int32_t swappedSize = FromBytes<int32_t>(header, true);
+  const bool magic1 = std::memcmp(header + 344, "n+1", 4) == 0 || std::memcmp(header + 344, "ni1", 4) == 0;
+  const bool magic2 = std::memcmp(header + 4, "n+2", 4) == 0 || std::memcmp(header + 4, "ni2", 4) == 0;
+  auto isSize = [](int32_t n) { return n == 348 || n == 540; };
+  if (!magic1 && !magic2 && !isSize(size) && !isSize(swappedSize))
   {
-    return; // not NIfTI: CanReadFile() says so
+    return;
   }
+  const int32_t version = (magic2 || size == 540 || swappedSize == 540) ? 540 : 348;
   if (version == 540 && got < 540)
   {
     throw Unreadable("its NIfTI-2 header is cut short (" + std::to_string(got) + " of 540 bytes)");
   }
+  auto dimension = [&](int i, bool swapped) -> long long {
+    return version == 348 ? FromBytes<int16_t>(header + 40 + 2 * i, swapped)
+                          : FromBytes<int64_t>(header + 16 + 8 * i, swapped);
+  };
+  bool swap = false;
+  if (dimension(0, false) < 1 || dimension(0, false) > 7)
+  {
+    swap = true;
+    if (dimension(0, true) < 1 || dimension(0, true) > 7)
+    {
+      throw Unreadable("its NIfTI header's dim[0] (the number of dimensions) must be in [1, 7], "
+                       "got " + std::to_string(dimension(0, false)));
+    }
+  }
+  if (FromBytes<int32_t>(header, swap) != version)
+  {
+    throw Unreadable("its NIfTI header's sizeof_hdr is " +
+      std::to_string(FromBytes<int32_t>(header, swap)) + ", not " + std::to_string(version));
+  }
   long long dims[8];
   for (int i = 0; i < 8; ++i)
   {
-    dims[i] = version == 348 ? FromBytes<int16_t>(header + 40 + 2 * i, swap)
-                             : FromBytes<int64_t>(header + 16 + 8 * i, swap);
-  }
-  if (dims[0] < 1 || dims[0] > 7)
-  {
-    throw Unreadable("its NIfTI header's dim[0] (the number of dimensions) must be in [1, 7], "
-                     "got " + std::to_string(dims[0]));
+    dims[i] = dimension(i, swap);
   }
   for (int i = 1; i <= dims[0]; ++i)
   {
@@ -753,7 +823,9 @@ void CheckLegacyCounts(const std::string& path)
     }
     if (values > bound)
     {
-      throw Unreadable("its line \"" + line + "\" declares " + Number(values) +
+      char count[64];
+      std::snprintf(count, sizeof(count), "%.0f", values);
+      throw Unreadable("its line \"" + line + "\" declares " + count +
         " values, more than a file of " + Bytes(static_cast<double>(fileBytes)) + " can hold");
     }
   }

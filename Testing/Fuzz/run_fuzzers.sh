@@ -7,6 +7,7 @@
 #   --build DIR   the fuzz build folder (default: build-fuzz at the top of the tree); configured
 #                 with clang-14 and -DHYBRIDVR_BUILD_FUZZERS=ON when it has no build yet
 #   --out DIR     where the grown corpora, the logs and any crash inputs go (default DIR/runs)
+#   --seed N      libFuzzer's -seed (default: random; the suite's short run uses 1)
 #   --coverage    afterwards, replay each corpus through the *Coverage twin and print
 #                 llvm-cov's report of the fuzzed sources
 #   TARGET        hybridvrFuzzSceneParser and/or hybridvrFuzzVolumeReader (default both)
@@ -19,6 +20,7 @@ SECONDS_PER_TARGET=60
 BUILD="$ROOT/build-fuzz"
 OUT=""
 COVERAGE=0
+SEED=()
 TARGETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -26,7 +28,8 @@ while [ $# -gt 0 ]; do
     --build) BUILD="$2"; shift 2 ;;
     --out) OUT="$2"; shift 2 ;;
     --coverage) COVERAGE=1; shift ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --seed) SEED=(-seed="$2"); shift 2 ;;
+    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
     hybridvrFuzz*) TARGETS+=("$1"); shift ;;
     *) echo "run_fuzzers.sh: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -82,7 +85,7 @@ for target in "${TARGETS[@]}"; do
   log="$OUT/$target.log"
   echo "run_fuzzers.sh: $target for ${SECONDS_PER_TARGET} s (corpus $corpus, log $log)"
   set +e
-  nice -n 19 "$BUILD/Testing/Fuzz/$target" "$corpus" "${extra[@]}" \
+  nice -n 19 "$BUILD/Testing/Fuzz/$target" "$corpus" "${extra[@]}" "${SEED[@]}" \
     -max_total_time="$SECONDS_PER_TARGET" -timeout=30 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$OUT/crash-$target-" >"$log" 2>&1
   rc=$?

@@ -56,3 +56,15 @@ hybridvr_add_python_test(
   FILE    "${CMAKE_CURRENT_SOURCE_DIR}/test_cli.py"
   LABELS  scene;cli
   TIMEOUT 300)
+
+# A short libFuzzer run (30 s per target, fixed seed) of the scene parser and the volume readers,
+# replaying the seed corpus first (every input that ever crashed them is in it), in a fuzz
+# build of its own under this build folder. Needs clang-14 and libclang-rt-14-dev
+# (Utilities/setup.sh installs them); SKIP (exit 125) where they are missing.
+add_test(NAME TestHybridSceneFuzzShort
+  COMMAND bash "${HYBRIDVR_SOURCE_DIR}/Testing/Fuzz/run_fuzzers.sh" --seconds 30 --seed 1
+    --build "${CMAKE_BINARY_DIR}/Testing/FuzzBuild" --out "${HYBRIDVR_TEMP_DIR}/fuzz")
+set_tests_properties(TestHybridSceneFuzzShort PROPERTIES
+  SKIP_RETURN_CODE 125
+  TIMEOUT 1200
+  LABELS "scene;fuzz")

@@ -28,6 +28,8 @@
 #include <filesystem>
 #include <iostream>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <vector>
 
 namespace
@@ -453,6 +455,88 @@ void TestErrors(const std::string& dir)
     CHECK(scene->GetVolumeData() == nullptr && scene->GetVolumeProperty() == nullptr);
   }
 }
+// The limits of Rendering/Scene/README.md ("Resource limits") that need the volume, and the
+// camera values that used to give the wrong message (a position at 1e300 reported "view_up must
+// not be parallel").
+void TestLimits(const std::string& dir)
+{
+  // Camera coordinates within 1e18; view_up any finite non-zero vector (normalized here).
+  ExpectError(Scene("sphere.vti", R"("camera": {"position": [1e300, 0, 0]})"), dir,
+    "\"camera.position\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1e+300,0,0]");
+  ExpectError(Scene("sphere.vti", R"("camera": {"focal_point": [0, -1e19, 0]})"), dir,
+    "\"camera.focal_point\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [0,-1e+19,0]");
+  ExpectError(Scene("sphere.vti", R"("camera": {"parallel_scale": 1e300})"), dir,
+    "\"camera.parallel_scale\" must be a number in [1e-18, 1e+18], got 1e+300");
+  ExpectError(Scene("sphere.vti", R"("camera": {"position": [0, -1e-19, 0], "focal_point": [0, 0, 0]})"),
+    dir, "\"camera.position\" must be at least 1e-18 away from \"camera.focal_point\" (it is 1e-19 away)");
+  ExpectError(Scene("sphere.vti", R"("camera": {"view_angle": 179.5})"), dir,
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got 179.5");
+  {
+    vtkNew<vtkHybridScene> scene;
+    CHECK(scene->LoadString(Scene("sphere.vti",
+      R"("camera": {"position": [1e17, 0, 0], "focal_point": [0, 0, 0], "view_up": [0, 1e-300, 1e-300]})")
+        .c_str(), dir.c_str()) == 1);
+    CHECK(Near(scene->GetCameraViewUp()[1], std::sqrt(0.5)) && Near(scene->GetCameraViewUp()[2], std::sqrt(0.5)));
+    CHECK(scene->LoadString(Scene("sphere.vti",
+      R"("camera": {"position": [0, -100, 0], "view_up": [1e300, 0, 1e300]})").c_str(), dir.c_str()) == 1);
+    CHECK(Near(scene->GetCameraViewUp()[0], std::sqrt(0.5)));
+    for (const char* angle : { "1e-08", "179" })
+    {
+      CHECK(scene->LoadString(
+        Scene("sphere.vti", std::string(R"("camera": {"view_angle": )") + angle + "}").c_str(),
+        dir.c_str()) == 1);
+    }
+    // The default position for a tiny view angle stays a finite, usable camera.
+    double p[3];
+    scene->GetCameraPosition(p);
+    CHECK(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]));
+  }
+  // A volume placed beyond the camera's range.
+  ExpectError(Scene("sphere.vti", R"("volume_matrix": [2e17,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1])"), dir,
+    "the volume's world bounds [2e+17, 1.7e+18] x [2, 17] x [3, 33] go beyond the camera's limit of "
+    "1e+18 (origin, spacing or \"volume_matrix\" too large)");
+  ExpectError(Scene("sphere.vti", R"("volume_matrix": [1e17,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1])"), dir,
+    "the default \"camera.position\" [4.75e+17, -1.448888739e+18, 18] goes beyond the camera's "
+    "limit of 1e+18 (give \"camera.position\", or a larger \"camera.view_angle\" than 30)");
+
+  // Samples per ray: the sphere's world diagonal is sqrt(7.5^2 + 15^2 + 30^2) = 34.37.
+  CHECK(vtkHybridScene::GetMaximumSamplesPerRay() == 16777216.0);
+  ExpectError(Scene("sphere.vti", R"("sampling": {"sample_distance": 1e-6})"), dir,
+    "\"sampling.sample_distance\" 1e-06 asks for up to 34369317.71 samples per ray across the "
+    "volume (its diagonal is 34.36931771); the limit is 16777216 samples per ray: use at least "
+    "2.048570973e-06");
+  {
+    vtkNew<vtkHybridScene> scene;
+    CHECK(scene->LoadString(
+      Scene("sphere.vti", R"("sampling": {"sample_distance": 2.1e-6})").c_str(), dir.c_str()) == 1);
+  }
+
+  // Scene files that are not regular files are refused before they are opened (a FIFO would
+  // block this test until its timeout); so is one larger than 16 MiB.
+  vtkNew<vtkHybridScene> scene;
+  CHECK(::mkfifo((dir + "/fifo.json").c_str(), 0600) == 0);
+  CHECK(scene->LoadFile((dir + "/fifo.json").c_str()) == 0);
+  CHECK(std::string(scene->GetErrorMessage()) ==
+    "the scene is not a regular file: " + dir + "/fifo.json (a FIFO)");
+  CHECK(scene->LoadFile("/dev/zero") == 0);
+  CHECK(std::string(scene->GetErrorMessage()) ==
+    "the scene is not a regular file: /dev/zero (a character device)");
+  CHECK(::symlink("/dev/urandom", (dir + "/random.json").c_str()) == 0);
+  CHECK(scene->LoadFile((dir + "/random.json").c_str()) == 0);
+  CHECK(std::string(scene->GetErrorMessage()) == "the scene is not a regular file: " + dir +
+      "/random.json (a link to /dev/urandom, a character device)");
+  WriteText(dir + "/big.json", Scene("sphere.vti") + std::string(16 * 1024 * 1024, ' '));
+  CHECK(scene->LoadFile((dir + "/big.json").c_str()) == 0);
+  CHECK(std::string(scene->GetErrorMessage()) == "the scene file " + dir + "/big.json holds " +
+      std::to_string(Scene("sphere.vti").size() + 16 * 1024 * 1024) +
+      " bytes, more than the limit of 16777216 (16 MiB)");
+
+  // A huge volume in a scene: the reader's limit, named in the scene's message.
+  WriteText(dir + "/huge.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\n"
+                                "encoding: raw\ndata file: sphere.raw\n");
+  ExpectError(Scene("huge.nhdr"), dir, "huge.nhdr: its 100000 x 100000 x 100000 voxels of 1 byte "
+    "need 909.5 TiB, more than the volume size limit of ");
+}
 } // namespace
 
 int main()
@@ -464,6 +548,7 @@ int main()
   TestEveryKey(dir);
   TestFormats(dir);
   TestErrors(dir);
+  TestLimits(dir);
 
   if (Failures)
   {

@@ -274,6 +274,63 @@ void TestDeepNesting()
   // Unclosed: a syntax error, not a crash.
   ExpectError(std::string(depth, '['), "invalid JSON: parse error", true);
 }
+// The limits of the scene format (Rendering/Scene/README.md, "Resource limits") that the
+// parser checks alone, at their edges.
+void TestLimits()
+{
+  vtkNew<vtkHybridSceneParser> parser;
+  auto accepts = [&](const std::string& rest) {
+    const int ok = parser->Parse(With(rest));
+    if (!ok)
+    {
+      std::cerr << "expected success for " << rest << ", got: " << parser->GetErrorMessage() << "\n";
+      ++Failures;
+    }
+  };
+  // Camera coordinates and parallel scale within 1e18 (a squared distance stays finite in
+  // float32); view angle in vtkCamera's own [1e-8, 179], which it clamps to without a word.
+  accepts(R"("camera": {"position": [1e18, -1e18, 0], "focal_point": [-1e18, 0, 1e18]})");
+  ExpectError(With(R"("camera": {"position": [1.0000001e18, 0, 0]})"),
+    "\"camera.position\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1.0000001e+18,0,0]");
+  ExpectError(With(R"("camera": {"position": [1e300, 0, 0]})"),
+    "\"camera.position\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1e+300,0,0]");
+  ExpectError(With(R"("camera": {"focal_point": [0, 0, -1e300]})"),
+    "\"camera.focal_point\" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [0,0,-1e+300]");
+  accepts(R"("camera": {"view_up": [1e-300, 0, 1e300]})");
+  ExpectError(With(R"("camera": {"view_up": [0, -0.0, 0]})"),
+    "\"camera.view_up\" must be [x, y, z] (3 numbers) not all 0, got [0,-0.0,0]");
+  accepts(R"("camera": {"view_angle": 1e-8})");
+  accepts(R"("camera": {"view_angle": 179})");
+  ExpectError(With(R"("camera": {"view_angle": 9e-9})"),
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got 9e-09");
+  ExpectError(With(R"("camera": {"view_angle": 179.001})"),
+    "\"camera.view_angle\" must be a number in [1e-08, 179], got 179.001");
+  accepts(R"("camera": {"parallel_scale": 1e-18})");
+  accepts(R"("camera": {"parallel_scale": 1e18})");
+  ExpectError(With(R"("camera": {"parallel_scale": 1e-19})"),
+    "\"camera.parallel_scale\" must be a number in [1e-18, 1e+18], got 1e-19");
+  // At most 2^26 pixels (a float RGBA frame of 1 GiB), each side at most 16384.
+  accepts(R"("image": {"width": 8192, "height": 8192})");
+  accepts(R"("image": {"width": 16384, "height": 4096})");
+  ExpectError(With(R"("image": {"width": 8193, "height": 8192})"),
+    "\"image.width\" x \"image.height\" must be at most 67108864 pixels (8192 x 8192), got 8193 x 8192");
+  ExpectError(With(R"("image": {"width": 16384, "height": 16384})"),
+    "\"image.width\" x \"image.height\" must be at most 67108864 pixels (8192 x 8192), got 16384 x 16384");
+}
+
+// Inputs the fuzzer (Testing/Fuzz) found breaking a promise of the parser, kept here.
+void TestFuzzerFindings()
+{
+  // A key holding a newline made a two-line message: keys are escaped as JSON writes them.
+  ExpectError(With(R"("camera": {"view_a\nngle": 30})"),
+    "unknown key \"camera.view_a\\nngle\" (did you mean \"view_angle\"?)");
+  ExpectError(With(R"("camera": {"x\u0001\ty": 30})"), "unknown key \"camera.x\\u0001\\ty\" (known keys:",
+    true);
+  ExpectError(R"({"volume": {"file": "a.vti"}, "a\nb": 1, "a\nb": 2})", "duplicate key \"a\\nb\"");
+  // A key of a megabyte is cut in the message as values are.
+  const std::string key(1 << 20, 'k');
+  ExpectError(With("\"" + key + "\": 1"), "unknown key \"" + key.substr(0, 57) + "...\" (known keys:", true);
+}
 } // namespace
 
 int main()
@@ -283,6 +340,8 @@ int main()
   TestErrors();
   TestShownValues();
   TestDeepNesting();
+  TestLimits();
+  TestFuzzerFindings();
   if (Failures)
   {
     std::cerr << Failures << " check(s) failed\n";

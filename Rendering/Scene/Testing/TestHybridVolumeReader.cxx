@@ -1,6 +1,10 @@
 // TestHybridVolumeReader: the format dispatch of vtkHybridVolumeReader: each format read by its
 // reader (the same sphere in each), the rescaling of NIfTI and DICOM, an unknown extension, a
-// missing file, a broken file of each format, and a reader that throws.
+// missing file, a broken file of each format, and a reader that throws; the volume size limit
+// (headers that declare 10^15 voxels in each format, refused before any allocation); paths that
+// are not regular files (devices, FIFOs, links to them, in DICOM folders and as data files),
+// refused without being opened; and every input the fuzzer (Testing/Fuzz) found crashing or
+// hanging VTK's readers.
 
 #include "vtkHybridVolumeReader.h"
 #include "hybridSceneTestData.h"
@@ -12,7 +16,11 @@
 #include "vtkNew.h"
 #include "vtkPointData.h"
 
+#include <cstdint>
+#include <cstring>
 #include <string>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace
 {
@@ -163,12 +171,237 @@ void TestErrors(const std::string& dir)
     cannot + "/empty_dir: the folder holds no files (a folder volume must be one DICOM series)");
   ExpectError(dir + "/not_dicom", cannot + "/not_dicom: not a readable DICOM series (", true);
 
-  // A header that asks for 10^15 voxels: the reader's allocation throws, the message says which
-  // file failed.
+}
+
+// A NIfTI-1 header (352 bytes: the header and its extension flag) with these dimensions and
+// data type, little endian unless `bigEndian`, followed by `data`.
+std::string NIfTIHeader(const int16_t dims[8], int16_t datatype, int16_t bitpix, bool bigEndian,
+  const std::string& data = std::string())
+{
+  std::string h(352, '\0');
+  auto put = [&](size_t at, const void* value, size_t n) {
+    const unsigned char* b = static_cast<const unsigned char*>(value);
+    for (size_t i = 0; i < n; ++i)
+    {
+      h[at + i] = static_cast<char>(b[bigEndian ? n - 1 - i : i]);
+    }
+  };
+  const int32_t size = 348;
+  put(0, &size, 4);
+  for (int i = 0; i < 8; ++i)
+  {
+    put(40 + 2 * i, &dims[i], 2);
+  }
+  put(70, &datatype, 2);
+  put(72, &bitpix, 2);
+  for (int i = 0; i < 8; ++i)
+  {
+    const float one = 1.0f;
+    put(76 + 4 * i, &one, 4);
+  }
+  const float offset = 352.0f;
+  put(108, &offset, 4);
+  std::memcpy(&h[344], "n+1", 4);
+  return h + data;
+}
+
+// Headers that declare 10^15 voxels, in every format: refused from the header, before any reader
+// allocates (a 6-line .nhdr like this one corrupted the heap in vtkNrrdReader); and the limit
+// itself, exactly.
+void TestSizeLimit(const std::string& dir)
+{
+  const std::string cannot = "cannot read volume " + dir;
+  const std::string limit = ", more than the volume size limit of ";
+  WriteText(dir + "/huge.raw", "x");
   WriteText(dir + "/huge.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 100000 100000 100000\n"
                                "ElementType = MET_UCHAR\nElementDataFile = huge.raw\n");
-  WriteText(dir + "/huge.raw", "x");
-  ExpectError(dir + "/huge.mhd", cannot + "/huge.mhd: ", true);
+  ExpectError(dir + "/huge.mhd",
+    cannot + "/huge.mhd: its 100000 x 100000 x 100000 voxels of 1 byte need 909.5 TiB" + limit, true);
+  WriteText(dir + "/huge.nhdr", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\n"
+                                "encoding: raw\ndata file: huge.raw\n");
+  ExpectError(dir + "/huge.nhdr",
+    cannot + "/huge.nhdr: its 100000 x 100000 x 100000 voxels of 1 byte need 909.5 TiB" + limit, true);
+  WriteText(dir + "/huge.vti",
+    "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"1.0\" "
+    "byte_order=\"LittleEndian\"><ImageData WholeExtent=\"0 99999 0 99999 0 99999\" "
+    "Origin=\"0 0 0\" Spacing=\"1 1 1\"><Piece Extent=\"0 99999 0 99999 0 99999\"><PointData "
+    "Scalars=\"d\"><DataArray type=\"Float32\" Name=\"d\" format=\"ascii\">0</DataArray>"
+    "</PointData></Piece></ImageData></VTKFile>\n");
+  ExpectError(dir + "/huge.vti",
+    cannot + "/huge.vti: its 100000 x 100000 x 100000 voxels of 4 bytes need 3638.0 TiB" + limit,
+    true);
+  WriteText(dir + "/huge.vtk", "# vtk DataFile Version 3.0\nhuge\nASCII\nDATASET STRUCTURED_POINTS\n"
+                               "DIMENSIONS 100000 100000 100000\nSPACING 1 1 1\nORIGIN 0 0 0\n"
+                               "POINT_DATA 1000000000000000\nSCALARS d float\nLOOKUP_TABLE default\n0\n");
+  ExpectError(dir + "/huge.vtk", cannot + "/huge.vtk: its ", true);
+  const int16_t hugeDims[8] = { 3, 30000, 30000, 30000, 1, 1, 1, 1 };
+  WriteText(dir + "/huge.nii", NIfTIHeader(hugeDims, 4, 16, false, "xx"));
+  ExpectError(dir + "/huge.nii",
+    cannot + "/huge.nii: its 30000 x 30000 x 30000 voxels of 2 bytes need 49.1 TiB" + limit, true);
+
+  // The limit: 16^3 floats are 16384 bytes.
+  vtkNew<vtkHybridVolumeReader> reader;
+  CHECK(reader->GetMaximumVolumeBytes() == vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes());
+  const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * ::sysconf(_SC_PAGE_SIZE);
+  CHECK(vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes() > 0 &&
+    vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes() <= 0.5 * memory + 1);
+  reader->SetFileName((dir + "/sphere.vti").c_str());
+  reader->SetMaximumVolumeBytes(16384);
+  CHECK(reader->Read() == 1);
+  reader->SetMaximumVolumeBytes(16383);
+  CHECK(reader->Read() == 0 && reader->GetOutput() == nullptr);
+  const std::string message = reader->GetErrorMessage();
+  if (message != cannot + "/sphere.vti: its 16 x 16 x 16 voxels of 4 bytes need 16.0 KiB, more "
+                 "than the volume size limit of 16.0 KiB (MaximumVolumeBytes)")
+  {
+    std::cerr << "limit message: " << message << "\n";
+    ++Failures;
+  }
+}
+
+// Devices, FIFOs and links to them, as the volume, in a DICOM folder, as a data file: refused
+// from stat() alone. A FIFO that was opened would block this test until its timeout.
+void TestNonRegularFiles(const std::string& dir)
+{
+  const std::string cannot = "cannot read volume " + dir;
+  CHECK(::mkfifo((dir + "/fifo.nrrd").c_str(), 0600) == 0);
+  ExpectError(dir + "/fifo.nrrd", cannot + "/fifo.nrrd: not a regular file (a FIFO)");
+  CHECK(::symlink("/dev/zero", (dir + "/zero.nrrd").c_str()) == 0);
+  ExpectError(dir + "/zero.nrrd",
+    cannot + "/zero.nrrd: not a regular file (a link to /dev/zero, a character device)");
+  CHECK(::symlink("/dev/urandom", (dir + "/random.mhd").c_str()) == 0);
+  ExpectError(dir + "/random.mhd",
+    cannot + "/random.mhd: not a regular file (a link to /dev/urandom, a character device)");
+  ExpectError("/dev/zero", "cannot read volume /dev/zero: not a regular file (a character device)");
+  CHECK(::symlink((dir + "/fifo.nrrd").c_str(), (dir + "/to_fifo.vti").c_str()) == 0);
+  ExpectError(dir + "/to_fifo.vti", cannot + "/to_fifo.vti: not a regular file (a link to " + dir +
+      "/fifo.nrrd, a FIFO)");
+
+  // A DICOM folder: vtkDICOMImageReader opens every file in it.
+  WriteDICOMSeries(dir + "/dicom_fifo", 2);
+  CHECK(::mkfifo((dir + "/dicom_fifo/slice.fifo").c_str(), 0600) == 0);
+  ExpectError(dir + "/dicom_fifo",
+    cannot + "/dicom_fifo: the folder holds slice.fifo, which is not a regular file (a FIFO)");
+
+  // Data files of detached headers.
+  WriteText(dir + "/fifo_data.nhdr",
+    "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: fifo.nrrd\n\n");
+  ExpectError(dir + "/fifo_data.nhdr", cannot + "/fifo_data.nhdr: its data file " + dir +
+      "/fifo.nrrd is not a regular file (a FIFO)");
+  WriteText(dir + "/zero_data.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+                                    "ElementType = MET_UCHAR\nElementDataFile = /dev/zero\n");
+  ExpectError(dir + "/zero_data.mhd",
+    cannot + "/zero_data.mhd: its data file /dev/zero is not a regular file (a character device)");
+  WriteText(dir + "/folder_data.nhdr",
+    "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: empty_dir\n\n");
+  ExpectError(dir + "/folder_data.nhdr",
+    cannot + "/folder_data.nhdr: its data file " + dir + "/empty_dir is a folder, not a file");
+}
+
+// Each input that crashed or hung vtkNrrdReader, vtkNIFTIImageReader or
+// vtkStructuredPointsReader under the fuzzer (their seeds are in Testing/Fuzz/corpus/volume),
+// and the hazards of the same code paths found by reading them.
+void TestFuzzerFindings(const std::string& dir)
+{
+  const std::string cannot = "cannot read volume " + dir;
+  const std::string nrrd = "NRRD0004\ntype: uchar\n";
+  // vtkNrrdReader read through a null stream: a missing file of a pattern, no "sizes", "sizes"
+  // before "dimension".
+  WriteText(dir + "/pattern.nhdr",
+    nrrd + "dimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: slice%02d.raw 1 2 1\n\n");
+  ExpectError(dir + "/pattern.nhdr",
+    cannot + "/pattern.nhdr: its data file " + dir + "/slice01.raw does not exist");
+  WriteText(dir + "/missing_data.nhdr",
+    nrrd + "dimension: 3\nsizes: 2 2 2\nencoding: raw\ndata file: missing.raw\n\n");
+  ExpectError(dir + "/missing_data.nhdr",
+    cannot + "/missing_data.nhdr: its data file " + dir + "/missing.raw does not exist");
+  WriteText(dir + "/no_sizes.nrrd", "NRRDspacings: 0.5 1 2\nencoding: raw\nendian: little\n\nxxxx");
+  ExpectError(dir + "/no_sizes.nrrd", cannot + "/no_sizes.nrrd: its NRRD header has no \"sizes\" field");
+  WriteText(dir + "/no_dimension.nrrd", nrrd + "sizes: 3 2 2\nencoding: raw\n\nxxxxxxxxxxxx");
+  ExpectError(dir + "/no_dimension.nrrd",
+    cannot + "/no_dimension.nrrd: its NRRD header gives \"sizes\" before \"dimension\"");
+  WriteText(dir + "/bad_dimension.nrrd", nrrd + "dimension: -1\nsizes: 2\n\nxx");
+  ExpectError(dir + "/bad_dimension.nrrd", cannot +
+      "/bad_dimension.nrrd: its NRRD header's \"dimension\" must be an integer in [1, 16], got \"-1\"");
+  WriteText(dir + "/few_sizes.nrrd", nrrd + "dimension: 3\nsizes: 2 2\n\nxxxx");
+  ExpectError(dir + "/few_sizes.nrrd", cannot + "/few_sizes.nrrd: its NRRD header's \"sizes\" must be 3 "
+      "integers in [1, 2147483647] (\"dimension\" is 3)");
+  // vtkNrrdReader looped forever: a header whose last line has no newline (a NUL ends it too).
+  WriteText(dir + "/no_newline.nhdr", nrrd + "dimension: 3\nsizes: 2 2 2\nencoding: raw\nendd in");
+  ExpectError(dir + "/no_newline.nhdr",
+    cannot + "/no_newline.nhdr: its NRRD header does not end with a newline");
+  WriteText(dir + "/nul.nrrd", nrrd + "dimension: 3\nsizes: 3 2 1\nendi" + std::string(1, '\0') +
+      "an: little\n\nxxxxxx");
+  ExpectError(dir + "/nul.nrrd", cannot + "/nul.nrrd: its NRRD header holds a NUL byte (at byte 51)");
+  // vtkNrrdReader read word 0 of an empty "data file", ran snprintf on the pattern, looped on a
+  // step of 0.
+  WriteText(dir + "/empty_data.nhdr", nrrd + "dimension: 3\nsizes: 2 2 2\ndata file: \n\n");
+  ExpectError(dir + "/empty_data.nhdr",
+    cannot + "/empty_data.nhdr: its NRRD header's \"data file\" is empty");
+  WriteText(dir + "/format.nhdr", nrrd + "dimension: 3\nsizes: 2 2 2\ndata file: %s%n%s 1 2 1\n\n");
+  ExpectError(dir + "/format.nhdr", cannot + "/format.nhdr: its NRRD data file pattern \"%s%n%s 1 2 "
+      "1\" is not supported (one %d of width < 10, integers min max step, step >= 1, at most 4096 "
+      "files)");
+  WriteText(dir + "/step0.nhdr", nrrd + "dimension: 3\nsizes: 2 2 2\ndata file: s%d.raw 1 2 0\n\n");
+  ExpectError(dir + "/step0.nhdr", cannot + "/step0.nhdr: its NRRD data file pattern ", true);
+  WriteText(dir + "/format.mhd", "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+                                 "ElementType = MET_UCHAR\nElementDataFile = %s%s%s 1 2 1\n");
+  ExpectError(dir + "/format.mhd", cannot + "/format.mhd: its data file pattern ", true);
+
+  // MetaIO read NDims (and NDims^2) values per field: an NDims of 10^50 never ended.
+  WriteText(dir + "/ndims.mha", "ObjectType = Image\nNDims = " + std::string(50, '9') + " 3\n"
+                                "DimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\nxxxxxxxx");
+  ExpectError(dir + "/ndims.mha", cannot + "/ndims.mha: its MetaImage header's NDims must be an "
+      "integer in [1, 10], got \"" + std::string(40, '9') + "\"");
+  WriteText(dir + "/dimsize.mha", "ObjectType = Image\nNDims = 3\nDimSize = 2 2\n"
+                                  "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nxxxxxxxx");
+  ExpectError(dir + "/dimsize.mha", cannot + "/dimsize.mha: its MetaImage header's DimSize must "
+      "follow NDims with NDims integers in [1, 2147483647], got \"2 2\"");
+  WriteText(dir + "/channels.mha", "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+    "ElementNumberOfChannels = 100000000\nElementType = MET_UCHAR\nElementDataFile = LOCAL\nxx");
+  ExpectError(dir + "/channels.mha", cannot + "/channels.mha: its MetaImage header's "
+      "ElementNumberOfChannels must be an integer in [1, 1024], got \"100000000\"");
+
+  // vtkNIFTIImageReader read out of bounds in its information pass: dim[0] = 0, an unknown data
+  // type (both byte orders).
+  const int16_t noDims[8] = { 0, 3, 3, 2, 2, 1, 1, 1 };
+  WriteText(dir + "/dim0.nii", NIfTIHeader(noDims, 2, 8, false, std::string(12, 'x')));
+  ExpectError(dir + "/dim0.nii", cannot +
+      "/dim0.nii: its NIfTI header's dim[0] (the number of dimensions) must be in [1, 7], got 0");
+  const int16_t dims[8] = { 3, 3, 2, 2, 1, 1, 1, 1 };
+  WriteText(dir + "/datatype.nii", NIfTIHeader(dims, 25700, 8, false, std::string(12, 'x')));
+  ExpectError(dir + "/datatype.nii",
+    cannot + "/datatype.nii: its NIfTI header's datatype 25700 is not a NIfTI data type");
+  WriteText(dir + "/datatype_be.nii", NIfTIHeader(dims, 0, 0, true, std::string(12, 'x')));
+  ExpectError(dir + "/datatype_be.nii",
+    cannot + "/datatype_be.nii: its NIfTI header's datatype 0 is not a NIfTI data type");
+  std::string wrongSize = NIfTIHeader(dims, 2, 8, true, std::string(12, 'x'));
+  wrongSize[0] = 4; // sizeof_hdr 0x04020000 (big endian), the magic still "n+1"
+  wrongSize[1] = 2;
+  wrongSize[2] = wrongSize[3] = 0;
+  WriteText(dir + "/size.nii", wrongSize);
+  ExpectError(dir + "/size.nii",
+    cannot + "/size.nii: its NIfTI header's sizeof_hdr is 67239936, not 348");
+  WriteText(dir + "/short.nii", std::string(100, 'x'));
+  ExpectError(dir + "/short.nii", cannot + "/short.nii: its NIfTI header is cut short (100 of at "
+      "least 348 bytes)");
+  // The same header, sound, reads (big endian too).
+  WriteText(dir + "/be.nii", NIfTIHeader(dims, 2, 8, true, std::string(12, 'x')));
+  {
+    vtkNew<vtkHybridVolumeReader> reader;
+    reader->SetFileName((dir + "/be.nii").c_str());
+    CHECK(reader->Read() == 1);
+  }
+
+  // vtkStructuredPointsReader allocated what a FIELD array line says (4 TB here).
+  WriteText(dir + "/field.vtk", "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"
+                                "DIMENSIONS 2 2 2\nSPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 8\n"
+                                "SCALARS d float 1\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n"
+                                "FIELD f 1\nbig 1000000 1000000 float\n0\n");
+  const long long size = static_cast<long long>(fs::file_size(dir + "/field.vtk"));
+  ExpectError(dir + "/field.vtk", cannot + "/field.vtk: its line \"big 1000000 1000000 float\" "
+      "declares 1000000000000 values, more than a file of " + std::to_string(size) +
+      " bytes can hold");
 }
 } // namespace
 
@@ -179,6 +412,9 @@ int main()
   TestFormats(dir);
   TestRescale(dir);
   TestErrors(dir);
+  TestSizeLimit(dir);
+  TestNonRegularFiles(dir);
+  TestFuzzerFindings(dir);
   if (Failures)
   {
     std::cerr << Failures << " check(s) failed\n";

@@ -6,8 +6,10 @@ headless. A machine where no OpenGL backend works skips the rendering tests.
 """
 import json
 import os
+import signal
 import stat
 import subprocess
+import time
 
 import numpy as np
 import pytest
@@ -293,10 +295,78 @@ BAD_CASES = {
                                      None), 2, 'unknown window backend "wayland"'),
     "unknown option": (lambda t, d: ([d / "scene.json", "--fast"], t / "o.png", None), 2,
                        "unknown option --fast"),
+    # Hostile and careless input (issue 10): sizes checked before any allocation, files that are
+    # not regular refused before they are opened (a FIFO would block until the timeout), camera
+    # values and limits named by their key.
+    "huge nhdr": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict("huge.nhdr")))], None,
+                                None), 1,
+                  "huge.nhdr: its 100000 x 100000 x 100000 voxels of 1 byte need 909.5 TiB, more "
+                  "than the volume size limit of "),
+    "huge mhd": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict("huge.mhd")))], None,
+                               None), 1, "huge.mhd: its 100000 x 100000 x 100000 voxels of 1 byte"),
+    "huge vti extent": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict("huge.vti")))],
+                                      None, None), 1,
+                        "huge.vti: its 100000 x 100000 x 100000 voxels of 4 bytes need 3638.0 TiB"),
+    "volume is /dev/zero": (lambda t, d: ([write(t / "s.json", json.dumps(
+        scene_dict("/dev/zero")))], None, None), 1,
+        "cannot read volume /dev/zero: not a regular file (a character device)"),
+    "volume links to /dev/urandom": (lambda t, d: ([write(t / "s.json", json.dumps(
+        scene_dict("random.nrrd")))], None, None), 1,
+        "random.nrrd: not a regular file (a link to /dev/urandom, a character device)"),
+    "volume is a FIFO": (lambda t, d: ([write(t / "s.json", json.dumps(
+        scene_dict("fifo.nrrd")))], None, None), 1, "fifo.nrrd: not a regular file (a FIFO)"),
+    "data file is a FIFO": (lambda t, d: ([write(t / "s.json", json.dumps(
+        scene_dict("fifo_data.nhdr")))], None, None), 1,
+        "fifo_data.nhdr: its data file %s is not a regular file (a FIFO)"),
+    "volume file is a folder": (lambda t, d: ([write(t / "s.json", json.dumps(
+        scene_dict("folder.vti")))], None, None), 1,
+        "folder.vti: the folder holds no files (a folder volume must be one DICOM series)"),
+    "scene is a FIFO": (lambda t, d: ([t / "fifo.json"], None, None), 1,
+                        "the scene is not a regular file: %s (a FIFO)"),
+    "scene is a folder": (lambda t, d: ([t / "folder.vti"], None, None), 1,
+                          "the scene is a folder, not a file: "),
+    "camera at 1e300": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict(
+        volume=str(d / "ball.vti"), camera={"position": [1e300, 0, 0]})))], None, None), 1,
+        '"camera.position" must be [x, y, z] (3 numbers in [-1e+18, 1e+18]), got [1e+300,0,0]'),
+    "view angle past 179": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict(
+        volume=str(d / "ball.vti"), camera={"view_angle": 179.5})))], None, None), 1,
+        '"camera.view_angle" must be a number in [1e-08, 179], got 179.5'),
+    "sample distance 1e-6": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict(
+        volume=str(d / "ball.vti"), sampling={"sample_distance": 1e-6})))], None, None), 1,
+        '"sampling.sample_distance" 1e-06 asks for up to 53693575.03 samples per ray across the '
+        'volume (its diagonal is 53.69357503); the limit is 16777216 samples per ray: use at '
+        'least 3.200386467e-06'),
+    "image too large": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict(
+        volume=str(d / "ball.vti"), image={"width": 16384, "height": 16384})))], None, None), 1,
+        '"image.width" x "image.height" must be at most 67108864 pixels (8192 x 8192), got '
+        '16384 x 16384'),
     "blend mode the mapper lacks": (lambda t, d: ([write(t / "s.json", json.dumps(
         scene_dict(volume=str(d / "ball.vti"), blend_mode="average"))), "--mapper", "vtk-cpu"],
         None, None), 1, 'the vtk-cpu mapper cannot render blend_mode "average"'),
 }
+
+
+def write_hostile_files(folder):
+    """The files of the hostile cases: headers that declare 10^15 voxels, FIFOs, device links."""
+    (folder / "huge.raw").write_text("x")
+    (folder / "huge.nhdr").write_text(  # the 6-line header that corrupted the heap
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 100000 100000 100000\nencoding: raw\n"
+        "data file: huge.raw\n")
+    (folder / "huge.mhd").write_text(
+        "ObjectType = Image\nNDims = 3\nDimSize = 100000 100000 100000\n"
+        "ElementType = MET_UCHAR\nElementDataFile = huge.raw\n")
+    (folder / "huge.vti").write_text(
+        '<?xml version="1.0"?>\n<VTKFile type="ImageData" version="1.0" byte_order="LittleEndian">'
+        '<ImageData WholeExtent="0 99999 0 99999 0 99999" Origin="0 0 0" Spacing="1 1 1">'
+        '<Piece Extent="0 99999 0 99999 0 99999"><PointData Scalars="d"><DataArray type="Float32" '
+        'Name="d" format="ascii">0</DataArray></PointData></Piece></ImageData></VTKFile>\n')
+    os.mkfifo(folder / "fifo.nrrd")
+    os.mkfifo(folder / "fifo.json")
+    os.symlink("/dev/urandom", folder / "random.nrrd")
+    (folder / "fifo_data.nhdr").write_text(
+        "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: raw\n"
+        "data file: fifo.nrrd\n\n")
+    (folder / "folder.vti").mkdir()
 
 
 @pytest.mark.parametrize("case", sorted(BAD_CASES))
@@ -305,6 +375,9 @@ def test_bad_input(data_dir, tmp_path, case):
     (tmp_path / "bad.vti").write_text("this is not a VTK file\n")
     good = (data_dir / "ball.vti").read_bytes()
     (tmp_path / "cut.vti").write_bytes(good[: len(good) // 2])
+    write_hostile_files(tmp_path)
+    if "%s" in expected:
+        expected = expected % (tmp_path / ("fifo.json" if "scene" in case else "fifo.nrrd"))
     before = set(p.name for p in tmp_path.iterdir())
     args, output, stats = make(tmp_path, data_dir)
     output = output if output is not None else tmp_path / "out.png"
@@ -348,3 +421,66 @@ def test_failure_keeps_existing_output(data_dir, tmp_path):
     result = run("render", scene, "--output", out, "--stats", stats)
     assert result.returncode == 1
     assert out.read_bytes() == b"old image" and stats.read_text() == "old stats"
+
+
+def test_stats_to_a_device_refused(data_dir, tmp_path):
+    """--stats /dev/null: as root, renaming the finished file onto it would replace the device
+    with a regular file; only regular files are written over."""
+    result = run("render", data_dir / "scene.json", "--output", tmp_path / "o.png",
+                 "--stats", "/dev/null")
+    assert result.returncode == 1
+    assert result.stderr.splitlines() == [
+        "hybridvr: error: statistics /dev/null is not a regular file (a character device); "
+        "hybridvr writes regular files only"]
+    assert stat.S_ISCHR(os.stat("/dev/null").st_mode)
+    assert leftovers(tmp_path, set()) == []
+
+
+def hidden_files(folder):
+    return sorted(p.name for p in folder.iterdir() if p.name.startswith("."))
+
+
+def test_sigterm_while_writing(data_dir, can_render, tmp_path):
+    """SIGTERM while the image is written: the writer finishes its own temporary file, then every
+    temporary is removed, one line is printed and the program dies of the signal (shell status
+    143). A 2048 x 2048 PNG takes a while to encode: the signal is sent as soon as the first
+    hidden file of the image appears."""
+    scene = write(tmp_path / "big.json", json.dumps(scene_dict(
+        volume=str(data_dir / "ball.vti"), image={"width": 2048, "height": 2048})))
+    out = tmp_path / "big.png"
+    stats = tmp_path / "big_stats.json"
+    env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
+    process = subprocess.Popen([cli_path(), "render", str(scene), "--output", str(out),
+                                "--mapper", "vtk-gpu", "--stats", str(stats)],
+                               env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    deadline = time.monotonic() + 120
+    seen = []
+    while process.poll() is None and time.monotonic() < deadline and not seen:
+        # The image's temporaries (the CLI's, the writer's), not the early probe of the folder.
+        seen = [name for name in hidden_files(tmp_path) if "big.png" in name]
+        time.sleep(0.002)
+    assert seen, "no temporary file appeared (exit %r)" % process.poll()
+    process.send_signal(signal.SIGTERM)
+    _, err = process.communicate(timeout=120)
+    assert process.returncode == -signal.SIGTERM, (process.returncode, err)
+    assert err.splitlines() == ["hybridvr: error: interrupted while writing the image"], err
+    assert hidden_files(tmp_path) == [], "temporary files left: %s" % hidden_files(tmp_path)
+    assert not out.exists() and not stats.exists()
+
+
+def test_sigint_while_rendering(data_dir, tmp_path):
+    """SIGINT during a long render: no file at all, one line, death by the signal (status 130)."""
+    scene = write(tmp_path / "slow.json", json.dumps(scene_dict(
+        volume=str(data_dir / "ball.vti"), image={"width": 4096, "height": 4096})))
+    out = tmp_path / "slow.exr"
+    env = {k: v for k, v in os.environ.items() if k != "LD_LIBRARY_PATH"}
+    process = subprocess.Popen([cli_path(), "render", str(scene), "--output", str(out),
+                                "--mapper", "reference"],
+                               env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(2.0)
+    assert process.poll() is None, "the reference render of 4096 x 4096 ended within 2 s"
+    process.send_signal(signal.SIGINT)
+    _, err = process.communicate(timeout=60)
+    assert process.returncode == -signal.SIGINT, (process.returncode, err)
+    assert err.splitlines() == ["hybridvr: error: interrupted while rendering (reference)"], err
+    assert leftovers(tmp_path, {scene.name}) == []
