@@ -33,6 +33,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -556,6 +557,7 @@ int vtkHybridScene::LoadString(const char* json, const char* baseDir)
 //------------------------------------------------------------------------------
 int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
 {
+  std::string step = "parsing the scene"; // what an out-of-memory message names
   try
   {
     // 1. The scene file's text: checked, defaults applied.
@@ -573,6 +575,7 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
     {
       volumePath.pop_back();
     }
+    step = "reading the volume " + volumePath;
     vtkNew<vtkHybridVolumeReader> reader;
     reader->SetFileName(volumeFile.string().c_str());
     if (!reader->Read())
@@ -582,6 +585,9 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
     vtkImageData* image = reader->GetOutput();
 
     // 3. The scene's objects.
+    step = "preparing the volume " + volumePath + " (" +
+      vtkHybridSceneFiles::Bytes(static_cast<double>(image->GetActualMemorySize()) * 1024.0) +
+      " read)";
     std::string arrayName;
     vtkDataArray* chosen = ChooseArray(image, spec, volumePath, arrayName);
     vtkSmartPointer<vtkImageData> data = MakeVolumeData(
@@ -615,7 +621,14 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
     this->CameraParallelProjection = spec.Parallel;
     this->CameraParallelScale = camera.ParallelScale;
   }
-  catch (const std::exception& e) // SceneError, and std::bad_alloc on a huge volume
+  catch (const std::bad_alloc&)
+  {
+    this->Clear();
+    this->ErrorMessage = OneLine(this->SceneName + ": out of memory while " + step);
+    this->Modified();
+    return 0;
+  }
+  catch (const std::exception& e) // SceneError
   {
     this->Clear();
     this->ErrorMessage = OneLine(this->SceneName + ": " + e.what());

@@ -617,14 +617,22 @@ std::vector<std::string> MetaImageDataFiles(const std::string& path)
 // MetaImage: MetaIO reads as many values for a field as "NDims" says (NDims^2 for
 // TransformMatrix): an NDims of 10^50 kept vtkMetaImageReader's information pass busy for ever
 // (found by the fuzzer). NDims must be in [1, 10] (MetaIO's own maximum), DimSize that many
-// integers in [1, 2^31 - 1], ElementNumberOfChannels in [1, 1024]; and the files that the
-// header names must be regular files.
+// integers in [1, 2^31 - 1], ElementNumberOfChannels in [1, 1024], field names shorter than
+// 255 characters; and the files that the header names must be regular files.
 void CheckMetaImageHeader(const std::string& path)
 {
   long long dimensions = 0;
   for (const std::string& raw : HeaderLines(path, 1 << 20))
   {
     const std::string line = Trim(raw);
+    // MetaIO copies a field's name into 255 bytes with strcpy (found by the fuzzer: a buffer
+    // overflow, caught by _FORTIFY_SOURCE).
+    const size_t name = std::min(line.find('='), line.find(':'));
+    if (std::min(name, line.size()) >= 255)
+    {
+      throw Unreadable("its MetaImage header has a field name of " +
+        std::to_string(std::min(name, line.size())) + " characters (MetaIO takes at most 254)");
+    }
     const size_t eq = line.find('=');
     if (eq == std::string::npos)
     {
@@ -901,6 +909,15 @@ void CheckDeclaredSize(vtkAlgorithm* reader, vtkTypeInt64 maximum, bool defaultM
   const double bytes = voxels * perVoxel + (voxels > 0.0 ? cells * perCell : 0.0);
   if (bytes <= static_cast<double>(maximum))
   {
+    // Within the limit, the memory must still be there: VTK's image readers corrupt the heap
+    // when their allocation fails (a double free after "Unable to allocate"), so the
+    // allocation is tried here first (address space only: the pages are never touched).
+    void* probe = bytes > 0.0 ? std::malloc(static_cast<size_t>(bytes)) : nullptr;
+    if (bytes > 0.0 && !probe)
+    {
+      throw Unreadable("not enough memory to read it: its arrays need " + Bytes(bytes));
+    }
+    std::free(probe);
     return;
   }
   std::string reason = "MaximumVolumeBytes";

@@ -29,8 +29,9 @@
  * must be at most GetMaximumVolumeBytes(), or the volume is refused before a voxel is
  * allocated: `cannot read volume PATH: its 100000 x 100000 x 100000 voxels of 1 byte need
  * 909.5 TiB, more than the volume size limit of 11.7 GiB (half of this machine's memory)`.
- * Should an allocation fail all the same, the message says so: `cannot read volume PATH: out of
- * memory while reading it (it needs ...)`.
+ * Within the limit, the allocation is tried first (VTK's image readers corrupt the heap when
+ * theirs fails): `cannot read volume PATH: not enough memory to read it: its arrays need ...`;
+ * should one fail all the same, `cannot read volume PATH: out of memory while reading it ...`.
  *
  * The errors of VTK's readers (their executives and XML parsers included) are caught by
  * observers and become the message; so does the first line that a reader's library prints on

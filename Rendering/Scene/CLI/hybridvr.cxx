@@ -52,6 +52,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -902,6 +903,12 @@ int RenderAndReport(const Options& options)
     RemoveTemporaries();
     PrintError(std::string(e.what()) + " (see hybridvr --help)");
     status = 2;
+  }
+  catch (const std::bad_alloc&)
+  {
+    RemoveTemporaries();
+    PrintError(std::string("out of memory while ") + Stage);
+    status = 1;
   }
   catch (const std::exception& e)
   {

@@ -19,7 +19,9 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace
@@ -259,6 +261,53 @@ void TestSizeLimit(const std::string& dir)
   }
 }
 
+// Under an address-space limit (setrlimit), the default volume limit is half of it, and an
+// allocation that fails all the same is named with the file. Run in a child process, which may
+// lose its memory; skipped under AddressSanitizer, which reserves terabytes of address space.
+void TestMemoryLimit(const std::string& dir)
+{
+#if defined(__SANITIZE_ADDRESS__)
+  (void)dir;
+  std::cout << "TestMemoryLimit: not run under AddressSanitizer\n";
+#else
+  // 1 GiB of floats: 512 x 512 x 1024 voxels, declared by a 7-line header.
+  WriteText(dir + "/gib.raw", "x");
+  WriteText(dir + "/gib.nhdr", "NRRD0004\ntype: float\ndimension: 3\nsizes: 512 512 1024\n"
+                               "encoding: raw\nendian: little\ndata file: gib.raw\n");
+  const pid_t child = ::fork();
+  if (child == 0)
+  {
+    struct rlimit limit;
+    limit.rlim_cur = limit.rlim_max = 768LL << 20; // 768 MiB of address space
+    ::setrlimit(RLIMIT_AS, &limit);
+    int failures = 0;
+    vtkNew<vtkHybridVolumeReader> reader;
+    reader->SetFileName((dir + "/gib.nhdr").c_str());
+    const std::string cannot = "cannot read volume " + dir + "/gib.nhdr: ";
+    failures += reader->GetMaximumVolumeBytes() == (384LL << 20) ? 0 : 1;
+    failures += reader->Read() == 0 ? 0 : 1;
+    const std::string refused = reader->GetErrorMessage();
+    failures += refused == cannot + "its 512 x 512 x 1024 voxels of 4 bytes need 1.0 GiB, more "
+                                    "than the volume size limit of 384.0 MiB (half of this "
+                                    "process's memory limit)" ? 0 : 1;
+    // With the limit lifted, the allocation is tried before VTK's reader tries it (a failed one
+    // there is a double free): the message names the file and the reason.
+    reader->SetMaximumVolumeBytes(VTK_TYPE_INT64_MAX);
+    failures += reader->Read() == 0 ? 0 : 1;
+    const std::string failed = reader->GetErrorMessage();
+    failures += failed == cannot + "not enough memory to read it: its arrays need 1.0 GiB" ? 0 : 1;
+    if (failures)
+    {
+      std::cerr << "memory limit: " << refused << "\n  then: " << failed << "\n";
+    }
+    std::_Exit(failures ? 1 : 0);
+  }
+  int status = 0;
+  CHECK(child > 0 && ::waitpid(child, &status, 0) == child);
+  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+#endif
+}
+
 // Devices, FIFOs and links to them, as the volume, in a DICOM folder, as a data file: refused
 // from stat() alone. A FIFO that was opened would block this test until its timeout.
 void TestNonRegularFiles(const std::string& dir)
@@ -362,6 +411,12 @@ void TestFuzzerFindings(const std::string& dir)
   ExpectError(dir + "/channels.mha", cannot + "/channels.mha: its MetaImage header's "
       "ElementNumberOfChannels must be an integer in [1, 1024], got \"100000000\"");
 
+  // MetaIO copied a field name of 300 characters into 255 bytes.
+  WriteText(dir + "/name.mha", "ObjectType = Image\nNDims = 3\n" + std::string(300, 'N') +
+      " = 1\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\nxxxxxxxx");
+  ExpectError(dir + "/name.mha", cannot + "/name.mha: its MetaImage header has a field name of "
+      "301 characters (MetaIO takes at most 254)");
+
   // vtkNIFTIImageReader read out of bounds in its information pass: dim[0] = 0, an unknown data
   // type (both byte orders).
   const int16_t noDims[8] = { 0, 3, 3, 2, 2, 1, 1, 1 };
@@ -413,6 +468,7 @@ int main()
   TestRescale(dir);
   TestErrors(dir);
   TestSizeLimit(dir);
+  TestMemoryLimit(dir);
   TestNonRegularFiles(dir);
   TestFuzzerFindings(dir);
   if (Failures)
