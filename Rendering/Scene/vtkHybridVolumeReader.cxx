@@ -618,10 +618,12 @@ std::vector<std::string> MetaImageDataFiles(const std::string& path)
 // TransformMatrix): an NDims of 10^50 kept vtkMetaImageReader's information pass busy for ever
 // (found by the fuzzer). NDims must be in [1, 10] (MetaIO's own maximum), DimSize that many
 // integers in [1, 2^31 - 1], ElementNumberOfChannels in [1, 1024], field names shorter than
-// 255 characters; and the files that the header names must be regular files.
+// 255 characters, CompressedDataSize at most what the files hold; and the files that the header
+// names must be regular files.
 void CheckMetaImageHeader(const std::string& path)
 {
   long long dimensions = 0;
+  long long compressedBytes = 0;
   for (const std::string& raw : HeaderLines(path, 1 << 20))
   {
     const std::string line = Trim(raw);
@@ -671,12 +673,34 @@ void CheckMetaImageHeader(const std::string& path)
                          "[1, 1024], got \"" + Trim(line.substr(eq + 1)).substr(0, 40) + "\"");
       }
     }
+    else if (key == "CompressedDataSize")
+    {
+      // MetaIO allocates that many bytes for the compressed data before reading them.
+      if (words.size() != 1 || !IsInteger(words[0], value) || value < 0)
+      {
+        throw Unreadable("its MetaImage header's CompressedDataSize must be an integer >= 0, "
+                         "got \"" + Trim(line.substr(eq + 1)).substr(0, 40) + "\"");
+      }
+      compressedBytes = value;
+    }
     else if (key == "ElementDataFile")
     {
       break; // the header's last line; binary data may follow (.mha)
     }
   }
-  RequireRegularFiles(MetaImageDataFiles(path));
+  const std::vector<std::string> dataFiles = MetaImageDataFiles(path);
+  RequireRegularFiles(dataFiles);
+  long long available = vtkHybridSceneFiles::Size(path);
+  for (const std::string& file : dataFiles)
+  {
+    available += std::max(vtkHybridSceneFiles::Size(file), 0LL);
+  }
+  if (compressedBytes > available)
+  {
+    throw Unreadable("its MetaImage header's CompressedDataSize (" +
+      std::to_string(compressedBytes) + " bytes) is more than its files hold (" +
+      std::to_string(available) + " bytes)");
+  }
 }
 
 // NIfTI-1 (348-byte header) and NIfTI-2 (540 bytes), either byte order, plain or gzip: the

@@ -411,6 +411,13 @@ void TestFuzzerFindings(const std::string& dir)
   ExpectError(dir + "/channels.mha", cannot + "/channels.mha: its MetaImage header's "
       "ElementNumberOfChannels must be an integer in [1, 1024], got \"100000000\"");
 
+  // MetaIO allocates CompressedDataSize bytes (found by reading it, next to the fuzzer's finds).
+  WriteText(dir + "/compressed.mha", "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\n"
+    "CompressedData = True\nCompressedDataSize = 1000000000000\nElementType = MET_UCHAR\n"
+    "ElementDataFile = LOCAL\nxxxxxxxx");
+  ExpectError(dir + "/compressed.mha", cannot + "/compressed.mha: its MetaImage header's "
+      "CompressedDataSize (1000000000000 bytes) is more than its files hold (", true);
+
   // MetaIO copied a field name of 300 characters into 255 bytes.
   WriteText(dir + "/name.mha", "ObjectType = Image\nNDims = 3\n" + std::string(300, 'N') +
       " = 1\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\nxxxxxxxx");
