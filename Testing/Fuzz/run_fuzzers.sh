@@ -10,6 +10,7 @@
 #   --seed N      libFuzzer's -seed (default: random; the suite's short run uses 1)
 #   --coverage    afterwards, replay each corpus through the *Coverage twin and print
 #                 llvm-cov's report of the fuzzed sources
+#   --replay      with --coverage: no fuzzing, only the coverage of the corpora as they are
 #   TARGET        hybridvrFuzzSceneParser and/or hybridvrFuzzVolumeReader (default both)
 #
 # Exit status: 0 when no target crashed, 1 when one did (its input is OUT/crash-*), 125 (with a
@@ -20,6 +21,7 @@ SECONDS_PER_TARGET=60
 BUILD="$ROOT/build-fuzz"
 OUT=""
 COVERAGE=0
+REPLAY=0
 SEED=()
 TARGETS=()
 while [ $# -gt 0 ]; do
@@ -28,8 +30,9 @@ while [ $# -gt 0 ]; do
     --build) BUILD="$2"; shift 2 ;;
     --out) OUT="$2"; shift 2 ;;
     --coverage) COVERAGE=1; shift ;;
+    --replay) REPLAY=1; shift ;;
     --seed) SEED=(-seed="$2"); shift 2 ;;
-    -h|--help) sed -n '2,17p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
     hybridvrFuzz*) TARGETS+=("$1"); shift ;;
     *) echo "run_fuzzers.sh: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -83,6 +86,7 @@ for target in "${TARGETS[@]}"; do
     if [ -d "$s" ]; then cp -n "$s"/* "$corpus"/ 2>/dev/null || true; else cp -n "$s" "$corpus"/; fi
   done
   log="$OUT/$target.log"
+  [ "$REPLAY" = 0 ] || continue
   echo "run_fuzzers.sh: $target for ${SECONDS_PER_TARGET} s (corpus $corpus, log $log)"
   set +e
   nice -n 19 "$BUILD/Testing/Fuzz/$target" "$corpus" "${extra[@]}" "${SEED[@]}" \

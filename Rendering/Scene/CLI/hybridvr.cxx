@@ -748,8 +748,8 @@ void WarnIfSamplingRaised(vtkHybridScene* scene, const Frame& frame)
     std::ostringstream line;
     line.precision(6);
     line << "hybridvr: warning: \"sampling.sample_distance\" " << wanted
-         << " exceeds the mapper's sample limit per frame (MaximumSamplesPerFrame); the frame "
-            "used "
+         << " would take more samples than the mapper's limit per frame "
+            "(MaximumSamplesPerFrame); the frame used "
          << used << "\n";
     WriteAll(ErrorFd, line.str().c_str());
   }

@@ -298,6 +298,10 @@ BAD_CASES = {
     # Hostile and careless input (issue 10): sizes checked before any allocation, files that are
     # not regular refused before they are opened (a FIFO would block until the timeout), camera
     # values and limits named by their key.
+    "nested 100000 deep": (lambda t, d: ([write(t / "s.json", '{"volume": {"file": "x.vti"}, '
+                                                '"camera": {"view_angle": ' + "[" * 100000 +
+                                                "]" * 100000 + "}}")], None, None), 1,
+                           '"camera.view_angle" must be a number in [1e-08, 179], got [[[['),
     "huge nhdr": (lambda t, d: ([write(t / "s.json", json.dumps(scene_dict("huge.nhdr")))], None,
                                 None), 1,
                   "huge.nhdr: its 100000 x 100000 x 100000 voxels of 1 byte need 909.5 TiB, more "
