@@ -68,6 +68,8 @@ fi
 nice -n 19 cmake --build "$BUILD" --target "${BUILT[@]}" >/dev/null
 
 mkdir -p "$OUT"
+# Leaks inside VTK's libraries that are not ours to fix, each explained in the file.
+export LSAN_OPTIONS="suppressions=$ROOT/Testing/Fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 status=0
 for target in "${TARGETS[@]}"; do
   case "$target" in
