@@ -863,6 +863,200 @@ void CheckLegacyCounts(const std::string& path)
   }
 }
 
+// VTK XML: a binary or appended array starts with a header of sizes (one word: the bytes;
+// compressed: blocks, block size, last block size, then each block's compressed size), and
+// vtkXMLDataParser allocates what those words say before it reads a byte (a header claiming
+// 2^32 blocks asked for 16 GiB). Each word is checked: the data must fit what the extent
+// declares uncompressed (`maximum`), and the file compressed.
+std::string Base64Decode(const std::string& text, size_t most)
+{
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z')
+      return c - 'A';
+    if (c >= 'a' && c <= 'z')
+      return c - 'a' + 26;
+    if (c >= '0' && c <= '9')
+      return c - '0' + 52;
+    return c == '+' ? 62 : c == '/' ? 63 : -1;
+  };
+  std::string out;
+  unsigned bits = 0;
+  int count = 0;
+  for (const char c : text)
+  {
+    const int v = value(c);
+    if (v < 0)
+    {
+      if (c == '=')
+        break;
+      continue; // whitespace
+    }
+    bits = (bits << 6) | static_cast<unsigned>(v);
+    count += 6;
+    if (count >= 8)
+    {
+      count -= 8;
+      out += static_cast<char>((bits >> count) & 0xff);
+      if (out.size() >= most)
+        break;
+    }
+  }
+  return out;
+}
+
+std::string XMLAttribute(const std::string& tag, const std::string& name)
+{
+  const std::string key = " " + name + "=\"";
+  size_t at = tag.find(key);
+  if (at == std::string::npos)
+  {
+    at = tag.find("\t" + name + "=\"");
+  }
+  if (at == std::string::npos)
+  {
+    return std::string();
+  }
+  const size_t start = at + key.size();
+  const size_t end = tag.find('"', start);
+  return end == std::string::npos ? std::string() : tag.substr(start, end - start);
+}
+
+// The header words of one array from `bytes` (little endian, as VTK writes by default; a
+// big-endian file is checked the same way with its words swapped).
+void CheckXMLArrayHeader(const std::string& bytes, size_t wordSize, bool compressed,
+  bool bigEndian, double fileBytes, double maximum, const std::string& name)
+{
+  auto word = [&](size_t i, bool& present) -> double {
+    present = (i + 1) * wordSize <= bytes.size();
+    if (!present)
+      return 0.0;
+    unsigned long long v = 0;
+    for (size_t b = 0; b < wordSize; ++b)
+    {
+      const unsigned char c = static_cast<unsigned char>(bytes[i * wordSize + (bigEndian ? b : wordSize - 1 - b)]);
+      v = (v << 8) | c;
+    }
+    return static_cast<double>(v);
+  };
+  bool present = false;
+  auto refuse = [&](const std::string& what) {
+    throw Unreadable("its array \"" + name.substr(0, 40) + "\" has a binary header " + what);
+  };
+  if (!compressed)
+  {
+    const double size = word(0, present);
+    if (present && size > std::min(fileBytes, maximum))
+    {
+      refuse("of " + Bytes(size) + ", more than the file holds or its extent declares");
+    }
+    return;
+  }
+  const double blocks = word(0, present);
+  if (!present)
+    return;
+  const double blockSize = word(1, present);
+  const double lastSize = word(2, present);
+  if (blocks > fileBytes)
+  {
+    refuse("of " + std::to_string(static_cast<long long>(std::min(blocks, 9e18))) +
+      " compressed blocks, more than the file's bytes");
+  }
+  const double total = blocks > 0 ? (blocks - 1) * blockSize + (lastSize > 0 ? lastSize : blockSize) : 0;
+  // A block is decompressed into a buffer of the block size (VTK writes 32 KiB blocks); the
+  // whole array must fit what the extent declares.
+  const double blockLimit = std::max(maximum, 1024.0 * 1024);
+  if (total > maximum)
+  {
+    refuse("of " + Bytes(total) + " uncompressed, more than its extent declares (" +
+      Bytes(maximum) + ")");
+  }
+  if (blockSize > blockLimit || lastSize > blockLimit)
+  {
+    refuse("with compressed blocks of " + Bytes(std::max(blockSize, lastSize)) +
+      " uncompressed, more than " + Bytes(blockLimit));
+  }
+  for (size_t i = 0; i < static_cast<size_t>(blocks) && i < 4096; ++i)
+  {
+    const double compressedSize = word(3 + i, present);
+    if (present && compressedSize > fileBytes)
+    {
+      refuse("with a compressed block of " + Bytes(compressedSize) + ", more than the file's " +
+        Bytes(fileBytes));
+    }
+  }
+}
+
+void CheckXMLHeaders(const std::string& path, double declaredBytes)
+{
+  const double fileBytes = static_cast<double>(vtkHybridSceneFiles::Size(path));
+  std::string text;
+  {
+    std::ifstream in(path, std::ios::binary);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const size_t appended = text.find("<AppendedData");
+  const std::string structure = text.substr(0, appended);
+  const size_t fileTag = structure.find("<VTKFile");
+  if (fileTag == std::string::npos)
+  {
+    return; // CanReadFile() says why
+  }
+  const std::string vtkFile = structure.substr(fileTag, structure.find('>', fileTag) - fileTag);
+  const size_t wordSize = XMLAttribute(vtkFile, "header_type") == "UInt64" ? 8 : 4;
+  const bool compressed = !XMLAttribute(vtkFile, "compressor").empty();
+  const bool bigEndian = XMLAttribute(vtkFile, "byte_order") == "BigEndian";
+  // Where the appended data start: after the '_' that follows <AppendedData ...>.
+  size_t data = std::string::npos;
+  bool base64 = true;
+  if (appended != std::string::npos)
+  {
+    const size_t close = text.find('>', appended);
+    const std::string tag = text.substr(appended, close == std::string::npos ? 0 : close - appended);
+    base64 = XMLAttribute(tag, "encoding") != "raw";
+    data = close == std::string::npos ? std::string::npos : text.find('_', close);
+    data = data == std::string::npos ? data : data + 1;
+  }
+  const size_t headerBytes = (compressed ? 3 + 4096 : 1) * wordSize;
+  for (size_t at = structure.find("<DataArray"); at != std::string::npos;
+       at = structure.find("<DataArray", at + 1))
+  {
+    const size_t close = structure.find('>', at);
+    if (close == std::string::npos)
+      break;
+    const std::string tag = structure.substr(at, close - at);
+    const std::string format = XMLAttribute(tag, "format");
+    const std::string name = XMLAttribute(tag, "Name");
+    std::string header;
+    if (format == "binary" && tag.back() != '/')
+    {
+      const size_t end = structure.find('<', close);
+      header = Base64Decode(structure.substr(close + 1,
+        std::min(end == std::string::npos ? structure.size() : end, close + 1 + 4 * headerBytes) - close - 1),
+        headerBytes);
+    }
+    else if (format == "appended" && data != std::string::npos)
+    {
+      long long offset = 0;
+      if (!IsInteger(XMLAttribute(tag, "offset"), offset) || offset < 0)
+      {
+        throw Unreadable("its array \"" + name.substr(0, 40) + "\" has a bad appended offset");
+      }
+      if (static_cast<double>(offset) > fileBytes)
+      {
+        throw Unreadable("its array \"" + name.substr(0, 40) + "\" has an appended offset past the "
+                         "end of the file");
+      }
+      const std::string bytes = text.substr(data + static_cast<size_t>(offset), 4 * headerBytes);
+      header = base64 ? Base64Decode(bytes, headerBytes) : bytes;
+    }
+    else
+    {
+      continue;
+    }
+    CheckXMLArrayHeader(header, wordSize, compressed, bigEndian, fileBytes, declaredBytes, name);
+  }
+}
+
 // Half of what this process may allocate; `reason` says which bound it is.
 double MemoryBound(std::string& reason)
 {
@@ -905,13 +1099,13 @@ double ArrayBytes(vtkInformationVector* arrays)
 }
 
 // The size the reader's information pass announces (extent x arrays), against the limit:
-// Unreadable before the reader allocates anything.
-void CheckDeclaredSize(vtkAlgorithm* reader, vtkTypeInt64 maximum, bool defaultMaximum)
+// Unreadable before the reader allocates anything. Returns that size (-1: not announced).
+double CheckDeclaredSize(vtkAlgorithm* reader, vtkTypeInt64 maximum, bool defaultMaximum)
 {
   vtkInformation* info = reader->GetOutputInformation(0);
   if (!info || !info->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
-    return;
+    return -1.0;
   }
   int extent[6];
   info->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
@@ -942,7 +1136,7 @@ void CheckDeclaredSize(vtkAlgorithm* reader, vtkTypeInt64 maximum, bool defaultM
       throw Unreadable("not enough memory to read it: its arrays need " + Bytes(bytes));
     }
     std::free(probe);
-    return;
+    return bytes;
   }
   std::string reason = "MaximumVolumeBytes";
   if (defaultMaximum)
@@ -1035,12 +1229,18 @@ vtkSmartPointer<vtkImageData> ReadFormat(const VolumeFormat& format, const std::
   ScopedCerrCapture cerrText;
   vtkNew<vtkHybridVolumeReaderErrors> errors;
   vtkSmartPointer<vtkAlgorithm> reader = format.Open(path, errors);
+
   errors->Observe(reader->GetExecutive());
   // The header first (no voxel is allocated): the size it declares must fit the limit.
   reader->UpdateInformation();
   ThrowIfReaderFailed(format, errors, cerrText);
-  CheckDeclaredSize(
+  const double declared = CheckDeclaredSize(
     reader, maximumBytes, maximumBytes == vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes());
+  if (std::string(format.Name) == "VTK XML image data")
+  {
+    // The arrays' own headers, read before their data: at most what the extent declares.
+    CheckXMLHeaders(path, declared >= 0.0 ? declared : static_cast<double>(maximumBytes));
+  }
   try
   {
     reader->Update();

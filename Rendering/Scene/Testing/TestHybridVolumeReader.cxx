@@ -424,6 +424,37 @@ void TestFuzzerFindings(const std::string& dir)
   ExpectError(dir + "/name.mha", cannot + "/name.mha: its MetaImage header has a field name of "
       "301 characters (MetaIO takes at most 254)");
 
+  // vtkXMLDataParser allocates what an array's binary header says: 2^32 compressed blocks
+  // (16 GiB of block sizes), a 4 GiB block, a 4 GiB compressed block, a 4 GiB raw array.
+  auto vti = [&](const std::string& name, const std::string& compressor, const std::string& data) {
+    WriteText(dir + "/" + name,
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt32\"" + compressor + ">\n<ImageData "
+      "WholeExtent=\"0 2 0 1 0 1\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n<Piece Extent=\"0 2 0 1 0 "
+      "1\">\n<PointData Scalars=\"d\">\n<DataArray type=\"UInt8\" Name=\"d\" format=\"binary\">\n" +
+      data + "\n</DataArray>\n</PointData>\n</Piece>\n</ImageData>\n</VTKFile>\n");
+  };
+  const std::string zlib = " compressor=\"vtkZLibDataCompressor\"";
+  const std::string payload = "eJxjENGwCUip6Fmw5cQdABZkBSk=";
+  vti("blocks.vti", zlib, "/////wCAAAAMAAAAFAAAAA==" + payload);
+  ExpectError(dir + "/blocks.vti", cannot + "/blocks.vti: its array \"d\" has a binary header of "
+      "4294967295 compressed blocks, more than the file's bytes");
+  vti("block.vti", zlib, "AQAAAP//////////FAAAAA==" + payload);
+  ExpectError(dir + "/block.vti", cannot + "/block.vti: its array \"d\" has a binary header of "
+      "4.0 GiB uncompressed, more than its extent declares (12 bytes)");
+  vti("compressed.vti", zlib, "AQAAAACAAAAMAAAA8P///w==" + payload);
+  ExpectError(dir + "/compressed.vti", cannot + "/compressed.vti: its array \"d\" has a binary "
+      "header with a compressed block of 4.0 GiB, more than the file's ", true);
+  vti("raw.vti", "", "8P///w==AAAA");
+  ExpectError(dir + "/raw.vti", cannot + "/raw.vti: its array \"d\" has a binary header of 4.0 GiB, "
+      "more than the file holds or its extent declares");
+  vti("good.vti", zlib, "AQAAAACAAAAMAAAAFAAAAA==" + payload); // the seed's own header reads
+  {
+    vtkNew<vtkHybridVolumeReader> reader;
+    reader->SetFileName((dir + "/good.vti").c_str());
+    CHECK(reader->Read() == 1);
+  }
+
   // vtkNIFTIImageReader read out of bounds in its information pass: dim[0] = 0, an unknown data
   // type (both byte orders).
   const int16_t noDims[8] = { 0, 3, 3, 2, 2, 1, 1, 1 };
