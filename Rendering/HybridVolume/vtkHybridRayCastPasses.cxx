@@ -582,7 +582,7 @@ bool vtkHybridRayCastPasses::UploadTile(
   else
   {
     index->Bind();
-    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1); // VTK's value; any row
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.PacketsX, tile.PacketsY, GL_RGBA_INTEGER, GL_INT,
       tile.Index.data());
   }
@@ -642,7 +642,7 @@ bool vtkHybridRayCastPasses::SetRays(vtkOpenGLRenderWindow* win, const vtkHybrid
   else
   {
     tex->Bind();
-    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+    win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1); // VTK's value; any row
     glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, this->Width, this->Height, GL_RED, GL_FLOAT, rays.Depth);
   }
   return this->CheckGLErrors("depth upload");
@@ -686,8 +686,8 @@ void vtkHybridRayCastPasses::SetRayUniforms(
 {
   const vtkHybridRayParameters& r = this->Rays;
   TileSlot& s = *this->Slots[slot];
-  p->SetUniformMatrix4x4("ndcToWorld", const_cast<float*>(r.NDCToWorld));
-  p->SetUniformMatrix4x4("worldToIndex", const_cast<float*>(r.WorldToIndex));
+  p->SetUniformMatrix4x4("ndcToIndex", const_cast<float*>(r.NDCToIndex));
+  p->SetUniformMatrix3x3("indexToWorld", const_cast<float*>(r.IndexToWorld));
   const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
   p->SetUniform2f("viewSize", size);
   p->SetUniformf("sampleDistance", r.SampleDistance);
@@ -1091,6 +1091,19 @@ std::vector<float> vtkHybridRayCastPasses::ReadSlabState(vtkOpenGLRenderWindow* 
   glReadPixels(0, 0, this->Width, this->Height, GL_RGBA, GL_FLOAT, out.data());
   state->PopFramebufferBindings();
   return out;
+}
+
+//------------------------------------------------------------------------------
+std::string vtkHybridRayCastPasses::GetRendererName(vtkOpenGLRenderWindow* win)
+{
+  this->UseContext(win);
+  std::string name;
+  for (GLenum e : { GL_VENDOR, GL_RENDERER, GL_VERSION })
+  {
+    const GLubyte* s = glGetString(e);
+    name += (name.empty() ? "" : " | ") + std::string(s ? reinterpret_cast<const char*>(s) : "?");
+  }
+  return name;
 }
 
 //------------------------------------------------------------------------------

@@ -65,12 +65,12 @@ struct vtkHybridShadingParameters
 /// What the GPU needs to build each pixel's ray (see hybridRay.glsl).
 struct vtkHybridRayParameters
 {
-  float NDCToWorld[16] = {};   ///< column-major
-  float WorldToIndex[16] = {}; ///< column-major
+  float NDCToIndex[16] = {};   ///< column-major
+  float IndexToWorld[9] = {};  ///< linear part, column-major
   float BoxMin[3] = { 0, 0, 0 };
   float BoxMax[3] = { 0, 0, 0 };
   float SampleDistance = 1.0f;
-  std::vector<float> Planes;   ///< 4 floats a plane (world: n.x + d >= 0 kept)
+  std::vector<float> Planes;   ///< 4 floats a plane (index space: n.q + d >= 0 kept)
   float CropLo[3] = { 0, 0, 0 };
   float CropHi[3] = { 0, 0, 0 };
   int CropRegions = 0;
@@ -181,6 +181,9 @@ public:
 
   /// Shading / gradient-opacity values for this frame (used when those features are on).
   bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
+
+  /// GL_VENDOR, GL_RENDERER and GL_VERSION of the context (the machine the stages run on).
+  std::string GetRendererName(vtkOpenGLRenderWindow* win);
 
   /// The fragment shader source of `pass` as last compiled ("" before).
   const std::string& GetShaderSource(int pass) const;

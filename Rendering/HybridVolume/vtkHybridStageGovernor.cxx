@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
 
 vtkStandardNewMacro(vtkHybridStageGovernor);
 
@@ -12,6 +14,14 @@ vtkHybridStageGovernor::~vtkHybridStageGovernor() = default;
 
 namespace
 {
+// The arms governors of this process decided on, per profile and knob name.
+std::mutex LearnedMutex;
+std::map<std::string, std::map<std::string, bool>>& Learned()
+{
+  static std::map<std::string, std::map<std::string, bool>> learned;
+  return learned;
+}
+
 double Median(std::vector<double> v)
 {
   std::sort(v.begin(), v.end());
@@ -44,11 +54,45 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
   {
     this->QuietUntil = id + this->SettlingFrames; // the first frames compile and upload
   }
+  if (!this->ProfileApplied && !this->Profile.empty())
+  {
+    // Start from what this machine's other governors decided.
+    std::lock_guard<std::mutex> lock(LearnedMutex);
+    const auto found = Learned().find(this->Profile);
+    for (Knob& k : this->Knobs)
+    {
+      if (found == Learned().end())
+      {
+        break;
+      }
+      const auto arm = found->second.find(k.Name);
+      if (arm != found->second.end())
+      {
+        k.Choice = arm->second;
+        k.NeedsExploration = false;
+        k.ExploitUntil = this->QuietUntil + this->ExploitationFrames;
+      }
+    }
+    this->ProfileApplied = true;
+  }
   auto canExplore = [&](int k) { return k < static_cast<int>(eligible.size()) && eligible[k]; };
   if (this->Exploring >= 0 && !canExplore(this->Exploring))
   {
     this->Exploring = -1; // the scene no longer has that stage: drop this exploration
   }
+  if (this->Exploring >= 0 && this->FailedFast)
+  {
+    Knob& k = this->Knobs[this->Exploring];
+    ++k.Explorations;
+    k.Gain = this->FailedFastGain;
+    k.HasGain = true;
+    k.NeedsExploration = false;
+    k.Backoff = std::min(8, 2 * k.Backoff);
+    k.ExploitUntil = id + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
+    this->Learn(k);
+    this->Exploring = -1;
+  }
+  this->FailedFast = false;
   // Finish an exploration whose frames have all been issued once every cost is in; when some
   // never arrive (no timer, a lost query), drop it and try again later.
   if (this->Exploring >= 0 && this->ExplorationStep >= 2 * this->ExplorationPairs)
@@ -77,6 +121,7 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
         this->ExplorationStep = 0;
         this->Costs[0].clear();
         this->Costs[1].clear();
+        this->FailedFast = false;
         this->NextKnob = (k + 1) % n;
       }
     }
@@ -120,14 +165,59 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
   }
   for (const FrameRecord& r : this->Recent)
   {
-    if (r.Id == id)
+    if (r.Id != id)
     {
-      if (r.Explored >= 0 && r.Explored == this->Exploring)
-      {
-        this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
-      }
-      return;
+      continue;
     }
+    if (r.Explored < 0)
+    {
+      // A frame of the chosen arms: the baseline an expensive alternative is judged against.
+      this->Baseline.push_back(milliseconds);
+      if (this->Baseline.size() > 8)
+      {
+        this->Baseline.pop_front();
+      }
+    }
+    else if (r.Explored == this->Exploring)
+    {
+      this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
+      // Fail fast: an alternative that costs FailFastRatio times the usual frame has lost; no
+      // need to render its other frames. The usual frame: recent frames of the chosen arms or,
+      // before there are enough of them (a new mapper), the chosen arm's frames of this
+      // exploration, pair by pair.
+      const Knob& k = this->Knobs[r.Explored];
+      const std::vector<double>& alternative = this->Costs[k.Choice ? 0 : 1];
+      const std::vector<double>& chosen = this->Costs[k.Choice ? 1 : 0];
+      double worstRatio = 0.0;
+      double loss = 0.0;
+      auto consider = [&](double alt, double usual) {
+        if (alt > this->FailFastRatio * usual + 1.0 && alt / usual > worstRatio)
+        {
+          worstRatio = alt / usual;
+          loss = alt - usual;
+        }
+      };
+      if (this->Baseline.size() >= 3)
+      {
+        if (r.Arm != k.Choice)
+        {
+          consider(milliseconds, Median({ this->Baseline.begin(), this->Baseline.end() }));
+        }
+      }
+      else
+      {
+        for (size_t p = 0; p < std::min(alternative.size(), chosen.size()); ++p)
+        {
+          consider(alternative[p], chosen[p]);
+        }
+      }
+      if (worstRatio > 0.0)
+      {
+        this->FailedFast = true;
+        this->FailedFastGain = (k.Choice ? -1.0 : 1.0) * loss;
+      }
+    }
+    return;
   }
 }
 
@@ -159,10 +249,27 @@ void vtkHybridStageGovernor::FinishExploration()
     k.HasGain = true;
     const double current = k.Choice ? on : off;
     const double other = k.Choice ? off : on;
-    if (other < current * (1.0 - this->Margin))
+    // Within a pair both arms saw nearly the same view and load: the other arm must win every
+    // pair, not only the medians, so that one disturbed frame cannot flip a decision.
+    const std::vector<double>& currentCosts = this->Costs[k.Choice ? 1 : 0];
+    const std::vector<double>& otherCosts = this->Costs[k.Choice ? 0 : 1];
+    const size_t pairs = std::min(currentCosts.size(), otherCosts.size());
+    bool winsEveryPair = pairs > 0;
+    for (size_t p = 0; p < pairs; ++p)
+    {
+      winsEveryPair = winsEveryPair && otherCosts[p] < currentCosts[p];
+    }
+    if (winsEveryPair && other < current * (1.0 - this->Margin))
     {
       k.Choice = !k.Choice;
+      k.Backoff = 1;
     }
+    else if (other > current * 1.25)
+    {
+      // A clear loss for the other arm: look again less often (up to 8 times the period).
+      k.Backoff = std::min(8, 2 * k.Backoff);
+    }
+    this->Learn(k);
   }
   else
   {
@@ -170,9 +277,30 @@ void vtkHybridStageGovernor::FinishExploration()
   }
   // The exploration counts as recent use of the knob's arm: exploit for a while.
   long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-  k.ExploitUntil = last + this->ExploitationFrames;
+  k.ExploitUntil = last + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
   k.NeedsExploration = false; // without measurements: retry after ExploitationFrames
   this->Exploring = -1;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::SetProfile(const std::string& profile)
+{
+  if (profile != this->Profile)
+  {
+    this->Profile = profile;
+    this->ProfileApplied = false;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::Learn(const Knob& k)
+{
+  if (this->Profile.empty())
+  {
+    return;
+  }
+  std::lock_guard<std::mutex> lock(LearnedMutex);
+  Learned()[this->Profile][k.Name] = k.Choice;
 }
 
 //------------------------------------------------------------------------------
@@ -181,10 +309,12 @@ void vtkHybridStageGovernor::Invalidate()
   for (Knob& k : this->Knobs)
   {
     k.NeedsExploration = true;
+    k.Backoff = 1;
   }
   const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
   this->QuietUntil = last + 1 + this->SettlingFrames;
   this->Exploring = -1;
+  this->Baseline.clear(); // the frames of the old scene say nothing about the new one
 }
 
 //------------------------------------------------------------------------------
@@ -207,6 +337,7 @@ void vtkHybridStageGovernor::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ExplorationPairs: " << this->ExplorationPairs << "\n";
   os << indent << "ExploitationFrames: " << this->ExploitationFrames << "\n";
   os << indent << "Margin: " << this->Margin << "\n";
+  os << indent << "FailFastRatio: " << this->FailFastRatio << "\n";
   for (const Knob& k : this->Knobs)
   {
     os << indent << k.Name << ": " << (k.Choice ? "on" : "off") << ", explorations "

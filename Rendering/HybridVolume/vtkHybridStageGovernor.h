@@ -11,12 +11,17 @@
  *
  * - Exploring a knob renders 2 * ExplorationPairs frames with the arms in ABBA order (the other
  *   knobs hold still), so a steady change of the view (a turning camera) shifts both arms
- *   alike; the arm with the lower median frame cost wins, and the other arm must beat the
- *   current one by Margin to take over. An exploration whose arms scatter more than they
+ *   alike; the other arm takes over only when it is cheaper in every pair and its median
+ *   beats the current arm's by Margin. An exploration whose arms scatter more than they
  *   differ is noise (another process, a shader compile) and is repeated instead of decided
- *   on; nothing is measured in the first SettlingFrames frames after a change.
- * - Between explorations the chosen arm runs for ExploitationFrames frames; then the next
- *   eligible knob is explored again. Camera motion does not reset anything; a scene change
+ *   on; nothing is measured in the first SettlingFrames frames after a change. An alternative
+ *   frame that costs more than FailFastRatio times the usual frame (recent frames of the
+ *   chosen arms; for a new mapper, the chosen arm's frame of the same pair) ends its
+ *   exploration at once (the alternative lost): an expensive arm costs one frame, not
+ *   ExplorationPairs.
+ * - Between explorations the chosen arm runs for ExploitationFrames frames (twice as many after
+ *   each exploration the other arm clearly lost, up to eight times); then the next eligible
+ *   knob is explored again. Camera motion does not reset anything; a scene change
  *   that can change a knob's worth (transfer function, data, viewport size, mapper settings)
  *   calls Invalidate(), which schedules a new exploration of every knob at once.
  * - A knob that does not apply to a frame (Eligible false) is off for that frame and is not
@@ -62,9 +67,15 @@ public:
   vtkGetMacro(SettlingFrames, int);
   ///@}
   ///@{
-  /// Relative advantage the other arm needs to take over. Default 0.03.
+  /// Relative advantage (of the medians) the other arm needs to take over. Default 0.08.
   vtkSetClampMacro(Margin, double, 0.0, 1.0);
   vtkGetMacro(Margin, double);
+  ///@}
+  ///@{
+  /// An alternative frame this many times the usual frame (plus 1 ms) ends its exploration.
+  /// Default 1.5.
+  vtkSetClampMacro(FailFastRatio, double, 1.0, 100.0);
+  vtkGetMacro(FailFastRatio, double);
   ///@}
 
   /**
@@ -78,6 +89,16 @@ public:
 
   /// Something changed that can change what the knobs are worth: explore them all again.
   void Invalidate();
+
+  /**
+   * What governors of this process learned on the same machine (`profile`, e.g. the GL
+   * renderer): a governor that starts with a profile takes the arms other governors of that
+   * profile last decided on (re-checking them after ExploitationFrames like any decision), so
+   * a new mapper does not spend its first frames measuring what is known. Its own decisions
+   * are added to the profile. "" (the default): no profile.
+   */
+  void SetProfile(const std::string& profile);
+  const std::string& GetProfile() const { return this->Profile; }
 
   ///@{
   /// For the statistics of a frame.
@@ -102,6 +123,7 @@ protected:
     int Explorations = 0;
     double Gain = 0.0; // median(on) - median(off) of the last exploration
     bool HasGain = false;
+    int Backoff = 1; // ExploitationFrames times this between explorations
   };
   struct FrameRecord
   {
@@ -110,18 +132,25 @@ protected:
     bool Arm = false;  // that knob's arm in this frame
   };
   void FinishExploration();
+  void Learn(const Knob& k);
 
   std::vector<Knob> Knobs;
   std::deque<FrameRecord> Recent;
   int Exploring = -1;          // knob under exploration
   int ExplorationStep = 0;     // frames of it issued
   std::vector<double> Costs[2]; // measured costs of its off / on frames
+  std::deque<double> Baseline;  // costs of recent frames of the chosen arms
+  bool FailedFast = false;      // the alternative of this exploration cost FailFastRatio x usual
+  double FailedFastGain = 0.0;
   int NextKnob = 0;
+  std::string Profile;
+  bool ProfileApplied = false;
   int ExplorationPairs = 3;
   int SettlingFrames = 3;
   long long QuietUntil = -1; // first frame that may be measured (-1: from the first Decide)
   int ExploitationFrames = 60;
-  double Margin = 0.03;
+  double Margin = 0.08;
+  double FailFastRatio = 1.5;
 
 private:
   vtkHybridStageGovernor(const vtkHybridStageGovernor&) = delete;

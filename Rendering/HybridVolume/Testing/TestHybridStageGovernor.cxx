@@ -1,6 +1,6 @@
 // vtkHybridStageGovernor on synthetic frame costs: it keeps the cheaper arm of a knob, measures
 // arms in ABBA order with late-arriving costs, re-measures noise instead of deciding on it,
-// explores again after Invalidate() but not because frames pass under a moving camera, and
+// switches only on a win in every pair, explores again after Invalidate() but not because frames pass under a moving camera, and
 // leaves a knob that does not apply off.
 #include "vtkHybridStageGovernor.h"
 #include "vtkNew.h"
@@ -124,6 +124,110 @@ int main()
     Check(g->GetNumberOfExplorations(0) == 1 && !g->GetChoice(0),
       "the repeated measurement decides and keeps the arm (explorations " +
         std::to_string(g->GetNumberOfExplorations(0)) + ")");
+  }
+  {
+    // The alternative is cheaper by the medians (8.5 against 10 ms) but loses one of its pairs
+    // (a frame disturbed by 25 %, too little to count as noise): that is not a clear win and the
+    // arm stays; a win in every pair switches.
+    for (const bool disturbed : { true, false })
+    {
+      vtkNew<vtkHybridStageGovernor> g;
+      g->AddKnob("close", false);
+      long long id = 0;
+      int alternatives = 0;
+      Run(g, id, 12, { true }, [&](long long, const std::vector<bool>& a) {
+        if (!a[0])
+        {
+          return 10.0;
+        }
+        return ++alternatives == 2 && disturbed ? 10.5 : 8.5;
+      });
+      Check(g->GetNumberOfExplorations(0) == 1 && g->GetChoice(0) == !disturbed,
+        disturbed ? "a median win that loses a pair does not switch"
+                  : "a win in every pair switches");
+    }
+  }
+  {
+    // An arm that loses clearly is looked at less and less often.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("bad", false);
+    g->SetExploitationFrames(10);
+    long long id = 0;
+    Run(g, id, 150, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 20.0 : 10.0; });
+    std::cout << "  a clear loser explored " << g->GetNumberOfExplorations(0) << " times in 150 frames\n";
+    Check(!g->GetChoice(0) && g->GetNumberOfExplorations(0) >= 2 && g->GetNumberOfExplorations(0) <= 5,
+      "explorations of a clear loser back off (" + std::to_string(g->GetNumberOfExplorations(0)) + ")");
+  }
+  {
+    // An alternative that costs ten times the usual frame is dropped after its first frame.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("expensive", false);
+    long long id = 0;
+    std::vector<std::vector<bool>> h;
+    Run(g, id, 30, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 100.0 : 10.0; },
+      2, &h);
+    int expensive = 0;
+    for (const auto& a : h)
+    {
+      expensive += a[0] ? 1 : 0;
+    }
+    Check(!g->GetChoice(0) && expensive == 1,
+      "an expensive alternative costs one frame (" + std::to_string(expensive) + ")");
+  }
+  {
+    // An alternative at 1.8 times the frame, in a new mapper (no usual frame yet: the pair's
+    // frame of the chosen arm is the measure) costs one frame at the default FailFastRatio and
+    // all of its ExplorationPairs frames when the ratio allows 2.
+    for (const double ratio : { 1.5, 2.0 })
+    {
+      vtkNew<vtkHybridStageGovernor> g;
+      g->AddKnob("slower", false);
+      g->SetFailFastRatio(ratio);
+      g->SetSettlingFrames(0); // explores from the first frame: no recent frames to compare with
+      long long id = 0;
+      std::vector<std::vector<bool>> h;
+      Run(g, id, 30, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 18.0 : 10.0; },
+        2, &h);
+      int slower = 0;
+      for (const auto& a : h)
+      {
+        slower += a[0] ? 1 : 0;
+      }
+      const int expected = ratio < 1.8 ? 1 : g->GetExplorationPairs();
+      Check(!g->GetChoice(0) && slower == expected && g->GetMeasuredGain(0) > 0.0,
+        "FailFastRatio " + std::to_string(ratio) + ": a 1.8 times slower alternative costs " +
+          std::to_string(slower) + " frames (expected " + std::to_string(expected) + ")");
+    }
+  }
+  {
+    // A profile: what one governor of this machine decided, the next one starts with (no
+    // exploration in its first frames); another profile learns on its own.
+    auto cheaperOn = [](long long, const std::vector<bool>& a) { return a[0] ? 5.0 : 10.0; };
+    vtkNew<vtkHybridStageGovernor> first;
+    first->AddKnob("k", false);
+    first->SetProfile("machine A");
+    long long id = 0;
+    Run(first, id, 30, { true }, cheaperOn);
+    Check(first->GetChoice(0), "the first governor finds the cheaper arm");
+    vtkNew<vtkHybridStageGovernor> second;
+    second->AddKnob("k", false);
+    second->SetProfile("machine A");
+    id = 0;
+    std::vector<std::vector<bool>> h;
+    Run(second, id, 20, { true }, cheaperOn, 2, &h);
+    int off = 0;
+    for (const auto& a : h)
+    {
+      off += a[0] ? 0 : 1;
+    }
+    Check(second->GetChoice(0) && off == 0 && second->GetNumberOfExplorations(0) == 0,
+      "a governor of the same machine starts with it (" + std::to_string(off) + " frames off)");
+    vtkNew<vtkHybridStageGovernor> other;
+    other->AddKnob("k", false);
+    other->SetProfile("machine B");
+    id = 0;
+    Run(other, id, 2, { true }, cheaperOn);
+    Check(!other->GetChoice(0), "another machine's governor does not");
   }
   {
     // A knob that does not apply is off and not explored; costs that never arrive do not
