@@ -8,6 +8,7 @@
 #                 with clang-14 and -DHYBRIDVR_BUILD_FUZZERS=ON when it has no build yet
 #   --out DIR     where the grown corpora, the logs and any crash inputs go (default DIR/runs)
 #   --seed N      libFuzzer's -seed (default: random; the suite's short run uses 1)
+#   --timeout S   libFuzzer's -timeout per input (default 30; a loaded machine may want more)
 #   --coverage    afterwards, replay each corpus through the *Coverage twin and print
 #                 llvm-cov's report of the fuzzed sources
 #   --replay      with --coverage: no fuzzing, only the coverage of the corpora as they are
@@ -23,6 +24,7 @@ OUT=""
 COVERAGE=0
 REPLAY=0
 SEED=()
+TIMEOUT=30
 TARGETS=()
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -32,7 +34,8 @@ while [ $# -gt 0 ]; do
     --coverage) COVERAGE=1; shift ;;
     --replay) REPLAY=1; shift ;;
     --seed) SEED=(-seed="$2"); shift 2 ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    --timeout) TIMEOUT="$2"; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     hybridvrFuzz*) TARGETS+=("$1"); shift ;;
     *) echo "run_fuzzers.sh: unknown argument $1" >&2; exit 2 ;;
   esac
@@ -92,7 +95,7 @@ for target in "${TARGETS[@]}"; do
   echo "run_fuzzers.sh: $target for ${SECONDS_PER_TARGET} s (corpus $corpus, log $log)"
   set +e
   nice -n 19 "$BUILD/Testing/Fuzz/$target" "$corpus" "${extra[@]}" "${SEED[@]}" \
-    -max_total_time="$SECONDS_PER_TARGET" -timeout=30 -rss_limit_mb=2048 \
+    -max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$OUT/crash-$target-" >"$log" 2>&1
   rc=$?
   set -e

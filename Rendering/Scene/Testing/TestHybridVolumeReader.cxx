@@ -264,9 +264,18 @@ void TestSizeLimit(const std::string& dir)
 // Under an address-space limit (setrlimit), the default volume limit is half of it, and an
 // allocation that fails all the same is named with the file. Run in a child process, which may
 // lose its memory; skipped under AddressSanitizer, which reserves terabytes of address space.
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define HYBRIDVR_TEST_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define HYBRIDVR_TEST_UNDER_ASAN 1
+#endif
+
 void TestMemoryLimit(const std::string& dir)
 {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(HYBRIDVR_TEST_UNDER_ASAN)
   (void)dir;
   std::cout << "TestMemoryLimit: not run under AddressSanitizer\n";
 #else
