@@ -14,6 +14,7 @@ PKGS=(
                                     # recommends: they pull python3-paraview, which removes
                                     # python3-vtk9 (the build unpacks it privately instead)
   python3-pip
+  clang-14 libclang-rt-14-dev       # libFuzzer: the suite's short fuzz run (Testing/Fuzz)
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -206,7 +206,8 @@ def test_orbit_interrupted_leaves_nothing(data, can_render, tmp_path):
     assert line.startswith("hybridvr orbit: frame 1 of 2000"), line
     process.send_signal(signal.SIGTERM)
     rest = process.stderr.read()
-    assert process.wait(timeout=60) == 130
+    # It dies of the signal, as an uncaught SIGTERM would (a shell shows 143).
+    assert process.wait(timeout=60) == -signal.SIGTERM
     assert "hybridvr: error: interrupted while" in rest
     assert os.listdir(tmp_path) == []  # no frames, no hidden folder, no animation
 
