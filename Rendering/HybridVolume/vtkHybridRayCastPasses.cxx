@@ -280,8 +280,11 @@ bool vtkHybridRayCastPasses::UploadTable(
     this->TableTexture->SetContext(win);
     this->TableTexture->SetWrapS(vtkTextureObject::ClampToEdge);
     this->TableTexture->SetWrapT(vtkTextureObject::ClampToEdge);
-    this->TableTexture->SetMinificationFilter(vtkTextureObject::Linear);
-    this->TableTexture->SetMagnificationFilter(vtkTextureObject::Linear);
+    // The nearest entry (vtkHybridTransferFunctionTable::SigmaAt does the same on the CPU): at
+    // 4096 entries that is within half an entry of the linear look-up, and on llvmpipe a
+    // filtered fetch costs about 7 % more of a frame (Documentation/numerics.md, "The table").
+    this->TableTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->TableTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
     if (!this->TableTexture->Create2DFromRaw(
           table->GetSize(), 1, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())) ||
       !this->CheckGLErrors("transfer-function upload"))
@@ -1104,6 +1107,19 @@ std::string vtkHybridRayCastPasses::GetRendererName(vtkOpenGLRenderWindow* win)
     name += (name.empty() ? "" : " | ") + std::string(s ? reinterpret_cast<const char*>(s) : "?");
   }
   return name;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::IsSoftwareRenderer(const std::string& name)
+{
+  for (const char* cpu : { "llvmpipe", "softpipe", "SwiftShader" })
+  {
+    if (name.find(cpu) != std::string::npos)
+    {
+      return true;
+    }
+  }
+  return false;
 }
 
 //------------------------------------------------------------------------------

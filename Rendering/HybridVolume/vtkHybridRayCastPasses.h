@@ -185,6 +185,9 @@ public:
   /// GL_VENDOR, GL_RENDERER and GL_VERSION of the context (the machine the stages run on).
   std::string GetRendererName(vtkOpenGLRenderWindow* win);
 
+  /// Whether the context renders on the CPU (Mesa's llvmpipe or softpipe, SwiftShader).
+  static bool IsSoftwareRenderer(const std::string& rendererName);
+
   /// The fragment shader source of `pass` as last compiled ("" before).
   const std::string& GetShaderSource(int pass) const;
 

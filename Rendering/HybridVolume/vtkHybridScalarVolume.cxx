@@ -56,6 +56,13 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
   if (t == this->InputTime && image == this->LastInput &&
     this->LastArray == (arrayName ? arrayName : "") && !this->Data.empty())
   {
+    if (this->GPUFloat != this->GPUFloatBuilt)
+    {
+      // Only the GPU's format changed: convert again for it (the texture follows BuildTime).
+      this->BuildGPUData(scalars);
+      this->Modified();
+      this->BuildTime = this->GetMTime();
+    }
     return true;
   }
 
@@ -178,7 +185,8 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
       break;
   }
   this->GPUData16.clear();
-  if (levels == 0.0)
+  this->GPUFloatBuilt = this->GPUFloat;
+  if (levels == 0.0 || this->GPUFloat)
   {
     this->GPUType = VTK_FLOAT;
     this->GPUScale = 1.0;
@@ -223,4 +231,5 @@ void vtkHybridScalarVolume::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Range: " << this->Range[0] << " " << this->Range[1] << "\n";
   os << indent << "NonFinite: " << this->NonFinite << "\n";
   os << indent << "GPUType: " << vtkImageScalarTypeNameMacro(this->GPUType) << "\n";
+  os << indent << "GPUFloat: " << this->GPUFloat << "\n";
 }

@@ -54,6 +54,17 @@ public:
    */
   const void* GetGPUData() const;
   int GetGPUType() const { return this->GPUType; }
+  ///@}
+
+  ///@{
+  /**
+   * Send every scalar type to the GPU as the 32-bit floats of GetData() (twice the memory of
+   * the normalized 16-bit integers of 8- and 16-bit scalars). Default false. Software
+   * rasterizers filter float textures faster than normalized integers (Mesa's llvmpipe: about
+   * 7 % of a frame); the mapper turns this on there. A change takes effect at the next Update.
+   */
+  vtkSetMacro(GPUFloat, bool);
+  vtkGetMacro(GPUFloat, bool);
   double GetGPUScale() const { return this->GPUScale; }
   double GetGPUBias() const { return this->GPUBias; }
   ///@}
@@ -115,6 +126,8 @@ protected:
   std::vector<float> Data;
   std::vector<uint16_t> GPUData16;
   int GPUType = VTK_FLOAT;
+  bool GPUFloat = false;
+  bool GPUFloatBuilt = false; // GPUFloat when the GPU data were last built
   double GPUScale = 1.0;
   double GPUBias = 0.0;
   int Dimensions[3] = { 0, 0, 0 };

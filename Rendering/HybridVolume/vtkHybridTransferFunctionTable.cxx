@@ -132,7 +132,7 @@ void vtkHybridTransferFunctionTable::BuildQueries()
     }
   }
   // Normalized scalar of a texel coordinate: sn = (u - Bias) / Scale. Entries next to the
-  // visible ones are included: linear filtering makes them non-zero in between.
+  // visible ones are included: a look-up rounds to them (and a linear one would blend them).
   auto toScalar = [this](double u) {
     return this->Scale != 0.0f ? static_cast<float>((u - this->Bias) / this->Scale) : 0.0f;
   };

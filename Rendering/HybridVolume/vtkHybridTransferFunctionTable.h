@@ -7,8 +7,9 @@
  * scalar opacity and u the ScalarOpacityUnitDistance (VTK's convention, Documentation/numerics.md, "The model").
  * Opacity 1 gives a large finite sigma (SigmaLimit) so that no NaN or Inf ever enters a shader.
  *
- * The CPU look-up `SigmaAt` filters exactly like a GL_LINEAR texture fetch at the texel
- * coordinate the shaders use, so hole prediction sees the values the GPU sees. `MinSigma`
+ * The GPU reads the nearest entry (a GL_NEAREST fetch at the texel coordinate the shaders use);
+ * the CPU look-up `SigmaAt` picks the same entry, so hole prediction sees the values the GPU
+ * sees. `MinSigma`
  * answers "the smallest sigma anywhere in a scalar interval" in O(1) (sparse table), and
  * `IsRangeVisible` answers "is any opacity non-zero in a scalar interval" in O(1) (prefix
  * count): the macro-cell grid and the conservative hole prediction rely on them.
@@ -77,19 +78,17 @@ public:
     return u > static_cast<float>(this->Size - 1) ? static_cast<float>(this->Size - 1) : u;
   }
 
-  /// sigma at a normalized scalar, filtered like GL_LINEAR.
+  /// sigma at a normalized scalar: the nearest entry, as a GL_NEAREST fetch picks it.
   float SigmaAt(float sn) const
   {
-    const float u = this->TexelCoordinate(sn);
-    const int i = static_cast<int>(std::floor(u));
-    const int j = std::min(i + 1, this->Size - 1);
-    const float f = u - static_cast<float>(i);
-    const float* t = this->Table.data();
-    return t[4 * i + 3] + f * (t[4 * j + 3] - t[4 * i + 3]);
+    const int i = std::min(static_cast<int>(std::floor(this->TexelCoordinate(sn) + 0.5f)),
+      this->Size - 1);
+    return this->Table[4 * i + 3];
   }
 
   /**
-   * The smallest sigma that any filtered look-up of a scalar in [snMin, snMax] can return; with
+   * The smallest sigma that any look-up of a scalar in [snMin, snMax] can return (nearest or
+   * linearly filtered: entries floor(u(snMin)) to ceil(u(snMax)) are considered); with
    * `widen` > 0 the interval is widened by that many table texels on each side.
    */
   float MinSigma(float snMin, float snMax, int widen = 0) const;

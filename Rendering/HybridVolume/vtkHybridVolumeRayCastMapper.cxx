@@ -188,7 +188,10 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   this->ReportFrameCosts(f.Window);
   if (this->Governor->GetProfile().empty())
   {
-    this->Governor->SetProfile(this->Passes->GetRendererName(f.Window));
+    const std::string renderer = this->Passes->GetRendererName(f.Window);
+    this->Governor->SetProfile(renderer);
+    // Software rasterizers filter float textures faster than normalized 16-bit ones.
+    this->Volume->SetGPUFloat(vtkHybridRayCastPasses::IsSoftwareRenderer(renderer));
   }
   if (this->GetNumberOfInputConnections(0) > 0)
   {

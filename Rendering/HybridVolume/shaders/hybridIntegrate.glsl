@@ -43,6 +43,7 @@ vec4 hybridTable(float s)
 {
   // (clamp(u, 0, size - 1) + 0.5) / size with u = s * tableMap.x + tableMap.y, folded:
   // tableCoord = (tableMap.x / size, (tableMap.y + 0.5) / size, 0.5 / size, 1 - 0.5 / size).
+  // The table is read with GL_NEAREST: entry floor(u + 0.5), as the CPU's SigmaAt.
   float c = clamp(s * tableCoord.x + tableCoord.y, tableCoord.z, tableCoord.w);
   return texture(tableTex, vec2(c, 0.5));
 }

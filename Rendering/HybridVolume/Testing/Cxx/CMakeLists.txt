@@ -29,7 +29,8 @@ foreach (_mode IN ITEMS composite shaded mip)
 endforeach ()
 
 # Unit tests of the frame's helpers (no OpenGL).
-foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable TestHybridRayGenerator)
+foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable TestHybridRayGenerator
+    TestHybridScalarVolume)
   hybridvr_add_cxx_test(NAME ${_unit}
     SOURCES ${_unit}.cxx
     LIBRARIES HybridVR::RenderingHybridVolume VTK::RenderingCore VTK::CommonDataModel
