@@ -71,14 +71,14 @@ def hybrid_configs(quick, size):
         sweep, variants = [1.0, 2.0, 4.0, 8.0], [({"hp": False}, [2.0])]
     elif size >= 512:
         sweep = [0.5, 1.0, 2.0, 4.0, 8.0, 16.0]
-        fixed = {"adaptive": False, "n": 16777216, "tile": 4096, "hp": False}
+        fixed = {"adaptive": False, "n": 1048576, "tile": 4096, "hp": False}
         variants = [(fixed, [1.0, 2.0, 4.0, 8.0]), ({"pi": True}, [2.0, 4.0]),
                     ({"adaptive": False, "n": 32}, [2.0])]
     else:
         sweep = [0.5, 1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0]
         # One pass, one tile, no prediction, fixed (what the governor ends with on a software
         # rasterizer, without its explorations); pre-integration; the paper's split at N.
-        fixed = {"adaptive": False, "n": 16777216, "tile": 4096, "hp": False}
+        fixed = {"adaptive": False, "n": 1048576, "tile": 4096, "hp": False}
         variants = [(fixed, [1.0, 2.0, 4.0, 6.0, 8.0]), ({"pi": True}, [1.0, 2.0, 4.0, 8.0]),
                     ({"adaptive": False, "n": 32}, [1.0, 4.0]), ({"sync": True}, [2.0]),
                     ({"tile": 256}, [2.0])]
