@@ -494,6 +494,9 @@ void CheckNrrdHeader(const std::string& path)
   };
   long long dimensions = 0;
   bool hasSizes = false;
+  long long firstSize = 0, numberOfSizes = 0;
+  std::string sizesText;
+  bool firstSpacingZero = false; // "spacings" 0 or "space directions" none on the first axis
   std::vector<std::string> dataFiles;
   auto dimensionField = [](const std::string& field, const std::string& description) {
     long long value = 0;
@@ -545,6 +548,18 @@ void CheckNrrdHeader(const std::string& path)
           " integers in [1, 2147483647] (\"dimension\" is " + std::to_string(dimensions) + ")");
       }
       hasSizes = true;
+      numberOfSizes = static_cast<long long>(sizes.size());
+      IsInteger(sizes[0], firstSize);
+      sizesText = description.substr(0, 60);
+    }
+    else if (field == "spacings" || field == "space directions")
+    {
+      const std::vector<std::string> words = Words(description);
+      double first = 1.0;
+      firstSpacingZero = !words.empty() &&
+        (words[0] == "none" ||
+          (field == "spacings" && std::sscanf(words[0].c_str(), "%lf", &first) == 1 &&
+            first == 0.0));
     }
     else if (field == "data file" || field == "datafile")
     {
@@ -590,6 +605,18 @@ void CheckNrrdHeader(const std::string& path)
   if (!hasSizes)
   {
     throw Unreadable("its NRRD header has no \"sizes\" field");
+  }
+  // vtkNrrdReader takes the first axis as the components when there are more than 3 axes, when
+  // it is at most 9 long or has no spacing; what is left must be an image of 2 or 3 axes (on one
+  // axis it reads through a null stream: a crash, found by the fuzzer).
+  const bool componentAxis = numberOfSizes > 3 || firstSize <= 9 || firstSpacingZero;
+  if (numberOfSizes - (componentAxis ? 1 : 0) < 2)
+  {
+    throw Unreadable("its NRRD image has too few axes for VTK's reader: sizes \"" + sizesText +
+      "\" leave fewer than 2 image axes (2 or 3 are needed" +
+      (componentAxis ? "; the first axis, at most 9 long or without spacing, is read as the "
+                       "components)"
+                     : ")"));
   }
   RequireRegularFiles(dataFiles);
 }

@@ -384,6 +384,21 @@ void TestFuzzerFindings(const std::string& dir)
   WriteText(dir + "/few_sizes.nrrd", nrrd + "dimension: 3\nsizes: 2 2\n\nxxxx");
   ExpectError(dir + "/few_sizes.nrrd", cannot + "/few_sizes.nrrd: its NRRD header's \"sizes\" must be 3 "
       "integers in [1, 2147483647] (\"dimension\" is 3)");
+  // vtkNrrdReader read through a null stream: an image of one axis once it took a first axis of
+  // at most 9 as the components (the suite's fuzz run found "sizes: 2 22"), or of one axis.
+  WriteText(dir + "/one_axis_left.nrrd", nrrd + "dimension: 2\nsizes: 2 22\nencoding: raw\n\n" +
+      std::string(44, 'x'));
+  ExpectError(dir + "/one_axis_left.nrrd", cannot + "/one_axis_left.nrrd: its NRRD image has too "
+      "few axes for VTK's reader: sizes \"2 22\" leave fewer than 2 image axes (2 or 3 are needed; "
+      "the first axis, at most 9 long or without spacing, is read as the components)");
+  WriteText(dir + "/one_axis.nrrd", nrrd + "dimension: 1\nsizes: 22\nencoding: raw\n\n" +
+      std::string(22, 'x'));
+  ExpectError(dir + "/one_axis.nrrd", cannot + "/one_axis.nrrd: its NRRD image has too few axes "
+      "for VTK's reader: sizes \"22\" leave fewer than 2 image axes (2 or 3 are needed)");
+  WriteText(dir + "/spacing_none.nrrd", nrrd + "dimension: 2\nsizes: 12 22\n"
+      "space directions: none (1,0)\nencoding: raw\n\n" + std::string(264, 'x'));
+  ExpectError(dir + "/spacing_none.nrrd", cannot + "/spacing_none.nrrd: its NRRD image has too few "
+      "axes for VTK's reader", true);
   // vtkNrrdReader looped forever: a header whose last line has no newline (a NUL ends it too).
   WriteText(dir + "/no_newline.nhdr", nrrd + "dimension: 3\nsizes: 2 2 2\nencoding: raw\nendd in");
   ExpectError(dir + "/no_newline.nhdr",
