@@ -44,6 +44,19 @@ void Require(bool condition, const char* what, const std::string& detail)
 extern "C" int LLVMFuzzerInitialize(int*, char***)
 {
   vtkObject::GlobalWarningDisplayOff();
+  // HYBRIDVR_FUZZ_FOLDER: an empty folder to work in under the same relative names on every
+  // machine (the paths reach comparisons that steer libFuzzer's mutations, so a run of --runs
+  // inputs from --seed stays the same run); else a new temporary folder.
+  if (const char* fixed = std::getenv("HYBRIDVR_FUZZ_FOLDER"))
+  {
+    if (::chdir(fixed) != 0)
+    {
+      std::perror("hybridvrFuzzVolumeReader: HYBRIDVR_FUZZ_FOLDER");
+      std::abort();
+    }
+    Folder = ".";
+    return 0;
+  }
   const char* tmp = std::getenv("TMPDIR");
   std::string pattern = std::string(tmp && *tmp ? tmp : "/tmp") + "/hybridvr-fuzz-XXXXXX";
   if (!::mkdtemp(&pattern[0]))

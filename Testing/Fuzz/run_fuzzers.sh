@@ -8,6 +8,8 @@
 #                 with clang-14 and -DHYBRIDVR_BUILD_FUZZERS=ON when it has no build yet
 #   --out DIR     where the grown corpora, the logs and any crash inputs go (default DIR/runs)
 #   --seed N      libFuzzer's -seed (default: random; the suite's short run uses 1)
+#   --runs N      at most N inputs per target (libFuzzer's -runs; with --seed and a fresh --out
+#                 the run is the same on every machine: the suite's short run)
 #   --timeout S   libFuzzer's -timeout per input (default 30; a loaded machine may want more)
 #   --coverage    afterwards, replay each corpus through the *Coverage twin and print
 #                 llvm-cov's report of the fuzzed sources
@@ -24,6 +26,7 @@ OUT=""
 COVERAGE=0
 REPLAY=0
 SEED=()
+RUNS=()
 TIMEOUT=30
 TARGETS=()
 while [ $# -gt 0 ]; do
@@ -34,14 +37,17 @@ while [ $# -gt 0 ]; do
     --coverage) COVERAGE=1; shift ;;
     --replay) REPLAY=1; shift ;;
     --seed) SEED=(-seed="$2"); shift 2 ;;
+    --runs) RUNS=(-runs="$2"); shift 2 ;;
     --timeout) TIMEOUT="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,21p' "$0"; exit 0 ;;
     hybridvrFuzz*) TARGETS+=("$1"); shift ;;
     *) echo "run_fuzzers.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 [ ${#TARGETS[@]} -gt 0 ] || TARGETS=(hybridvrFuzzSceneParser hybridvrFuzzVolumeReader)
 OUT="${OUT:-$BUILD/runs}"
+mkdir -p "$OUT"
+OUT="$(cd "$OUT" && pwd)" # absolute: the reader target may work in a folder of its own
 
 CXX=clang++-14
 CC=clang-14
@@ -93,8 +99,16 @@ for target in "${TARGETS[@]}"; do
   log="$OUT/$target.log"
   [ "$REPLAY" = 0 ] || continue
   echo "run_fuzzers.sh: $target for ${SECONDS_PER_TARGET} s (corpus $corpus, log $log)"
+  files=()
+  if [ ${#RUNS[@]} -gt 0 ]; then
+    # The same run on every machine: the volume files under the same relative names.
+    rm -rf "$OUT/files-$target" && mkdir -p "$OUT/files-$target"
+    files=(env HYBRIDVR_FUZZ_FOLDER="$OUT/files-$target")
+    # and at the same addresses (pointers reach comparisons and hashes too), where setarch can.
+    if setarch "$(uname -m)" -R true 2>/dev/null; then files+=(setarch "$(uname -m)" -R); fi
+  fi
   set +e
-  nice -n 19 "$BUILD/Testing/Fuzz/$target" "$corpus" "${extra[@]}" "${SEED[@]}" \
+  "${files[@]}" nice -n 19 "$BUILD/Testing/Fuzz/$target" "$corpus" "${extra[@]}" "${SEED[@]}" "${RUNS[@]}" \
     -max_total_time="$SECONDS_PER_TARGET" -timeout="$TIMEOUT" -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$OUT/crash-$target-" >"$log" 2>&1
   rc=$?
