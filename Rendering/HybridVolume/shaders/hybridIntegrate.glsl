@@ -81,7 +81,12 @@ float hybridAlpha(float x)
 // is saturated and nothing further can change it.
 bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout vec4 comp)
 {
+  // A transparent step changes nothing. Only where it would cost a gradient (6 fetches) or move
+  // a compensated sum is it skipped by a branch: elsewhere the branch costs more than the step
+  // (llvmpipe: 3-5 % of a frame at 2 voxels).
+#if defined(HYBRID_GRADIENT) || defined(HYBRID_COMPENSATED)
   if (tf.a > 0.0)
+#endif
   {
 #ifdef HYBRID_GRADIENT
     vec3 g = hybridGradient(q);
