@@ -420,6 +420,9 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   const float table[4] = { this->TableMap[0] / n, (this->TableMap[1] + 0.5f) / n, 0.5f / n,
     1.0f - 0.5f / n };
   p->SetUniform4f("tableCoord", table);
+  const float fetchToTable[2] = { this->VolumeMap[0] * table[0],
+    this->VolumeMap[1] * table[0] + table[1] };
+  p->SetUniform2f("fetchToTable", fetchToTable);
   p->SetUniform2f("tableMap", this->TableMap);
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);

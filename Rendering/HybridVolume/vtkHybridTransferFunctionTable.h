@@ -8,8 +8,9 @@
  * Opacity 1 gives a large finite sigma (SigmaLimit) so that no NaN or Inf ever enters a shader.
  *
  * The GPU reads the nearest entry (a GL_NEAREST fetch at the texel coordinate the shaders use);
- * the CPU look-up `SigmaAt` picks the same entry, so hole prediction sees the values the GPU
- * sees. `MinSigma`
+ * the CPU look-up `SigmaAt` picks the same entry (up to the rounding of the coordinate at an
+ * entry boundary, which `MinSigma`'s floor-to-ceil range covers), so hole prediction sees the
+ * values the GPU sees. `MinSigma`
  * answers "the smallest sigma anywhere in a scalar interval" in O(1) (sparse table), and
  * `IsRangeVisible` answers "is any opacity non-zero in a scalar interval" in O(1) (prefix
  * count): the macro-cell grid and the conservative hole prediction rely on them.

@@ -12,6 +12,7 @@ uniform vec3 volumeDims;
 uniform vec2 volumeMap;  // fetched value -> normalized scalar: v * volumeMap.x + volumeMap.y
 uniform vec3 volumeCoord[2]; // index space -> texture coordinates: q * [0] + [1]
 uniform vec4 tableCoord; // normalized scalar -> table texture coordinate (see hybridTable)
+uniform vec2 fetchToTable; // fetched value -> table texture coordinate: volumeMap, then tableCoord
 uniform vec2 tableMap;   // texel coordinate u = s * tableMap.x + tableMap.y
 uniform float tableSize;
 uniform float terminationDepth;
@@ -28,10 +29,16 @@ uniform float preintSize;
 #endif
 //HYBRID::IntegrateDec
 
+// The texture's value at index-space point q: (q + 0.5) / volumeDims, as one multiply-add
+// (volumeCoord = (1 / dims, 0.5 / dims)).
+float hybridFetch(vec3 q)
+{
+  return texture(volumeTex, q * volumeCoord[0] + volumeCoord[1]).r;
+}
+
 float hybridScalar(vec3 q)
 {
-  // (q + 0.5) / volumeDims, as one multiply-add: volumeCoord = (1 / dims, 0.5 / dims).
-  return texture(volumeTex, q * volumeCoord[0] + volumeCoord[1]).r * volumeMap.x + volumeMap.y;
+  return hybridFetch(q) * volumeMap.x + volumeMap.y;
 }
 
 float hybridTexel(float s)
@@ -155,10 +162,14 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
     return false;
   }
 #endif
-  float s = hybridScalar(q);
 #if defined(HYBRID_COMPOSITE)
-  return hybridComposite(hybridTable(s), q, dq, ds, acc, comp);
-#elif defined(HYBRID_MIP)
+  // The table's coordinate straight from the fetched value (one multiply-add; the texture's
+  // clamp-to-edge wrap does the clamp of hybridTable, whose entry the nearest fetch rounds to).
+  vec4 tf = texture(tableTex, vec2(hybridFetch(q) * fetchToTable.x + fetchToTable.y, 0.5));
+  return hybridComposite(tf, q, dq, ds, acc, comp);
+#else
+  float s = hybridScalar(q);
+#if defined(HYBRID_MIP)
   acc.x = acc.y > 0.0 ? max(acc.x, s) : s;
   acc.y += 1.0;
 #elif defined(HYBRID_MINIP)
@@ -178,6 +189,7 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
   }
 #endif
   return false;
+#endif
 #endif
 }
 
