@@ -137,6 +137,12 @@ bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout v
 }
 #endif
 
+#if defined(HYBRID_COMPOSITE)
+// The segment's first sample and step in texture coordinates (set by hybridIntegrate).
+vec3 hybridTexStart;
+vec3 hybridTexStep;
+#endif
+
 // Step k of a segment from q0 (step dq, world length ds). `front` carries the scalar at the
 // step's front from one step to the next (pre-integration). Returns true when saturated.
 bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4 acc,
@@ -144,7 +150,8 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
 {
 #if defined(HYBRID_COMPOSITE) && defined(HYBRID_PREINTEGRATED)
   vec3 q = q0 + float(k + 1) * dq;
-  float s = hybridScalar(q);
+  float s = texture(volumeTex, hybridTexStart + float(k + 1) * hybridTexStep).r * volumeMap.x +
+    volumeMap.y;
   vec4 tf = hybridPreintegrated(front, s);
   front = s;
 #ifdef HYBRID_CROPPING
@@ -164,8 +171,12 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
 #endif
 #if defined(HYBRID_COMPOSITE)
   // The table's coordinate straight from the fetched value (one multiply-add; the texture's
-  // clamp-to-edge wrap does the clamp of hybridTable, whose entry the nearest fetch rounds to).
-  vec4 tf = texture(tableTex, vec2(hybridFetch(q) * fetchToTable.x + fetchToTable.y, 0.5));
+  // clamp-to-edge wrap does the clamp of hybridTable, whose entry the nearest fetch rounds to),
+  // the fetch's coordinate stepped in texture space (hybridIntegrate sets the segment's start
+  // and step there).
+  vec4 tf = texture(tableTex,
+    vec2(texture(volumeTex, hybridTexStart + float(k) * hybridTexStep).r * fetchToTable.x +
+        fetchToTable.y, 0.5));
   return hybridComposite(tf, q, dq, ds, acc, comp);
 #else
   float s = hybridScalar(q);
@@ -205,6 +216,10 @@ bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout ve
 #endif
 #if defined(HYBRID_COMPOSITE) && !defined(HYBRID_COMPENSATED)
   comp.x = exp(-acc.w); // the transmittance so far
+#endif
+#if defined(HYBRID_COMPOSITE)
+  hybridTexStart = q0 * volumeCoord[0] + volumeCoord[1];
+  hybridTexStep = dq * volumeCoord[0];
 #endif
   int k = 0;
 #ifdef HYBRID_UNROLL
