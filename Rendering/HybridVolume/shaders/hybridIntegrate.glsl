@@ -137,11 +137,12 @@ bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout v
 }
 #endif
 
-#if defined(HYBRID_COMPOSITE)
-// The segment's first sample and step in texture coordinates (set by hybridIntegrate).
+// The segment's first sample and step in texture coordinates (set by hybridIntegrate): the
+// fetches step there, not through index-space positions mapped per sample (on llvmpipe that
+// mapping cost a fifth of a frame). Index-space positions are formed only where cropping or a
+// gradient needs them.
 vec3 hybridTexStart;
 vec3 hybridTexStep;
-#endif
 
 // Step k of a segment from q0 (step dq, world length ds). `front` carries the scalar at the
 // step's front from one step to the next (pre-integration). Returns true when saturated.
@@ -169,17 +170,14 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
     return false;
   }
 #endif
+  float v = texture(volumeTex, hybridTexStart + float(k) * hybridTexStep).r;
 #if defined(HYBRID_COMPOSITE)
   // The table's coordinate straight from the fetched value (one multiply-add; the texture's
-  // clamp-to-edge wrap does the clamp of hybridTable, whose entry the nearest fetch rounds to),
-  // the fetch's coordinate stepped in texture space (hybridIntegrate sets the segment's start
-  // and step there).
-  vec4 tf = texture(tableTex,
-    vec2(texture(volumeTex, hybridTexStart + float(k) * hybridTexStep).r * fetchToTable.x +
-        fetchToTable.y, 0.5));
+  // clamp-to-edge wrap does the clamp of hybridTable, whose entry the nearest fetch rounds to).
+  vec4 tf = texture(tableTex, vec2(v * fetchToTable.x + fetchToTable.y, 0.5));
   return hybridComposite(tf, q, dq, ds, acc, comp);
 #else
-  float s = hybridScalar(q);
+  float s = v * volumeMap.x + volumeMap.y;
 #if defined(HYBRID_MIP)
   acc.x = acc.y > 0.0 ? max(acc.x, s) : s;
   acc.y += 1.0;
@@ -192,9 +190,9 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
   if (value >= averageRange.x && value <= averageRange.y)
 #endif
   {
-    float v = hybridAlpha(hybridTable(s).a * ds) * s - comp.x;
-    float t = acc.x + v;
-    comp.x = (t - acc.x * kahanOne) - v;
+    float y = hybridAlpha(hybridTable(s).a * ds) * s - comp.x;
+    float t = acc.x + y;
+    comp.x = (t - acc.x * kahanOne) - y;
     acc.x = t;
     acc.y += 1.0;
   }
@@ -217,10 +215,8 @@ bool hybridIntegrate(vec3 q0, vec3 dq, float ds, int n, inout vec4 acc, inout ve
 #if defined(HYBRID_COMPOSITE) && !defined(HYBRID_COMPENSATED)
   comp.x = exp(-acc.w); // the transmittance so far
 #endif
-#if defined(HYBRID_COMPOSITE)
   hybridTexStart = q0 * volumeCoord[0] + volumeCoord[1];
   hybridTexStep = dq * volumeCoord[0];
-#endif
   int k = 0;
 #ifdef HYBRID_UNROLL
   for (; k + HYBRID_UNROLL <= n; k += HYBRID_UNROLL)
