@@ -153,6 +153,13 @@ vtkSmartPointer<vtkAlgorithm> OpenXMLImage(const std::string& path, vtkHybridVol
   errors->Observe(reader);
   reader->SetReaderErrorObserver(errors);
   reader->SetParserErrorObserver(errors);
+  // A piece narrower (in x or y) than the extent read is read a row at a time, not a whole
+  // slice at a time into a temporary array: VTK 9.1's slice path leaks two array iterators, the
+  // temporary and a reference to the output array when a slice fails to read (found by the
+  // fuzzer; CheckXMLHeaders refuses the short arrays a header tells, but corrupt compressed
+  // data of the right size show only while reading). Pieces as wide as the extent (one piece,
+  // or slabs along z) never take either path; the row path is slower on compressed data.
+  reader->WholeSlicesOff();
   if (!reader->CanReadFile(path.c_str()))
   {
     throw Unreadable("not a VTK XML image data file");
@@ -922,8 +929,9 @@ std::string XMLAttribute(const std::string& tag, const std::string& name)
 }
 
 // The header words of one array from `bytes` (little endian, as VTK writes by default; a
-// big-endian file is checked the same way with its words swapped).
-void CheckXMLArrayHeader(const std::string& bytes, size_t wordSize, bool compressed,
+// big-endian file is checked the same way with its words swapped). Returns the bytes of data
+// the header announces (uncompressed), -1 when `bytes` is too short to hold that word.
+double CheckXMLArrayHeader(const std::string& bytes, size_t wordSize, bool compressed,
   bool bigEndian, double fileBytes, double maximum, const std::string& name)
 {
   auto word = [&](size_t i, bool& present) -> double {
@@ -949,13 +957,14 @@ void CheckXMLArrayHeader(const std::string& bytes, size_t wordSize, bool compres
     {
       refuse("of " + Bytes(size) + ", more than the file holds or its extent declares");
     }
-    return;
+    return present ? size : -1.0;
   }
   const double blocks = word(0, present);
   if (!present)
-    return;
+    return -1.0;
   const double blockSize = word(1, present);
   const double lastSize = word(2, present);
+  const bool sizesPresent = present;
   if (blocks > fileBytes)
   {
     refuse("of " + std::to_string(static_cast<long long>(std::min(blocks, 9e18))) +
@@ -984,6 +993,36 @@ void CheckXMLArrayHeader(const std::string& bytes, size_t wordSize, bool compres
         Bytes(fileBytes));
     }
   }
+  return sizesPresent ? total : -1.0;
+}
+
+// Bytes per value of an XML array's type, 0 for a type whose size is not fixed (String, Bit).
+double XMLTypeBytes(const std::string& type)
+{
+  if (type == "Int8" || type == "UInt8")
+    return 1;
+  if (type == "Int16" || type == "UInt16")
+    return 2;
+  if (type == "Int32" || type == "UInt32" || type == "Float32")
+    return 4;
+  if (type == "Int64" || type == "UInt64" || type == "Float64")
+    return 8;
+  return 0;
+}
+
+// The values an ASCII array holds: its whitespace-separated words up to the next tag.
+double XMLAsciiValues(const std::string& structure, size_t close)
+{
+  const size_t end = std::min(structure.find('<', close), structure.size());
+  double values = 0;
+  bool inWord = false;
+  for (size_t i = close + 1; i < end; ++i)
+  {
+    const bool space = std::isspace(static_cast<unsigned char>(structure[i])) != 0;
+    values += (!space && !inWord) ? 1 : 0;
+    inWord = !space;
+  }
+  return values;
 }
 
 void CheckXMLHeaders(const std::string& path, double declaredBytes)
@@ -1026,6 +1065,63 @@ void CheckXMLHeaders(const std::string& path, double declaredBytes)
     const std::string tag = structure.substr(at, close - at);
     const std::string format = XMLAttribute(tag, "format");
     const std::string name = XMLAttribute(tag, "Name");
+    // The values its piece needs: the piece's points (or cells) x the array's components.
+    double needed = -1.0;
+    {
+      const size_t piece = structure.rfind("<Piece", at);
+      const size_t points = structure.rfind("<PointData", at);
+      const size_t cells = structure.rfind("<CellData", at);
+      const bool isCells =
+        cells != std::string::npos && (points == std::string::npos || cells > points);
+      std::vector<std::string> words;
+      if (piece != std::string::npos)
+      {
+        const std::string pieceTag = structure.substr(piece, structure.find('>', piece) - piece);
+        words = Words(XMLAttribute(pieceTag, "Extent"));
+      }
+      long long extent[6] = { 0 };
+      bool good = words.size() == 6;
+      for (size_t i = 0; good && i < 6; ++i)
+      {
+        good = IsInteger(words[i], extent[i]);
+      }
+      long long components = 1;
+      const std::string componentsText = XMLAttribute(tag, "NumberOfComponents");
+      good = good &&
+        (componentsText.empty() || (IsInteger(componentsText, components) && components >= 1));
+      for (int i = 0; good && i < 3; ++i)
+      {
+        good = extent[2 * i + 1] >= extent[2 * i];
+      }
+      if (good)
+      {
+        needed = static_cast<double>(components);
+        for (int i = 0; i < 3; ++i)
+        {
+          const double points1 = static_cast<double>(extent[2 * i + 1] - extent[2 * i]) + 1.0;
+          needed *= isCells ? std::max(1.0, points1 - 1.0) : points1;
+        }
+      }
+    }
+    const double valueBytes = XMLTypeBytes(XMLAttribute(tag, "type"));
+    // vtkXMLStructuredDataReader (VTK 9.1) leaks two array iterators, and the arrays they hold,
+    // when an array of a piece smaller than the extent it reads holds fewer values than the
+    // piece needs (found by the fuzzer): such an array is refused here, as it could not be read.
+    auto requireValues = [&](double have, const char* unit, double perValue) {
+      if (needed >= 0.0 && perValue > 0.0 && have >= 0.0 && have < needed * perValue)
+      {
+        std::ostringstream message;
+        message.precision(15);
+        message << "its array \"" << name.substr(0, 40) << "\" holds " << have << " " << unit
+                << ", fewer than the " << needed * perValue << " its piece's extent needs";
+        throw Unreadable(message.str());
+      }
+    };
+    if (format == "ascii" && tag.back() != '/')
+    {
+      requireValues(XMLAsciiValues(structure, close), "values", valueBytes > 0.0 ? 1.0 : 0.0);
+      continue;
+    }
     std::string header;
     if (format == "binary" && tag.back() != '/')
     {
@@ -1053,7 +1149,8 @@ void CheckXMLHeaders(const std::string& path, double declaredBytes)
     {
       continue;
     }
-    CheckXMLArrayHeader(header, wordSize, compressed, bigEndian, fileBytes, declaredBytes, name);
+    requireValues(CheckXMLArrayHeader(header, wordSize, compressed, bigEndian, fileBytes,
+                    declaredBytes, name), "bytes", valueBytes);
   }
 }
 

@@ -3,8 +3,8 @@
 // missing file, a broken file of each format, and a reader that throws; the volume size limit
 // (headers that declare 10^15 voxels in each format, refused before any allocation); paths that
 // are not regular files (devices, FIFOs, links to them, in DICOM folders and as data files),
-// refused without being opened; and every input the fuzzer (Testing/Fuzz) found crashing or
-// hanging VTK's readers.
+// refused without being opened; and every input the fuzzer (Testing/Fuzz) found crashing,
+// leaking or hanging VTK's readers.
 
 #include "vtkHybridVolumeReader.h"
 #include "hybridSceneTestData.h"
@@ -23,6 +23,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 namespace
 {
@@ -462,6 +464,75 @@ void TestFuzzerFindings(const std::string& dir)
     vtkNew<vtkHybridVolumeReader> reader;
     reader->SetFileName((dir + "/good.vti").c_str());
     CHECK(reader->Read() == 1);
+  }
+
+  // vtkXMLStructuredDataReader leaked two array iterators and the arrays they held (about 1 KB)
+  // when it read a piece narrower than the extent a slice at a time and a slice did not read
+  // (found by the fuzzer: corpus/volume/leak-xml-piece-array-short.vti, a piece of 3 x 3 x 2
+  // points in a WholeExtent of 3 x 2 x 2 with 12 bytes for its 18). An array shorter than its
+  // piece is refused, in each format; pieces narrower than the extent are read a row at a time
+  // (no leak when corrupt compressed data, which no header tells, fail to read: like
+  // leak-xml-pieces-corrupt-zlib.vti, a case for the sanitizer build).
+  auto pieces = [&](const std::string& name, const std::string& wholeExtent,
+                  const std::vector<std::pair<std::string, std::string>>& extentsAndArrays,
+                  const std::string& compressor = " compressor=\"vtkZLibDataCompressor\"") {
+    std::string text = "<?xml version=\"1.0\"?>\n<VTKFile type=\"ImageData\" version=\"0.1\" "
+      "byte_order=\"LittleEndian\" header_type=\"UInt32\"" + compressor + ">\n<ImageData "
+      "WholeExtent=\"" + wholeExtent + "\" Origin=\"0 0 0\" Spacing=\"1 1 1\">\n";
+    for (const auto& piece : extentsAndArrays)
+    {
+      text += "<Piece Extent=\"" + piece.first + "\">\n<PointData Scalars=\"d\">\n" + piece.second +
+        "\n</PointData>\n</Piece>\n";
+    }
+    WriteText(dir + "/" + name, text + "</ImageData>\n</VTKFile>\n");
+  };
+  auto array = [](const std::string& format, const std::string& data) {
+    return "<DataArray type=\"UInt8\" Name=\"d\" format=\"" + format + "\">\n" + data +
+      "\n</DataArray>";
+  };
+  pieces("piece_short.vti", "0 2 0 1 0 1",
+    { { "0 2 0 2 0 1", array("binary", "AQAAAACAAAAMAAAAFAAAAA==" + payload) } });
+  ExpectError(dir + "/piece_short.vti", cannot + "/piece_short.vti: its array \"d\" holds 12 "
+      "bytes, fewer than the 18 its piece's extent needs");
+  pieces("piece_short_raw.vti", "0 2 0 1 0 1",
+    { { "0 2 0 1 0 1", array("binary", "BgAAAA==AAAAAAAAAA==") } }, "");
+  ExpectError(dir + "/piece_short_raw.vti", cannot + "/piece_short_raw.vti: its array \"d\" holds "
+      "6 bytes, fewer than the 12 its piece's extent needs");
+  pieces("piece_short_ascii.vti", "0 2 0 1 0 1",
+    { { "0 2 0 1 0 1", array("ascii", "1 2 3\n4 5") } });
+  ExpectError(dir + "/piece_short_ascii.vti", cannot + "/piece_short_ascii.vti: its array \"d\" "
+      "holds 5 values, fewer than the 12 its piece's extent needs");
+  // Two pieces split along y (each narrower than the extent) read, value by value.
+  const std::string lower = array("binary", "AQAAAACAAAAMAAAAFAAAAA==eJxjYGRiZmHl5OLm4eUDAAFpAFU=");
+  const std::string upper = array("binary", "AQAAAACAAAAMAAAAFAAAAA==eJxjZmFlY+fg4eXjFxAEAAJTAHk=");
+  pieces("two_pieces.vti", "0 2 0 2 0 1", { { "0 2 0 1 0 1", lower }, { "0 2 1 2 0 1", upper } });
+  {
+    vtkNew<vtkHybridVolumeReader> reader;
+    reader->SetFileName((dir + "/two_pieces.vti").c_str());
+    CHECK(reader->Read() == 1);
+    if (vtkImageData* image = reader->GetOutput())
+    {
+      int dims[3];
+      image->GetDimensions(dims);
+      CHECK(dims[0] == 3 && dims[1] == 3 && dims[2] == 2);
+      for (int z = 0; z < 2; ++z)
+        for (int y = 0; y < 3; ++y)
+          for (int x = 0; x < 3; ++x)
+          {
+            CHECK(image->GetScalarComponentAsDouble(x, y, z, 0) == x + 3 * y + 9 * z);
+          }
+    }
+  }
+  // The lower piece's zlib stream corrupt, its sizes right: refused while reading.
+  pieces("two_pieces_corrupt.vti", "0 2 0 2 0 1",
+    { { "0 2 0 1 0 1", array("binary", "AQAAAACAAAAMAAAAFAAAAA==eJxjYJtiM2Hl5OLm4eUDAAFpAFU=") },
+      { "0 2 1 2 0 1", upper } });
+  {
+    vtkNew<vtkHybridVolumeReader> reader;
+    reader->SetFileName((dir + "/two_pieces_corrupt.vti").c_str());
+    CHECK(reader->Read() == 0);
+    const std::string message = reader->GetErrorMessage();
+    CHECK(message.rfind(cannot + "/two_pieces_corrupt.vti: ", 0) == 0);
   }
 
   // vtkNIFTIImageReader read out of bounds in its information pass: dim[0] = 0, an unknown data
