@@ -535,6 +535,15 @@ void TestFuzzerFindings(const std::string& dir)
     CHECK(message.rfind(cannot + "/two_pieces_corrupt.vti: ", 0) == 0);
   }
 
+  // Two inputs the fuzzer reported as slow units (23 s and 55 s) are refused in milliseconds:
+  // the fuzzer had been stopped (SIGSTOP, while benchmarks ran) during them. Kept as seeds
+  // (corpus/volume/slow-paused-*.nrrd); this one has no NRRD magic, the other gives "sizes"
+  // before "dimension" (no_dimension.nrrd above).
+  WriteText(dir + "/no_magic.nrrd", "N" + std::string(65, '\xb2') + std::string(122, '\xff') +
+      std::string(38, '\xb2') + "RRD0\xc9" "coding: raw\n\n" + std::string(4, '\0') + "\xea" +
+      std::string(4, '\0'));
+  ExpectError(dir + "/no_magic.nrrd", cannot + "/no_magic.nrrd: not a NRRD file");
+
   // vtkNIFTIImageReader read out of bounds in its information pass: dim[0] = 0, an unknown data
   // type (both byte orders).
   const int16_t noDims[8] = { 0, 3, 3, 2, 2, 1, 1, 1 };
