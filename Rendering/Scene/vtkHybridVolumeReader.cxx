@@ -153,13 +153,6 @@ vtkSmartPointer<vtkAlgorithm> OpenXMLImage(const std::string& path, vtkHybridVol
   errors->Observe(reader);
   reader->SetReaderErrorObserver(errors);
   reader->SetParserErrorObserver(errors);
-  // A piece narrower (in x or y) than the extent read is read a row at a time, not a whole
-  // slice at a time into a temporary array: VTK 9.1's slice path leaks two array iterators, the
-  // temporary and a reference to the output array when a slice fails to read (found by the
-  // fuzzer; CheckXMLHeaders refuses the short arrays a header tells, but corrupt compressed
-  // data of the right size show only while reading). Pieces as wide as the extent (one piece,
-  // or slabs along z) never take either path; the row path is slower on compressed data.
-  reader->WholeSlicesOff();
   if (!reader->CanReadFile(path.c_str()))
   {
     throw Unreadable("not a VTK XML image data file");

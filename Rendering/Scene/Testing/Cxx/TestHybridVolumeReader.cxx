@@ -470,9 +470,9 @@ void TestFuzzerFindings(const std::string& dir)
   // when it read a piece narrower than the extent a slice at a time and a slice did not read
   // (found by the fuzzer: corpus/volume/leak-xml-piece-array-short.vti, a piece of 3 x 3 x 2
   // points in a WholeExtent of 3 x 2 x 2 with 12 bytes for its 18). An array shorter than its
-  // piece is refused, in each format; pieces narrower than the extent are read a row at a time
-  // (no leak when corrupt compressed data, which no header tells, fail to read: like
-  // leak-xml-pieces-corrupt-zlib.vti, a case for the sanitizer build).
+  // piece is refused, in each format. (Corrupt compressed data of the right size, which no
+  // header tells, still leak inside VTK: leak-xml-pieces-corrupt-zlib.vti, suppressed in
+  // Testing/Fuzz/lsan.supp; here only refused.)
   auto pieces = [&](const std::string& name, const std::string& wholeExtent,
                   const std::vector<std::pair<std::string, std::string>>& extentsAndArrays,
                   const std::string& compressor = " compressor=\"vtkZLibDataCompressor\"") {
@@ -523,7 +523,7 @@ void TestFuzzerFindings(const std::string& dir)
           }
     }
   }
-  // The lower piece's zlib stream corrupt, its sizes right: refused while reading.
+  // The lower piece's zlib stream corrupt, its sizes right: refused while VTK reads.
   pieces("two_pieces_corrupt.vti", "0 2 0 2 0 1",
     { { "0 2 0 1 0 1", array("binary", "AQAAAACAAAAMAAAAFAAAAA==eJxjYJtiM2Hl5OLm4eUDAAFpAFU=") },
       { "0 2 1 2 0 1", upper } });
