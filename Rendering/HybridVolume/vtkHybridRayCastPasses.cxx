@@ -280,8 +280,11 @@ bool vtkHybridRayCastPasses::UploadTable(
     this->TableTexture->SetContext(win);
     this->TableTexture->SetWrapS(vtkTextureObject::ClampToEdge);
     this->TableTexture->SetWrapT(vtkTextureObject::ClampToEdge);
-    this->TableTexture->SetMinificationFilter(vtkTextureObject::Linear);
-    this->TableTexture->SetMagnificationFilter(vtkTextureObject::Linear);
+    // The nearest entry (vtkHybridTransferFunctionTable::SigmaAt does the same on the CPU): at
+    // 4096 entries that is within half an entry of the linear look-up, and on llvmpipe a
+    // filtered fetch costs about 7 % more of a frame (Documentation/numerics.md, "The table").
+    this->TableTexture->SetMinificationFilter(vtkTextureObject::Nearest);
+    this->TableTexture->SetMagnificationFilter(vtkTextureObject::Nearest);
     if (!this->TableTexture->Create2DFromRaw(
           table->GetSize(), 1, 4, VTK_FLOAT, const_cast<float*>(table->GetTable())) ||
       !this->CheckGLErrors("transfer-function upload"))
@@ -417,6 +420,9 @@ void vtkHybridRayCastPasses::SetIntegrationUniforms(vtkShaderProgram* p)
   const float table[4] = { this->TableMap[0] / n, (this->TableMap[1] + 0.5f) / n, 0.5f / n,
     1.0f - 0.5f / n };
   p->SetUniform4f("tableCoord", table);
+  const float fetchToTable[2] = { this->VolumeMap[0] * table[0],
+    this->VolumeMap[1] * table[0] + table[1] };
+  p->SetUniform2f("fetchToTable", fetchToTable);
   p->SetUniform2f("tableMap", this->TableMap);
   p->SetUniformf("tableSize", this->TableSize);
   p->SetUniformf("terminationDepth", this->TerminationDepth);
@@ -1104,6 +1110,19 @@ std::string vtkHybridRayCastPasses::GetRendererName(vtkOpenGLRenderWindow* win)
     name += (name.empty() ? "" : " | ") + std::string(s ? reinterpret_cast<const char*>(s) : "?");
   }
   return name;
+}
+
+//------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::IsSoftwareRenderer(const std::string& name)
+{
+  for (const char* cpu : { "llvmpipe", "softpipe", "SwiftShader" })
+  {
+    if (name.find(cpu) != std::string::npos)
+    {
+      return true;
+    }
+  }
+  return false;
 }
 
 //------------------------------------------------------------------------------

@@ -12,6 +12,7 @@ uniform vec3 volumeDims;
 uniform vec2 volumeMap;  // fetched value -> normalized scalar: v * volumeMap.x + volumeMap.y
 uniform vec3 volumeCoord[2]; // index space -> texture coordinates: q * [0] + [1]
 uniform vec4 tableCoord; // normalized scalar -> table texture coordinate (see hybridTable)
+uniform vec2 fetchToTable; // fetched value -> table texture coordinate: volumeMap, then tableCoord
 uniform vec2 tableMap;   // texel coordinate u = s * tableMap.x + tableMap.y
 uniform float tableSize;
 uniform float terminationDepth;
@@ -28,10 +29,16 @@ uniform float preintSize;
 #endif
 //HYBRID::IntegrateDec
 
+// The texture's value at index-space point q: (q + 0.5) / volumeDims, as one multiply-add
+// (volumeCoord = (1 / dims, 0.5 / dims)).
+float hybridFetch(vec3 q)
+{
+  return texture(volumeTex, q * volumeCoord[0] + volumeCoord[1]).r;
+}
+
 float hybridScalar(vec3 q)
 {
-  // (q + 0.5) / volumeDims, as one multiply-add: volumeCoord = (1 / dims, 0.5 / dims).
-  return texture(volumeTex, q * volumeCoord[0] + volumeCoord[1]).r * volumeMap.x + volumeMap.y;
+  return hybridFetch(q) * volumeMap.x + volumeMap.y;
 }
 
 float hybridTexel(float s)
@@ -43,6 +50,7 @@ vec4 hybridTable(float s)
 {
   // (clamp(u, 0, size - 1) + 0.5) / size with u = s * tableMap.x + tableMap.y, folded:
   // tableCoord = (tableMap.x / size, (tableMap.y + 0.5) / size, 0.5 / size, 1 - 0.5 / size).
+  // The table is read with GL_NEAREST: entry floor(u + 0.5), as the CPU's SigmaAt.
   float c = clamp(s * tableCoord.x + tableCoord.y, tableCoord.z, tableCoord.w);
   return texture(tableTex, vec2(c, 0.5));
 }
@@ -80,7 +88,12 @@ float hybridAlpha(float x)
 // is saturated and nothing further can change it.
 bool hybridComposite(vec4 tf, vec3 q, vec3 dq, float ds, inout vec4 acc, inout vec4 comp)
 {
+  // A transparent step changes nothing. Only where it would cost a gradient (6 fetches) or move
+  // a compensated sum is it skipped by a branch: elsewhere the branch costs more than the step
+  // (llvmpipe: 3-5 % of a frame at 2 voxels).
+#if defined(HYBRID_GRADIENT) || defined(HYBRID_COMPENSATED)
   if (tf.a > 0.0)
+#endif
   {
 #ifdef HYBRID_GRADIENT
     vec3 g = hybridGradient(q);
@@ -149,10 +162,14 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
     return false;
   }
 #endif
-  float s = hybridScalar(q);
 #if defined(HYBRID_COMPOSITE)
-  return hybridComposite(hybridTable(s), q, dq, ds, acc, comp);
-#elif defined(HYBRID_MIP)
+  // The table's coordinate straight from the fetched value (one multiply-add; the texture's
+  // clamp-to-edge wrap does the clamp of hybridTable, whose entry the nearest fetch rounds to).
+  vec4 tf = texture(tableTex, vec2(hybridFetch(q) * fetchToTable.x + fetchToTable.y, 0.5));
+  return hybridComposite(tf, q, dq, ds, acc, comp);
+#else
+  float s = hybridScalar(q);
+#if defined(HYBRID_MIP)
   acc.x = acc.y > 0.0 ? max(acc.x, s) : s;
   acc.y += 1.0;
 #elif defined(HYBRID_MINIP)
@@ -172,6 +189,7 @@ bool hybridStep(int k, vec3 q0, vec3 dq, float ds, inout float front, inout vec4
   }
 #endif
   return false;
+#endif
 #endif
 }
 
