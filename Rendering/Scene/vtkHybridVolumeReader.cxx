@@ -619,6 +619,17 @@ void CheckNrrdHeader(const std::string& path)
                      : ")"));
   }
   RequireRegularFiles(dataFiles);
+  // Several data files (a LIST, a pattern, or "data file" given more than once) are read as the
+  // slices of a 3-axis image: on an image of 2 axes vtkNrrdReader reads through a null stream (a
+  // crash, found by the fuzzer).
+  const long long imageAxes = numberOfSizes - (componentAxis ? 1 : 0);
+  if (dataFiles.size() > 1 && imageAxes < 3)
+  {
+    throw Unreadable("its NRRD header names " + std::to_string(dataFiles.size()) +
+      " data files for an image of " + std::to_string(imageAxes) + " axes (sizes \"" + sizesText +
+      "\"" + (componentAxis ? ", the first axis read as the components" : "") +
+      "): VTK's reader takes several files only as the slices of an image of 3 axes");
+  }
 }
 
 // MetaImage: "ElementDataFile = VALUE", the header's last line (LOCAL: the data follow in this

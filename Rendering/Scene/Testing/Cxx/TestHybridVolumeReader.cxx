@@ -401,6 +401,20 @@ void TestFuzzerFindings(const std::string& dir)
       "space directions: none (1,0)\nencoding: raw\n\n" + std::string(264, 'x'));
   ExpectError(dir + "/spacing_none.nrrd", cannot + "/spacing_none.nrrd: its NRRD image has too few "
       "axes for VTK's reader", true);
+  // vtkNrrdReader read through a null stream: several data files (each taken as a slice) for an
+  // image of 2 axes (found by the fuzzer: corpus/volume/crash-nrrd-two-files-2d-image.nhdr, "data
+  // file" given twice with "sizes: 3 2 1"; a LIST of two for a 30 x 20 image crashed the same way).
+  WriteText(dir + "/slice.raw", std::string(600, 'x'));
+  WriteText(dir + "/two_files.nhdr", nrrd + "dimension: 3\nsizes: 3 2 1\nencoding: raw\n"
+                                    "data file: slice.raw\ndata file: slice.raw\n");
+  ExpectError(dir + "/two_files.nhdr", cannot + "/two_files.nhdr: its NRRD header names 2 data "
+      "files for an image of 2 axes (sizes \"3 2 1\", the first axis read as the components): VTK's "
+      "reader takes several files only as the slices of an image of 3 axes");
+  WriteText(dir + "/list_2d.nhdr", nrrd + "dimension: 2\nsizes: 30 20\nencoding: raw\n"
+                                  "data file: LIST\nslice.raw\nslice.raw\n");
+  ExpectError(dir + "/list_2d.nhdr", cannot + "/list_2d.nhdr: its NRRD header names 2 data files "
+      "for an image of 2 axes (sizes \"30 20\"): VTK's reader takes several files only as the "
+      "slices of an image of 3 axes");
   // vtkNrrdReader looped forever: a header whose last line has no newline (a NUL ends it too).
   WriteText(dir + "/no_newline.nhdr", nrrd + "dimension: 3\nsizes: 2 2 2\nencoding: raw\nendd in");
   ExpectError(dir + "/no_newline.nhdr",
