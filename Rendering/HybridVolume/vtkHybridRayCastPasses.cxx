@@ -107,6 +107,39 @@ bool AttachAndClear(vtkOpenGLFramebufferObject* fbo, vtkTextureObject* tex,
   return ok;
 }
 
+// The GL state of a pass that blends premultiplied color over what the window holds, within
+// the window rectangle (x, y, w, h): no depth test or depth writes; everything restored when
+// it goes out of scope.
+class WindowBlendPass
+{
+public:
+  WindowBlendPass(vtkOpenGLState* state, int x, int y, int w, int h)
+    : BlendFunc(state)
+    , Blend(state, GL_BLEND)
+    , Depth(state, GL_DEPTH_TEST)
+    , ScissorTest(state, GL_SCISSOR_TEST)
+    , Scissor(state)
+    , DepthMask(state)
+  {
+    state->vtkglEnable(GL_BLEND);
+    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+    state->vtkglDisable(GL_DEPTH_TEST);
+    state->vtkglDepthMask(GL_FALSE);
+    state->vtkglEnable(GL_SCISSOR_TEST);
+    state->vtkglScissor(x, y, w, h);
+  }
+  WindowBlendPass(const WindowBlendPass&) = delete;
+  WindowBlendPass& operator=(const WindowBlendPass&) = delete;
+
+private:
+  vtkOpenGLState::ScopedglBlendFuncSeparate BlendFunc;
+  vtkOpenGLState::ScopedglEnableDisable Blend;
+  vtkOpenGLState::ScopedglEnableDisable Depth;
+  vtkOpenGLState::ScopedglEnableDisable ScissorTest;
+  vtkOpenGLState::ScopedglScissor Scissor;
+  vtkOpenGLState::ScopedglDepthMask DepthMask;
+};
+
 // The GL state of a pass into one of our float framebuffers: bound for drawing, full viewport,
 // no blending, no depth test, no scissor; everything restored when it goes out of scope.
 class OffscreenPass
@@ -782,20 +815,8 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
   if (direct)
   {
     // Premultiplied color over what the window holds, in the renderer's viewport.
-    vtkOpenGLState* state = win->GetState();
-    vtkOpenGLState::ScopedglBlendFuncSeparate sbf(state);
-    vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
-    vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
-    vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
-    vtkOpenGLState::ScopedglScissor ssc(state);
-    vtkOpenGLState::ScopedglDepthMask sdm(state);
-    state->vtkglEnable(GL_BLEND);
-    state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-    state->vtkglDisable(GL_DEPTH_TEST);
-    state->vtkglDepthMask(GL_FALSE);
-    state->vtkglEnable(GL_SCISSOR_TEST);
-    state->vtkglScissor(
-      viewportOrigin[0] + tile.X0, viewportOrigin[1] + tile.Y0, tile.Width, tile.Height);
+    WindowBlendPass pass(win->GetState(), viewportOrigin[0] + tile.X0,
+      viewportOrigin[1] + tile.Y0, tile.Width, tile.Height);
     draw();
   }
   else
@@ -977,20 +998,8 @@ bool vtkHybridRayCastPasses::Composite(
     }
     this->Sources[COMPOSITE] = fs;
   }
-  vtkOpenGLState* state = win->GetState();
-  vtkOpenGLState::ScopedglBlendFuncSeparate sbf(state);
-  vtkOpenGLState::ScopedglEnableDisable sb(state, GL_BLEND);
-  vtkOpenGLState::ScopedglEnableDisable sd(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable ss(state, GL_SCISSOR_TEST);
-  vtkOpenGLState::ScopedglScissor ssc(state);
-  vtkOpenGLState::ScopedglDepthMask sdm(state);
-  state->vtkglEnable(GL_BLEND);
-  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  state->vtkglDisable(GL_DEPTH_TEST);
-  state->vtkglDepthMask(GL_FALSE);
-  state->vtkglEnable(GL_SCISSOR_TEST);
-  state->vtkglScissor(viewportOrigin[0] + rect[0], viewportOrigin[1] + rect[1],
-    rect[2] - rect[0], rect[3] - rect[1]);
+  WindowBlendPass pass(win->GetState(), viewportOrigin[0] + rect[0],
+    viewportOrigin[1] + rect[1], rect[2] - rect[0], rect[3] - rect[1]);
 
   win->GetShaderCache()->ReadyShaderProgram(quad->Program);
   vtkShaderProgram* p = quad->Program;
