@@ -125,13 +125,25 @@ void vtkHybridGPUVolumeRayCastMapper::GPURender(vtkRenderer* ren, vtkVolume* vol
 void vtkHybridGPUVolumeRayCastMapper::ConfigureHybrid(vtkVolume* vol)
 {
   vtkHybridVolumeRayCastMapper* hybrid = this->Hybrid;
-  vtkAlgorithmOutput* port = this->GetInputConnection(0, 0);
-  if (hybrid->GetNumberOfInputConnections(0) == 0 || hybrid->GetInputConnection(0, 0) != port)
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
+  vtkImageData* copy = vtkImageData::SafeDownCast(hybrid->GetInput());
+  if (!copy)
   {
-    hybrid->SetInputConnection(port);
+    vtkNew<vtkImageData> created; // owned by the hybrid mapper's own trivial producer
+    hybrid->SetInputData(created);
+    copy = created;
+    this->CopiedInput = nullptr;
+  }
+  // A new input object, or the same one modified (its arrays included): copy again. (The
+  // pointer alone would not do: a new input may reuse a freed one's address, but its
+  // modification time is then newer than the one recorded.)
+  if (this->CopiedInput != input || this->CopiedInputTime != input->GetMTime())
+  {
+    copy->ShallowCopy(input);
+    this->CopiedInput = input;
+    this->CopiedInputTime = input->GetMTime();
   }
   // The array: the input's active point scalars, or the same array by name.
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInputDataObject(0, 0));
   vtkDataArray* scalars = vtkHybridVolumeCompatibility::FindPointScalars(this);
   if (scalars == input->GetPointData()->GetScalars())
   {

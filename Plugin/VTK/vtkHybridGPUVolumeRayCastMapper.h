@@ -108,6 +108,13 @@ protected:
   vtkMTimeType GetStateTime(vtkVolume* vol);
 
   vtkNew<vtkHybridVolumeRayCastMapper> Hybrid;
+  // The hybrid mapper reads its own vtkImageData, a shallow copy of this mapper's input (the
+  // arrays are shared, nothing is copied), as vtkSmartVolumeMapper feeds its inner mappers: a
+  // connection to this mapper's input port would be a reference the garbage collector does not
+  // see (the hybrid mapper is a member, not a reported reference), and the input and its
+  // producer then outlive every owner (found by LeakSanitizer).
+  const vtkDataObject* CopiedInput = nullptr; // the input the copy was made from
+  vtkMTimeType CopiedInputTime = 0;           // and its modification time then
   vtkNew<vtkCallbackCommand> ErrorCatcher;
   std::string HybridError; // the error the hybrid mapper reported during the last Render
   bool ForceFallback = false;

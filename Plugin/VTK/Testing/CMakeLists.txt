@@ -1,5 +1,5 @@
 # Tests of the VTK object-factory plugin.
-set(_plugin_cases factory forwarding fallback failure picking brainsmall)
+set(_plugin_cases factory forwarding fallback failure picking lifetime brainsmall)
 foreach (_case IN LISTS _plugin_cases)
   hybridvr_add_cxx_test(NAME TestHybridGPUVolumeRayCastMapper-${_case}
     TARGET TestHybridGPUVolumeRayCastMapper

@@ -11,6 +11,8 @@
 //               and no error, is not retried until the input changes, then the hybrid renders
 //   picking     hardware selection renders the volume through VTK's mapper, the next frame
 //               through the hybrid one again
+//   lifetime    after hybrid frames an input is freed with its last owner (no reference cycle
+//               through the hybrid mapper inside), and a new input is rendered, not a stale copy
 //   brainsmall  the real MRI head through the hybrid-backed mapper against its baseline and
 //               against VTK's own mapper
 #include "vtkActor.h"
@@ -52,6 +54,7 @@
 #include "vtkSphereSource.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
+#include "vtkWeakPointer.h"
 #include "vtkXMLImageDataReader.h"
 #include "vtksys/SystemTools.hxx"
 
@@ -455,6 +458,44 @@ int TestFallback()
 }
 
 //------------------------------------------------------------------------------
+// After a hybrid frame, the input and its producer go when their last owner lets go (the hybrid
+// mapper inside once kept them alive through a pipeline connection the garbage collector did not
+// see: a leak of the whole input). The same after the input is replaced and its copy renewed.
+int TestLifetime()
+{
+  vtkWeakPointer<vtkImageData> first, second;
+  vtkWeakPointer<vtkAlgorithm> producer;
+  {
+    Scene s;
+    if (!s.Init(48))
+      return 125;
+    vtkNew<vtkHybridGPUVolumeRayCastMapper> glue;
+    {
+      vtkSmartPointer<vtkImageData> blob = Blob();
+      first = blob.GetPointer();
+      glue->SetInputData(blob);
+      producer = glue->GetInputAlgorithm();
+    }
+    const std::vector<float> a = s.Render(glue);
+    Check(glue->GetLastFrameWasHybrid() && Drawn(a), "a hybrid frame of the first input");
+    {
+      vtkSmartPointer<vtkImageData> blob = Blob();
+      second = blob.GetPointer();
+      for (vtkIdType i = 0; i < blob->GetNumberOfPoints(); ++i)
+        blob->GetPointData()->GetScalars()->SetComponent(i, 0, 0.0); // nothing to see
+      glue->SetInputData(blob);
+    }
+    Check(first == nullptr && producer == nullptr,
+      "the first input and its producer are gone once the mapper takes another");
+    const std::vector<float> b = s.Render(glue);
+    Check(glue->GetLastFrameWasHybrid() && !Drawn(b),
+      "the next frame is of the new input (transparent), not of a stale copy");
+  }
+  Check(second == nullptr, "the second input is gone with the mapper and the scene");
+  return 0;
+}
+
+//------------------------------------------------------------------------------
 int TestFailure()
 {
   Scene s;
@@ -581,7 +622,7 @@ int main(int argc, char* argv[])
   const std::string which = argc > 1 ? argv[1] : "factory";
   const std::map<std::string, std::function<int()>> cases = { { "factory", TestFactory },
     { "forwarding", TestForwarding }, { "fallback", TestFallback }, { "failure", TestFailure },
-    { "picking", TestPicking }, { "brainsmall", TestBrainsmall } };
+    { "picking", TestPicking }, { "lifetime", TestLifetime }, { "brainsmall", TestBrainsmall } };
   auto it = cases.find(which);
   if (it == cases.end())
   {
