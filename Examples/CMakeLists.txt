@@ -24,9 +24,12 @@ function (hybridvr_add_example)
   endif ()
   add_test(NAME ${_e_NAME}
     COMMAND ${_example_run} --out "${_example_out}/${_e_NAME}" ${_e_DRIVER} -- ${_e_COMMAND})
-  set(_env "HYBRIDVR_DATA_DIR=${HYBRIDVR_DATA_DIR}")
+  # The suite's environment (in a sanitizer build its options; a Python process also preloads
+  # the sanitizer runtimes, which an instrumented module loaded later cannot do for it: see
+  # Testing/CMake/hybridvrTesting.cmake).
+  set(_env ${HYBRIDVR_SANITIZER_OPTIONS} "HYBRIDVR_DATA_DIR=${HYBRIDVR_DATA_DIR}")
   if (_e_PYTHON)
-    list(APPEND _env "PYTHONPATH=${HYBRIDVR_PYTHON_DIR}")
+    list(APPEND _env "PYTHONPATH=${HYBRIDVR_PYTHON_DIR}" ${_hybridvr_python_env})
   endif ()
   set_tests_properties(${_e_NAME} PROPERTIES
     ENVIRONMENT "${_env}" SKIP_RETURN_CODE 125 TIMEOUT 300 LABELS "examples")
@@ -83,13 +86,19 @@ add_test(NAME TestHybridVRInstall
     "${CMAKE_BINARY_DIR}" "${CMAKE_BINARY_DIR}/Testing/Temporary/Install")
 set_tests_properties(TestHybridVRInstall PROPERTIES
   SKIP_RETURN_CODE 125 TIMEOUT 600 LABELS "install;examples")
+set(_install_env ${HYBRIDVR_SANITIZER_OPTIONS} ${_hybridvr_python_env}) # empty unless sanitized
+if (_install_env)
+  set_tests_properties(TestHybridVRInstall PROPERTIES ENVIRONMENT "${_install_env}")
+endif ()
 
 # The README's shell and Python code, as written.
 if (HYBRIDVR_WRAP_PYTHON)
   add_test(NAME ExampleReadme
     COMMAND ${Python3_EXECUTABLE} "${CMAKE_CURRENT_SOURCE_DIR}/Testing/test_readme.py"
       "${HYBRIDVR_SOURCE_DIR}/README.md" "${CMAKE_BINARY_DIR}" "${_example_out}/ExampleReadme")
+  set(_readme_env ${HYBRIDVR_SANITIZER_OPTIONS} "HYBRIDVR_DATA_DIR=${HYBRIDVR_DATA_DIR}"
+    "PYTHONPATH=${HYBRIDVR_PYTHON_DIR}" ${_hybridvr_python_env})
   set_tests_properties(ExampleReadme PROPERTIES
-    ENVIRONMENT "HYBRIDVR_DATA_DIR=${HYBRIDVR_DATA_DIR};PYTHONPATH=${HYBRIDVR_PYTHON_DIR}"
+    ENVIRONMENT "${_readme_env}"
     SKIP_RETURN_CODE 125 TIMEOUT 600 LABELS "examples")
 endif ()

@@ -457,6 +457,12 @@ bool vtkOIIOImageWriter::WriteImage(vtkImageData* input)
   // 6. The pixels, flipped so that row 0 of the file is the top of the view.
   const size_t rowSamples = static_cast<size_t>(w) * nc;
   const size_t count = rowSamples * h;
+  // OpenImageIO 2.4's HEIF writer copies each scanline with the length of its own padded plane
+  // row, which can be longer than the scanline: on the last row it reads past the end of the
+  // buffer it was given (AddressSanitizer: heap-buffer-overflow in HeifOutput::write_scanline,
+  // a 40-pixel RGBA8 image read 96 bytes beyond). Spare memory after the last row keeps those
+  // reads inside the buffer; they only fill the plane's padding.
+  const size_t slack = formatName == "heif" ? rowSamples + 4096 : 0;
   std::vector<float> floatPixels;
   std::vector<unsigned char> bytePixels;
   std::vector<unsigned short> shortPixels;
@@ -475,7 +481,7 @@ bool vtkOIIOImageWriter::WriteImage(vtkImageData* input)
   };
   if (fileType == OIIO::TypeDesc::UINT8)
   {
-    bytePixels.resize(count);
+    bytePixels.resize(count + slack);
     for (int y = 0; y < h; ++y)
     {
       const float* src = image.Pixels.data() + static_cast<size_t>(h - 1 - y) * rowSamples;
@@ -490,7 +496,7 @@ bool vtkOIIOImageWriter::WriteImage(vtkImageData* input)
   }
   else if (fileType == OIIO::TypeDesc::UINT16)
   {
-    shortPixels.resize(count);
+    shortPixels.resize(count + slack);
     for (int y = 0; y < h; ++y)
     {
       const float* src = image.Pixels.data() + static_cast<size_t>(h - 1 - y) * rowSamples;
@@ -505,7 +511,7 @@ bool vtkOIIOImageWriter::WriteImage(vtkImageData* input)
   }
   else
   {
-    floatPixels.resize(count);
+    floatPixels.resize(count + slack);
     for (int y = 0; y < h; ++y)
     {
       std::copy_n(image.Pixels.data() + static_cast<size_t>(h - 1 - y) * rowSamples, rowSamples,

@@ -78,7 +78,9 @@ nice -n 19 cmake --build "$BUILD" --target "${BUILT[@]}" >/dev/null
 
 mkdir -p "$OUT"
 # Leaks inside VTK's libraries that are not ours to fix, each explained in the file.
-export LSAN_OPTIONS="suppressions=$ROOT/Testing/Fuzz/lsan.supp${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
+# (Last: of two suppressions= options the last one counts, and the sanitizer suite's environment
+# brings one of its own; this file holds every entry the fuzz targets need.)
+export LSAN_OPTIONS="${LSAN_OPTIONS:+$LSAN_OPTIONS:}suppressions=$ROOT/Testing/Fuzz/lsan.supp"
 status=0
 for target in "${TARGETS[@]}"; do
   case "$target" in
