@@ -227,11 +227,21 @@ bool vtkHybridRayCastPasses::UseContext(vtkOpenGLRenderWindow* win)
   GLint buffer = 0;
   glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &buffer);
   this->MaxTextureBufferSize = buffer;
-  while (glGetError() != GL_NO_ERROR)
-  {
-    // errors raised before the mapper ran are not ours
-  }
   return true;
+}
+
+//------------------------------------------------------------------------------
+int vtkHybridRayCastPasses::DiscardPendingErrors(vtkOpenGLRenderWindow* win)
+{
+  this->UseContext(win);
+  // glGetError returns one recorded error a call; a context reports a handful at most (one per
+  // error kind), so the bound only guards against a driver that never stops.
+  int n = 0;
+  while (n < 64 && glGetError() != GL_NO_ERROR)
+  {
+    ++n;
+  }
+  return n;
 }
 
 //------------------------------------------------------------------------------

@@ -182,6 +182,14 @@ public:
   /// Shading / gradient-opacity values for this frame (used when those features are on).
   bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
 
+  /**
+   * Reads and drops the OpenGL errors pending in the context when a frame of the mapper begins:
+   * they were raised by someone else (the errors of the frame's own GL calls are checked at its
+   * pass boundaries, before the frame ends), and would otherwise fail the frame's first check.
+   * Returns how many there were.
+   */
+  int DiscardPendingErrors(vtkOpenGLRenderWindow* win);
+
   /// GL_VENDOR, GL_RENDERER and GL_VERSION of the context (the machine the stages run on).
   std::string GetRendererName(vtkOpenGLRenderWindow* win);
 

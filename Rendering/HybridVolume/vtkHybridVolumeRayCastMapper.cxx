@@ -16,6 +16,7 @@
 #include "vtkHybridTransferFunctionTable.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
+#include "vtkLogger.h"
 #include "vtkMatrix4x4.h"
 #include "vtkObjectFactory.h"
 #include "vtkOpenGLRenderWindow.h"
@@ -184,6 +185,11 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   {
     this->LastError = "vtkHybridVolumeRayCastMapper needs an OpenGL render window";
     return false;
+  }
+  // An error the application left pending is not this frame's (see DiscardPendingErrors).
+  if (const int n = this->Passes->DiscardPendingErrors(f.Window))
+  {
+    vtkLog(TRACE, "discarded " << n << " OpenGL error(s) pending before the frame");
   }
   this->ReportFrameCosts(f.Window);
   if (this->Governor->GetProfile().empty())

@@ -6,6 +6,8 @@
 #include "hybridTestUtilities.h"
 
 #include "vtkActor.h"
+#include "vtkCallbackCommand.h"
+#include "vtkCommand.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkMatrix4x4.h"
@@ -15,6 +17,7 @@
 #include "vtkSphereSource.h"
 #include "vtkTestErrorObserver.h"
 #include "vtkTransform.h"
+#include "vtk_glew.h"
 
 #include <algorithm>
 #include <chrono>
@@ -821,6 +824,42 @@ int Windows()
   return 0;
 }
 
+// An OpenGL error the application left pending when the mapper runs (another actor's bad call,
+// never read back) is not the mapper's: the frame renders as without it. The mapper's own
+// errors are checked at its pass boundaries; one left pending by someone else would otherwise
+// fail the first check of the frame and leave the volume out of the image.
+int PendingGLError()
+{
+  Scene s;
+  if (!s.Init(64, 64))
+    return 125;
+  s.Color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
+  s.Color->AddRGBPoint(1.3, 1.0, 1.0, 0.7);
+  s.Opacity->AddPoint(0.0, 0.0);
+  s.Opacity->AddPoint(0.1, 0.0);
+  s.Opacity->AddPoint(1.3, 0.5);
+  s.LookFrom(30, -110, 40);
+  vtkNew<vtkHybridVolumeRayCastMapper> m;
+  m->SetInputData(Blob());
+  m->SetSampleDistance(0.5);
+  const std::vector<float> clean = s.Render(m);
+  // The renderer's start: after VTK's own set-up of the frame, before any prop renders.
+  vtkNew<vtkCallbackCommand> bad;
+  bad->SetCallback([](vtkObject*, unsigned long, void*, void*) {
+    glEnable(0x7fff); // GL_INVALID_ENUM, left for someone else to read
+  });
+  s.Renderer->AddObserver(vtkCommand::StartEvent, bad);
+  const std::vector<float> img = s.Render(m);
+  s.Renderer->RemoveObserver(bad);
+  const std::vector<float> after = s.Render(m);
+  std::cout << "coverage clean " << Coverage(clean) << ", with a pending error " << Coverage(img)
+            << ", rmse " << RMSE(clean, img) << ", error \"" << m->GetLastError() << "\"\n";
+  Check(Coverage(clean) > 0.05, "the volume is drawn");
+  Check(RMSE(clean, img) < 1e-6, "with an application's error pending: the same image");
+  Check(RMSE(clean, after) < 1e-6 && m->GetLastError().empty(), "no error, the next frame too");
+  return 0;
+}
+
 // Limits and bad settings: a sample distance that is not a positive finite number is refused
 // (with an error) and changes nothing; a tiny one is raised to the per-ray and per-frame
 // sample limits with a warning instead of hanging.
@@ -955,6 +994,7 @@ int main(int argc, char* argv[])
   else if (which == "nearest") rc = Composite(true);
   else if (which == "points") rc = Composite(false, true);
   else if (which == "windows") rc = Windows();
+  else if (which == "pending-gl-error") rc = PendingGLError();
   else if (which == "limits") rc = Limits();
   else if (which == "shader-source") rc = ShaderSource();
   else if (which == "preintegration") rc = PreIntegration();
