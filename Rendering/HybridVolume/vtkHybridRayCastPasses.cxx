@@ -227,11 +227,13 @@ bool vtkHybridRayCastPasses::UseContext(vtkOpenGLRenderWindow* win)
   GLint buffer = 0;
   glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &buffer);
   this->MaxTextureBufferSize = buffer;
+  this->HasDebugLog = GLEW_KHR_debug || GLEW_VERSION_4_3;
+  this->DebugOutputOurs = false;
   return true;
 }
 
 //------------------------------------------------------------------------------
-int vtkHybridRayCastPasses::DiscardPendingErrors(vtkOpenGLRenderWindow* win)
+int vtkHybridRayCastPasses::BeginErrorScope(vtkOpenGLRenderWindow* win)
 {
   this->UseContext(win);
   // glGetError returns one recorded error a call; a context reports a handful at most (one per
@@ -241,7 +243,31 @@ int vtkHybridRayCastPasses::DiscardPendingErrors(vtkOpenGLRenderWindow* win)
   {
     ++n;
   }
+  if (this->HasDebugLog && !this->DebugOutputOurs && !glIsEnabled(GL_DEBUG_OUTPUT))
+  {
+    // Off, the log received nothing since it was last read, or holds old messages: empty it,
+    // so that a failed check quotes this frame's messages only.
+    glEnable(GL_DEBUG_OUTPUT);
+    this->DebugOutputOurs = true;
+    GLint logged = 0;
+    glGetIntegerv(GL_DEBUG_LOGGED_MESSAGES, &logged);
+    for (GLint i = 0; i < logged && glGetDebugMessageLog(1, 0, nullptr, nullptr, nullptr,
+                                      nullptr, nullptr, nullptr) > 0;
+         ++i)
+    {
+    }
+  }
   return n;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::EndErrorScope(vtkOpenGLRenderWindow* win)
+{
+  if (this->DebugOutputOurs && this->Context == win)
+  {
+    glDisable(GL_DEBUG_OUTPUT);
+  }
+  this->DebugOutputOurs = false;
 }
 
 //------------------------------------------------------------------------------
@@ -258,6 +284,29 @@ bool vtkHybridRayCastPasses::CheckGLErrors(const char* where)
   while ((e = glGetError()) != GL_NO_ERROR)
   {
     os << ", " << GLErrorName(e);
+  }
+  if (this->DebugOutputOurs)
+  {
+    // The driver's words for it (KHR_debug's log), the errors among its messages, a few.
+    GLint logged = 0, longest = 0;
+    glGetIntegerv(GL_DEBUG_LOGGED_MESSAGES, &logged);
+    glGetIntegerv(GL_MAX_DEBUG_MESSAGE_LENGTH, &longest);
+    std::vector<GLchar> text(static_cast<size_t>(std::max(longest, 1)));
+    int quoted = 0;
+    for (GLint i = 0; i < logged; ++i)
+    {
+      GLenum type = 0;
+      GLsizei length = 0;
+      if (glGetDebugMessageLog(1, static_cast<GLsizei>(text.size()), nullptr, &type, nullptr,
+            nullptr, &length, text.data()) == 0)
+      {
+        break;
+      }
+      if (type == GL_DEBUG_TYPE_ERROR && quoted < 3 && length > 1)
+      {
+        os << (quoted++ ? "; " : "; the driver: ") << std::string(text.data(), length - 1);
+      }
+    }
   }
   this->Error = os.str();
   return false;

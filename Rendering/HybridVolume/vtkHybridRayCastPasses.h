@@ -183,12 +183,21 @@ public:
   bool SetShading(vtkOpenGLRenderWindow* win, const vtkHybridShadingParameters& p);
 
   /**
-   * Reads and drops the OpenGL errors pending in the context when a frame of the mapper begins:
-   * they were raised by someone else (the errors of the frame's own GL calls are checked at its
-   * pass boundaries, before the frame ends), and would otherwise fail the frame's first check.
-   * Returns how many there were.
+   * The error checks of one frame. BeginErrorScope reads and drops the OpenGL errors pending
+   * when the frame begins (raised by someone else: the errors of the frame's own GL calls are
+   * checked at its pass boundaries, before the frame ends; they would otherwise fail the frame's
+   * first check) and returns how many there were. Where the context has KHR_debug and the
+   * application has not turned its debug output on, it turns it on for the frame, so that a
+   * failed check quotes the driver's own message; EndErrorScope turns it off again.
    */
-  int DiscardPendingErrors(vtkOpenGLRenderWindow* win);
+  int BeginErrorScope(vtkOpenGLRenderWindow* win);
+  void EndErrorScope(vtkOpenGLRenderWindow* win);
+
+  /**
+   * False, with GetError() naming `where`, the errors and (inside an error scope, with
+   * KHR_debug) the driver's messages, when an OpenGL error is pending; every pass ends with it.
+   */
+  bool CheckGLErrors(const char* where);
 
   /// GL_VENDOR, GL_RENDERER and GL_VERSION of the context (the machine the stages run on).
   std::string GetRendererName(vtkOpenGLRenderWindow* win);
@@ -209,7 +218,6 @@ protected:
   ~vtkHybridRayCastPasses() override;
 
   bool UseContext(vtkOpenGLRenderWindow* win);
-  bool CheckGLErrors(const char* where);
   vtkOpenGLQuadHelper* ReadySlabProgram(vtkOpenGLRenderWindow* win, const vtkHybridShaderFeatures& f);
   bool UseState(vtkOpenGLRenderWindow* win);
   vtkShaderProgram* ReadyHoleProgram(
@@ -279,6 +287,8 @@ protected:
   int Max3DSize = 0;
   int MaxTextureSize = 0;
   int MaxTextureBufferSize = 0;
+  bool HasDebugLog = false;     // the context has KHR_debug (or GL 4.3)
+  bool DebugOutputOurs = false; // the current error scope turned GL_DEBUG_OUTPUT on
   std::string Error;
 
 private:

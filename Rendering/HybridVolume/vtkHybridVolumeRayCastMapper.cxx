@@ -186,8 +186,8 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     this->LastError = "vtkHybridVolumeRayCastMapper needs an OpenGL render window";
     return false;
   }
-  // An error the application left pending is not this frame's (see DiscardPendingErrors).
-  if (const int n = this->Passes->DiscardPendingErrors(f.Window))
+  // An error the application left pending is not this frame's (see BeginErrorScope).
+  if (const int n = this->Passes->BeginErrorScope(f.Window))
   {
     vtkLog(TRACE, "discarded " << n << " OpenGL error(s) pending before the frame");
   }
@@ -853,6 +853,10 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   if (f.GPUStarted)
   {
     this->Passes->EndFrame(f.Window);
+  }
+  if (f.Window)
+  {
+    this->Passes->EndErrorScope(f.Window);
   }
   vtkHybridFrameStatistics& st = f.St;
   const bool adaptive = this->AdaptiveStages;

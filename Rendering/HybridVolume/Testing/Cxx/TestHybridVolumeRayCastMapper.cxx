@@ -9,8 +9,10 @@
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
 #include "vtkGPUVolumeRayCastMapper.h"
+#include "vtkHybridRayCastPasses.h"
 #include "vtkHybridVolumeRayCastMapper.h"
 #include "vtkMatrix4x4.h"
+#include "vtkOpenGLRenderWindow.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
 #include "vtkPolyDataMapper.h"
@@ -857,6 +859,37 @@ int PendingGLError()
   Check(Coverage(clean) > 0.05, "the volume is drawn");
   Check(RMSE(clean, img) < 1e-6, "with an application's error pending: the same image");
   Check(RMSE(clean, after) < 1e-6 && m->GetLastError().empty(), "no error, the next frame too");
+
+  // An error raised inside a frame's error scope is the mapper's: the check fails and names
+  // it, with the driver's message where the context has KHR_debug, and the scope leaves the
+  // debug output as it found it (off).
+  auto* win = vtkOpenGLRenderWindow::SafeDownCast(s.Window);
+  win->MakeCurrent();
+  vtkNew<vtkHybridRayCastPasses> passes;
+  const bool hadDebugOutput = glIsEnabled(GL_DEBUG_OUTPUT) == GL_TRUE;
+  passes->BeginErrorScope(win);
+  const bool debugLog = glIsEnabled(GL_DEBUG_OUTPUT) == GL_TRUE;
+  const bool cleanCheck = passes->CheckGLErrors("test pass");
+  glEnable(0x7fff);
+  const bool failedCheck = !passes->CheckGLErrors("test pass");
+  const std::string error = passes->GetError();
+  passes->EndErrorScope(win);
+  std::cout << "error: " << error << "\n";
+  const std::string version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  Check(cleanCheck && failedCheck && error.find("test pass") != std::string::npos &&
+      error.find("GL_INVALID_ENUM") != std::string::npos,
+    "an error inside the scope fails the check, named");
+  if (GLEW_KHR_debug || GLEW_VERSION_4_3)
+  {
+    Check(debugLog && error.find("the driver: ") != std::string::npos,
+      "KHR_debug (" + version + "): the driver's message is quoted");
+  }
+  else
+  {
+    std::cout << "  (no KHR_debug in " << version << ": no driver message to quote)\n";
+  }
+  Check(!hadDebugOutput && glIsEnabled(GL_DEBUG_OUTPUT) == GL_FALSE,
+    "the debug output is off again after the scope");
   return 0;
 }
 
