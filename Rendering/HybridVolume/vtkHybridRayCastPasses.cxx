@@ -245,8 +245,8 @@ int vtkHybridRayCastPasses::BeginErrorScope(vtkOpenGLRenderWindow* win)
   }
   if (this->HasDebugLog && !this->DebugOutputOurs && !glIsEnabled(GL_DEBUG_OUTPUT))
   {
-    // Off, the log received nothing since it was last read, or holds old messages: empty it,
-    // so that a failed check quotes this frame's messages only.
+    // While it was off nothing was logged, but the log may still hold older messages: empty
+    // it, so that a failed check quotes this frame's messages only.
     glEnable(GL_DEBUG_OUTPUT);
     this->DebugOutputOurs = true;
     GLint logged = 0;

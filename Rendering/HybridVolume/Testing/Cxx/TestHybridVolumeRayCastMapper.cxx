@@ -832,18 +832,11 @@ int Windows()
 // fail the first check of the frame and leave the volume out of the image.
 int PendingGLError()
 {
-  Scene s;
-  if (!s.Init(64, 64))
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.5, 64))
     return 125;
-  s.Color->AddRGBPoint(0.0, 0.2, 0.3, 1.0);
-  s.Color->AddRGBPoint(1.3, 1.0, 1.0, 0.7);
-  s.Opacity->AddPoint(0.0, 0.0);
-  s.Opacity->AddPoint(0.1, 0.0);
-  s.Opacity->AddPoint(1.3, 0.5);
-  s.LookFrom(30, -110, 40);
-  vtkNew<vtkHybridVolumeRayCastMapper> m;
-  m->SetInputData(Blob());
-  m->SetSampleDistance(0.5);
+  Scene& s = c.S;
+  vtkHybridVolumeRayCastMapper* m = c.Hybrid;
   const std::vector<float> clean = s.Render(m);
   // The renderer's start: after VTK's own set-up of the frame, before any prop renders.
   vtkNew<vtkCallbackCommand> bad;
