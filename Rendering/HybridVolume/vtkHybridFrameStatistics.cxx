@@ -54,6 +54,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"longest_ray\": " << Number(this->LongestRay) << ", \"slab_steps\": " << this->SlabSteps
     << ", \"slab_steps_used\": " << this->SlabStepsUsed
     << ", \"sample_distance\": " << Number(this->SampleDistance)
+    << ", \"reconstruction_filter_weight\": " << Number(this->ReconstructionFilterWeight)
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
     << ", \"shader_features\": " << List(this->ShaderFeatures)
     << ", \"passes\": " << List(this->Passes)

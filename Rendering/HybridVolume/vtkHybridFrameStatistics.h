@@ -57,6 +57,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   int SlabSteps = 0;     ///< the mapper's SlabSteps (N)
   int SlabStepsUsed = 0; ///< this frame's N (MaximumSamplesPerRay: one pass, no split)
   double SampleDistance = 0.0;
+  double ReconstructionFilterWeight = 0.0; ///< the composite's filter weight w (0: no filter)
   int Width = 0, Height = 0;
   std::vector<std::string> ShaderFeatures;
   std::vector<std::string> Passes;

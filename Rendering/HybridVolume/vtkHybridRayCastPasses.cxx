@@ -1034,17 +1034,20 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
 }
 
 //------------------------------------------------------------------------------
-bool vtkHybridRayCastPasses::Composite(
-  vtkOpenGLRenderWindow* win, const int viewportOrigin[2], const int rect[4], bool holes)
+bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2],
+  const int rect[4], bool holes, float filterWeight)
 {
-  std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->CompositeQuad[holes ? 1 : 0];
-  if (!quad)
+  vtkHybridShaderFeatures f = this->Features;
+  f.Holes = holes;
+  f.Filter = filterWeight > 0.0f && f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  const int which = (holes ? 1 : 0) + (f.Filter ? 2 : 0);
+  std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->CompositeQuad[which];
+  if (!quad || this->CompositeFeatures[which] != f)
   {
-    vtkHybridShaderFeatures f = this->Features;
-    f.Holes = holes;
+    quad.reset();
     std::string fs;
-    if (!vtkHybridShaderComposer::FragmentShader(
-          vtkHybridShaderComposer::COMPOSITE, f, fs, this->Error))
+    if (!vtkHybridShaderComposer::FragmentShader(vtkHybridShaderComposer::COMPOSITE, f, fs,
+          this->Error))
     {
       return false;
     }
@@ -1055,10 +1058,16 @@ bool vtkHybridRayCastPasses::Composite(
       quad.reset();
       return false;
     }
-    this->Sources[COMPOSITE] = fs;
+    this->CompositeFeatures[which] = f;
+    this->CompositeSources[which] = fs;
   }
-  WindowBlendPass pass(win->GetState(), viewportOrigin[0] + rect[0],
-    viewportOrigin[1] + rect[1], rect[2] - rect[0], rect[3] - rect[1]);
+  this->Sources[COMPOSITE] = this->CompositeSources[which];
+  // The filter writes one pixel around the rays' rectangle too.
+  const int grow = f.Filter ? 1 : 0;
+  const int x0 = std::max(rect[0] - grow, 0), y0 = std::max(rect[1] - grow, 0);
+  const int x1 = std::min(rect[2] + grow, this->Width), y1 = std::min(rect[3] + grow, this->Height);
+  WindowBlendPass pass(
+    win->GetState(), viewportOrigin[0] + x0, viewportOrigin[1] + y0, x1 - x0, y1 - y0);
 
   win->GetShaderCache()->ReadyShaderProgram(quad->Program);
   vtkShaderProgram* p = quad->Program;
@@ -1066,6 +1075,10 @@ bool vtkHybridRayCastPasses::Composite(
   p->SetUniformi("slabTex", this->SlabTexture->GetTextureUnit());
   const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
   p->SetUniform2f("viewSize", size);
+  if (f.Filter)
+  {
+    p->SetUniformf("filterWeight", filterWeight);
+  }
   if (holes)
   {
     this->HoleTexture->Activate();
@@ -1210,8 +1223,10 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(win);
   this->SlabPrograms.clear();
   this->HoleQuad.reset();
-  this->CompositeQuad[0].reset();
-  this->CompositeQuad[1].reset();
+  for (auto& quad : this->CompositeQuad)
+  {
+    quad.reset();
+  }
   this->PointArrayProgram = nullptr;
   this->PointArray->ReleaseGraphicsResources();
   this->PointBuffer->ReleaseGraphicsResources();
@@ -1259,8 +1274,10 @@ void vtkHybridRayCastPasses::AbandonGraphicsResources()
   this->PointArrayProgram = nullptr;
   this->SlabPrograms.clear();
   this->HoleQuad.reset();
-  this->CompositeQuad[0].reset();
-  this->CompositeQuad[1].reset();
+  for (auto& quad : this->CompositeQuad)
+  {
+    quad.reset();
+  }
   this->Timer->AbandonGraphicsResources();
   this->VolumeTime = this->TableTime = this->PreIntegrationTime = this->OccupancyTime = 0;
   this->UploadedGradientTable.clear();

@@ -143,9 +143,12 @@ public:
   /**
    * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
    * viewport; `holes`: add the hole-filling state (the frame had a hole pass).
+   * `filterWeight` > 0 (composite blend, at most 1/3): each pixel is the reconstruction filter
+   * of the 3x3 rays around it, weights the tensor product of (w, 1 - 2w, w), and the pass
+   * covers rect widened by one pixel (within the viewport).
    */
-  bool Composite(
-    vtkOpenGLRenderWindow* win, const int viewportOrigin[2], const int rect[4], bool holes);
+  bool Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2], const int rect[4],
+    bool holes, float filterWeight = 0.0f);
   /// The frame's last command has been issued (stops the frame timer).
   void EndFrame(vtkOpenGLRenderWindow* win);
 
@@ -259,7 +262,11 @@ protected:
   std::vector<vtkHybridShaderFeatures> SlabFeaturesUsed; // this frame's slab variants
   bool StateUsed = false; // this frame cleared and wrote the ray state
   std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
-  std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[2]; // without / with the hole state
+  // Composite programs: without / with the hole state, without / with the filter, each for
+  // the features it was composed for.
+  std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[4];
+  vtkHybridShaderFeatures CompositeFeatures[4];
+  std::string CompositeSources[4];
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
   std::string Sources[3];
 

@@ -305,6 +305,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("gradient");
   }
+  if (this->Filter && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    names.emplace_back("reconstruction_filter");
+  }
   return names;
 }
 
@@ -329,6 +333,10 @@ bool vtkHybridShaderComposer::FragmentShader(
     defines += "#define HYBRID_HOLES\n";
   }
   const bool composite = f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
+  if (f.Filter && composite && pass == COMPOSITE)
+  {
+    defines += "#define HYBRID_FILTER\n";
+  }
   const bool shading = composite && f.Shading;
   const bool gradientOpacity = composite && f.GradientOpacity;
   if (pass == HOLE && f.HolePixels)

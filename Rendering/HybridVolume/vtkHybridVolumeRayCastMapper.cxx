@@ -83,6 +83,8 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool CanSplit = false, Split = true;
   int SlabSteps = 128; // N of this frame
   bool Holes = false;
+  double VoxelSize = 1.0;    // the smallest world spacing of the voxels
+  double FilterWeight = 0.0; // the composite's reconstruction filter (0: none)
   bool GPUStarted = false;
   bool Done = false; // nothing (more) to draw: the frame is complete
   Clock::time_point Start;
@@ -306,6 +308,7 @@ bool vtkHybridVolumeRayCastMapper::ComputeGeometry(Frame& f)
   }
   indexToWorld->Invert();
   ToArray(indexToWorld, f.WorldToIndex);
+  f.VoxelSize = scaleMin;
   f.St.SampleDistance = this->AutoAdjustSampleDistances ? 0.5 * scaleMin : this->SampleDistance;
   if (!this->ScreenRect(f.Renderer, f.Volume, f.Width, f.Height, f.Rect))
   {
@@ -451,6 +454,10 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
   gen->SetSampleDistance(f.St.SampleDistance);
   f.Features.Jitter = this->UseJittering && !preintegrated;
   gen->SetJitter(f.Features.Jitter);
+  f.FilterWeight = f.Blend == COMPOSITE_BLEND
+    ? this->ComputeReconstructionFilterWeight(f.St.SampleDistance / f.VoxelSize)
+    : 0.0;
+  f.St.ReconstructionFilterWeight = f.FilterWeight;
   gen->SetPreIntegration(preintegrated);
   // Packets of rays share one traversal; tiles and the rectangle align to them.
   const int packet = gen->ChoosePacketSize(f.Rect);
@@ -641,7 +648,10 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   const int tileSize = f.Tile ? this->TileSize : 0;
   f.St.TileSize = tileSize;
   const int origin[2] = { f.X0, f.Y0 };
-  this->Scheduler->SetDirect(f.Blend == COMPOSITE_BLEND && !this->VerifyPrediction, origin);
+  // Tiles blend straight into the window unless the composite pass has work: the prediction's
+  // verification reads the state back, the reconstruction filter reads the rays around a pixel.
+  this->Scheduler->SetDirect(
+    f.Blend == COMPOSITE_BLEND && !this->VerifyPrediction && f.FilterWeight <= 0.0, origin);
   if (!this->Scheduler->Run(f.Window, this->Generator, this->Predictor, this->Passes, f.Rect,
         tileSize, f.Predict, this->SynchronizeStages, r))
   {
@@ -823,7 +833,8 @@ bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
   }
   const Clock::time_point t = Clock::now();
   const int origin[2] = { f.X0, f.Y0 };
-  if (!this->Passes->Composite(f.Window, origin, f.Drawn, f.Holes))
+  if (!this->Passes->Composite(
+        f.Window, origin, f.Drawn, f.Holes, static_cast<float>(f.FilterWeight)))
   {
     this->LastError = this->Passes->GetError();
     return false;
@@ -844,7 +855,28 @@ bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
   {
     f.St.ShaderFeatures.emplace_back("early_termination");
   }
+  if (f.FilterWeight > 0.0)
+  {
+    f.St.ShaderFeatures.emplace_back("reconstruction_filter");
+  }
   return true;
+}
+
+//------------------------------------------------------------------------------
+double vtkHybridVolumeRayCastMapper::ComputeReconstructionFilterWeight(double voxels) const
+{
+  switch (this->ReconstructionFilter)
+  {
+    case RECONSTRUCTION_FILTER_FIXED:
+      return this->ReconstructionFilterWeight;
+    case RECONSTRUCTION_FILTER_AUTOMATIC:
+      // Documentation/numerics.md, "Reconstruction filter": none up to a voxel, then growing
+      // with the sample distance to 0.25 at 7 voxels.
+      return std::isfinite(voxels) ? 0.25 * std::min(1.0, std::max(0.0, (voxels - 1.0) / 6.0))
+                                   : 0.0;
+    default:
+      return 0.0;
+  }
 }
 
 //------------------------------------------------------------------------------
@@ -1063,6 +1095,12 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "AutoBalance: " << this->AutoBalance << "\n";
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "ReconstructionFilter: "
+     << (this->ReconstructionFilter == RECONSTRUCTION_FILTER_OFF     ? "Off"
+            : this->ReconstructionFilter == RECONSTRUCTION_FILTER_FIXED ? "Fixed"
+                                                                        : "Automatic")
+     << "\n";
+  os << indent << "ReconstructionFilterWeight: " << this->ReconstructionFilterWeight << "\n";
   os << indent << "OpacityThreshold: " << this->OpacityThreshold << "\n";
   os << indent << "MacroCellSize: " << this->MacroCellSize << "\n";
   os << indent << "UseJittering: " << this->UseJittering << "\n";

@@ -112,6 +112,56 @@ public:
   vtkBooleanMacro(PreIntegration, bool);
   ///@}
 
+  /// Whether and how the composite pass filters the rays' image (composite blend).
+  enum ReconstructionFilterModes
+  {
+    RECONSTRUCTION_FILTER_OFF = 0,       ///< each pixel shows its own ray
+    RECONSTRUCTION_FILTER_AUTOMATIC = 1, ///< weight from the sample distance (see below)
+    RECONSTRUCTION_FILTER_FIXED = 2      ///< weight ReconstructionFilterWeight
+  };
+
+  ///@{
+  /**
+   * Reconstruction filter of the composite image. Sampled coarser than its voxels, a volume's
+   * rays miss or hit thin structure by chance, and the error of the image is mostly noise from
+   * pixel to pixel; a pixel filtered over its 3x3 neighbourhood, weights the tensor product of
+   * (w, 1 - 2w, w), is closer to the exact image, at the price of a blur of under a pixel.
+   * AUTOMATIC takes w = 0.25 min(1, max(0, (r - 1) / 6)), r the sample distance over the
+   * smallest voxel spacing: no filter up to one voxel, 0.125 at 4, 0.25 from 7 voxels up
+   * (Documentation/numerics.md, "Reconstruction filter", has the measurements); FIXED takes
+   * ReconstructionFilterWeight. Composite blend only; the frame statistics report the weight
+   * used. A filtered frame always writes the ray state and runs the composite pass, which on a
+   * software rasterizer costs 15 to 40 % of a coarse frame (numerics.md has the numbers).
+   * Default RECONSTRUCTION_FILTER_OFF: the mapper shows its rays as VTK's mappers do.
+   */
+  vtkSetClampMacro(
+    ReconstructionFilter, int, RECONSTRUCTION_FILTER_OFF, RECONSTRUCTION_FILTER_FIXED);
+  vtkGetMacro(ReconstructionFilter, int);
+  void SetReconstructionFilterToOff() { this->SetReconstructionFilter(RECONSTRUCTION_FILTER_OFF); }
+  void SetReconstructionFilterToAutomatic()
+  {
+    this->SetReconstructionFilter(RECONSTRUCTION_FILTER_AUTOMATIC);
+  }
+  void SetReconstructionFilterToFixed()
+  {
+    this->SetReconstructionFilter(RECONSTRUCTION_FILTER_FIXED);
+  }
+  ///@}
+
+  ///@{
+  /**
+   * The weight w of RECONSTRUCTION_FILTER_FIXED, in [0, 1/3] (1/3: a 3x3 box). Default 0.25.
+   */
+  vtkSetClampMacro(ReconstructionFilterWeight, double, 0.0, 1.0 / 3.0);
+  vtkGetMacro(ReconstructionFilterWeight, double);
+  ///@}
+
+  /**
+   * The filter weight w that ReconstructionFilter gives for a sample distance of
+   * `voxels` voxels (0: no filter).
+   */
+  double ComputeReconstructionFilterWeight(double voxels) const;
+
   ///@{
   /**
    * Safety limits on the work of one frame: steps of one ray (at most 2^24, where float
@@ -311,6 +361,8 @@ protected:
   int TileSize = 64;
   bool AdaptiveStages = true;
   bool PreIntegration = false;
+  int ReconstructionFilter = RECONSTRUCTION_FILTER_OFF;
+  double ReconstructionFilterWeight = 0.25;
   double MaximumSamplesPerRay = 16777216.0;
   double MaximumSamplesPerFrame = 4294967296.0;
   bool AutoBalance = false;

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <iostream>
@@ -1012,6 +1013,133 @@ int PreIntegration()
   return 0;
 }
 
+// The reconstruction filter: the composite pass's image is the separable (w, 1 - 2w, w) filter
+// of the unfiltered one (computed here on the CPU, edges clamped), it is composed in only when
+// its weight is positive, AUTOMATIC follows the sample distance in voxels, other blend modes are
+// never filtered, and at a coarse jittered sample distance it brings the image closer to a fine
+// one.
+std::vector<float> Filtered(const std::vector<float>& img, int w, int h, double weight)
+{
+  const double k[3] = { weight, 1.0 - 2.0 * weight, weight };
+  std::vector<float> out(img.size(), 0.0f);
+  for (int y = 0; y < h; ++y)
+  {
+    for (int x = 0; x < w; ++x)
+    {
+      for (int c = 0; c < 4; ++c)
+      {
+        double sum = 0.0;
+        for (int dy = -1; dy <= 1; ++dy)
+        {
+          for (int dx = -1; dx <= 1; ++dx)
+          {
+            const int xx = std::min(std::max(x + dx, 0), w - 1);
+            const int yy = std::min(std::max(y + dy, 0), h - 1);
+            sum += k[dx + 1] * k[dy + 1] * img[4 * (static_cast<size_t>(yy) * w + xx) + c];
+          }
+        }
+        out[4 * (static_cast<size_t>(y) * w + x) + c] = static_cast<float>(sum);
+      }
+    }
+  }
+  return out;
+}
+
+int ReconstructionFilter()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.9, 64))
+    return 125;
+  vtkHybridVolumeRayCastMapper* m = c.Hybrid;
+  m->SetVerifyPrediction(false);
+  const int n = 64;
+  auto weightOf = [&]() {
+    const std::string j = m->GetFrameStatisticsJSON();
+    const size_t at = j.find("\"reconstruction_filter_weight\": ");
+    return at == std::string::npos ? -1.0 : std::atof(j.c_str() + at + 32);
+  };
+  auto composed = [&]() {
+    return m->GetShaderSource(vtkHybridVolumeRayCastMapper::COMPOSITE_PASS).find(
+             "#define HYBRID_FILTER") != std::string::npos;
+  };
+  Check(m->GetReconstructionFilter() == vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_OFF,
+    "OFF by default");
+  m->SetSampleDistance(10.0);
+  c.S.Render(m);
+  Check(weightOf() == 0.0 && !composed() && RanPass(m->GetFrameStatisticsJSON(), "direct"),
+    "by default no filter, even at 10 voxels");
+  m->SetReconstructionFilterToAutomatic();
+  // Automatic: no filter at half a voxel (the direct path stays), 0.125 at 4, 0.25 at 10.
+  m->SetSampleDistance(0.5);
+  c.S.Render(m);
+  Check(weightOf() == 0.0 && RanPass(m->GetFrameStatisticsJSON(), "direct"),
+    "automatic at 0.5 voxel: no filter, tiles blended straight into the window");
+  m->SetSampleDistance(4.0);
+  c.S.Render(m);
+  Check(std::fabs(weightOf() - 0.125) < 1e-9 && composed() &&
+      RanPass(m->GetFrameStatisticsJSON(), "composite"),
+    "automatic at 4 voxels: weight 0.125 (" + std::to_string(weightOf()) + "), composed in");
+  m->SetSampleDistance(10.0);
+  c.S.Render(m);
+  Check(std::fabs(weightOf() - 0.25) < 1e-9, "automatic at 10 voxels: weight 0.25");
+  Check(std::fabs(m->ComputeReconstructionFilterWeight(std::nan("")) - 0.0) < 1e-12 &&
+      std::fabs(m->ComputeReconstructionFilterWeight(1.0)) < 1e-12,
+    "automatic: no filter at one voxel or for a non-finite distance");
+
+  // Fixed weight against the CPU's filter of the unfiltered image, holes included.
+  m->SetSampleDistance(3.0);
+  m->SetSlabSteps(4);
+  m->SetReconstructionFilterToOff();
+  const std::vector<float> off = c.S.Render(m);
+  Check(weightOf() == 0.0 && !composed(), "off: weight 0, no filter code");
+  m->SetReconstructionFilterToFixed();
+  m->SetReconstructionFilterWeight(0.25);
+  const std::vector<float> on = c.S.Render(m);
+  const std::vector<float> expected = Filtered(off, n, n, 0.25);
+  std::cout << "fixed 0.25: max |gpu - cpu filter| " << MaxAbs(on, expected) << ", rmse to unfiltered "
+            << RMSE(on, off) << "\n";
+  Check(weightOf() == 0.25 && composed() && RanPass(m->GetFrameStatisticsJSON(), "hole_filling"),
+    "fixed: weight 0.25, composed in, with a hole pass");
+  Check(MaxAbs(on, expected) < 2.5 / 255.0, "the filtered image is the filter of the unfiltered one");
+  Check(RMSE(on, off) > 1e-3, "the filter changed the image");
+  m->SetReconstructionFilterWeight(1.0);
+  Check(std::fabs(m->GetReconstructionFilterWeight() - 1.0 / 3.0) < 1e-12, "the weight is clamped to 1/3");
+
+  // Closer to the exact image at a coarse, jittered distance, on a volume with detail finer
+  // than the step along every ray (a ball of waves two voxels long).
+  const int waves = 48;
+  auto ball = MakeVolume(waves, waves, waves, [&](double x, double y, double z) {
+    const double r = std::sqrt(x * x + y * y + z * z);
+    const double voxels = 0.5 * (waves - 1) * (x + y + z);
+    return r < 0.9 ? 0.5 + 0.5 * std::sin(3.1 * voxels) : 0.0;
+  });
+  ball->SetOrigin(-(waves - 1) / 2.0, -(waves - 1) / 2.0, -(waves - 1) / 2.0);
+  m->SetInputData(ball);
+  c.S.Opacity->RemoveAllPoints();
+  c.S.Opacity->AddPoint(0.0, 0.0);
+  c.S.Opacity->AddPoint(1.0, 0.15);
+  m->SetSlabSteps(128);
+  m->SetReconstructionFilterToOff();
+  m->SetSampleDistance(0.25);
+  const std::vector<float> fine = c.S.Render(m);
+  m->UseJitteringOn();
+  m->SetSampleDistance(8.0);
+  const std::vector<float> coarse = c.S.Render(m);
+  m->SetReconstructionFilterToAutomatic();
+  const std::vector<float> coarseFiltered = c.S.Render(m);
+  std::cout << "8 voxels, jittered: rmse to 0.25 voxel " << RMSE(coarse, fine) << " unfiltered, "
+            << RMSE(coarseFiltered, fine) << " filtered\n";
+  Check(RMSE(coarseFiltered, fine) < 0.8 * RMSE(coarse, fine),
+    "the automatic filter lowers the coarse image's error by a fifth or more");
+
+  // Other blend modes are not filtered.
+  m->SetBlendModeToMaximumIntensity();
+  m->SetReconstructionFilterToFixed();
+  c.S.Render(m);
+  Check(weightOf() == 0.0 && !composed() && m->GetLastError().empty(), "MIP: never filtered");
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   const std::string which = argc > 1 ? argv[1] : "composite";
@@ -1024,6 +1152,7 @@ int main(int argc, char* argv[])
   else if (which == "limits") rc = Limits();
   else if (which == "shader-source") rc = ShaderSource();
   else if (which == "preintegration") rc = PreIntegration();
+  else if (which == "reconstruction-filter") rc = ReconstructionFilter();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
