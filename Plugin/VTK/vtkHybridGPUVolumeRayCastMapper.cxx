@@ -269,7 +269,15 @@ std::string vtkHybridGPUVolumeRayCastMapper::GetFrameStatisticsJSON() const
         << ", \"tile_size\": " << h->GetTileSize()
         << ", \"auto_balance\": " << (h->GetAutoBalance() ? "true" : "false")
         << ", \"hole_prediction\": " << (h->GetHolePrediction() ? "true" : "false")
-        << ", \"sample_distance\": " << h->GetSampleDistance() << "}";
+        << ", \"sample_distance\": " << h->GetSampleDistance()
+        << ", \"reconstruction_filter\": \""
+        << (h->GetReconstructionFilter() == vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_OFF
+               ? "off"
+               : h->GetReconstructionFilter() ==
+                   vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_FIXED
+               ? "fixed"
+               : "automatic")
+        << "\", \"reconstruction_filter_weight\": " << h->GetReconstructionFilterWeight() << "}";
   if (this->LastFrameWasHybrid)
   {
     // The hybrid mapper's object, with those added at the end.

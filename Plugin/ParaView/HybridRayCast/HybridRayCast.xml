@@ -67,6 +67,33 @@
           only while it makes frames cheaper. Off: every stage that applies runs.
         </Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="ReconstructionFilter"
+                         command="SetReconstructionFilter"
+                         number_of_elements="1"
+                         default_values="0"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off" />
+          <Entry value="1" text="Automatic" />
+          <Entry value="2" text="Fixed" />
+        </EnumerationDomain>
+        <Documentation>
+          Show each pixel as a filter of the 3x3 rays around it (weights w, 1 - 2w, w per
+          axis), which lowers the error of coarse sample distances, where it is mostly noise
+          from pixel to pixel. Automatic: no filter up to one voxel, a weight growing to 0.25 at
+          7 voxels; Fixed: ReconstructionFilterWeight.
+        </Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ReconstructionFilterWeight"
+                            command="SetReconstructionFilterWeight"
+                            number_of_elements="1"
+                            default_values="0.25"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="0.3333333" />
+        <Documentation>
+          The weight w of the Fixed reconstruction filter (1/3: a 3x3 box).
+        </Documentation>
+      </DoubleVectorProperty>
       <StringVectorProperty name="HybridFrameStatistics"
                             command="GetFrameStatisticsJSON"
                             information_only="1"
@@ -101,6 +128,8 @@
             <Property name="AutoBalance" panel_visibility="advanced" />
             <Property name="HolePrediction" panel_visibility="advanced" />
             <Property name="AdaptiveStages" panel_visibility="advanced" />
+            <Property name="ReconstructionFilter" panel_visibility="advanced" />
+            <Property name="ReconstructionFilterWeight" panel_visibility="advanced" />
             <Property name="HybridFrameStatistics" panel_visibility="never" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"

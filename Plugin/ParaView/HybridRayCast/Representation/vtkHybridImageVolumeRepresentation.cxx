@@ -72,6 +72,26 @@ bool vtkHybridImageVolumeRepresentation::GetAdaptiveStages()
   return this->HybridVolumeMapper->GetHybridMapper()->GetAdaptiveStages();
 }
 
+void vtkHybridImageVolumeRepresentation::SetReconstructionFilter(int mode)
+{
+  this->HybridVolumeMapper->GetHybridMapper()->SetReconstructionFilter(mode);
+}
+
+int vtkHybridImageVolumeRepresentation::GetReconstructionFilter()
+{
+  return this->HybridVolumeMapper->GetHybridMapper()->GetReconstructionFilter();
+}
+
+void vtkHybridImageVolumeRepresentation::SetReconstructionFilterWeight(double weight)
+{
+  this->HybridVolumeMapper->GetHybridMapper()->SetReconstructionFilterWeight(weight);
+}
+
+double vtkHybridImageVolumeRepresentation::GetReconstructionFilterWeight()
+{
+  return this->HybridVolumeMapper->GetHybridMapper()->GetReconstructionFilterWeight();
+}
+
 //------------------------------------------------------------------------------
 const char* vtkHybridImageVolumeRepresentation::GetFrameStatisticsJSON()
 {

@@ -55,6 +55,12 @@ public:
   bool GetHolePrediction();
   void SetAdaptiveStages(bool on);
   bool GetAdaptiveStages();
+  /// vtkHybridVolumeRayCastMapper::ReconstructionFilterModes (default off).
+  void SetReconstructionFilter(int mode);
+  int GetReconstructionFilter();
+  /// The weight of the fixed reconstruction filter, in [0, 1/3] (default 0.25).
+  void SetReconstructionFilterWeight(double weight);
+  double GetReconstructionFilterWeight();
   ///@}
 
   /**

@@ -106,6 +106,14 @@ display.SlabSteps = args.slab_steps
 display.TileSize = 64
 display.HolePrediction = 1
 
+# The reconstruction filter's properties reach the mapper too.
+display.ReconstructionFilter = "Fixed"
+display.ReconstructionFilterWeight = 0.2
+Render(view)
+statistics_filter = frame_statistics()
+display.ReconstructionFilter = "Off"
+display.ReconstructionFilterWeight = 0.25
+
 display.SetRepresentationType("Volume")
 Render(view)
 SaveScreenshot(os.path.join(args.out, "volume.png"), view, ImageResolution=list(args.size))
@@ -128,5 +136,6 @@ with open(os.path.join(args.out, "run.json"), "w") as out:
         "cell_arrays": list(source.CellData.keys()),
         "statistics": statistics,
         "statistics_settings": statistics_settings,
+        "statistics_filter": statistics_filter,
         "statistics_shaded": statistics_shaded,
     }, out, indent=1)

@@ -42,7 +42,9 @@ def test_statistics_reach_python(serial):
     assert stats["rays"] > 0 and stats["gpu_samples"] > 0
     assert "slab" in stats["passes"]
     assert stats["settings"] == {"slab_steps": 32, "tile_size": 64, "auto_balance": False,
-                                 "hole_prediction": True, "sample_distance": 1}
+                                 "hole_prediction": True, "sample_distance": 1,
+                                 "reconstruction_filter": "off",
+                                 "reconstruction_filter_weight": 0.25}
     assert stats["input_extent"] == result["extent"]
 
 
@@ -57,6 +59,18 @@ def test_settings_reach_the_mapper(serial):
     metrics = file_metrics(out / "hybrid_settings.png", out / "hybrid.png")
     print("other settings against the defaults:", metrics["summary"])
     assert metrics["rmse"] < 0.003
+
+
+def test_reconstruction_filter_reaches_the_mapper(serial):
+    _, result, _ = serial
+    stats = result["statistics_filter"]
+    assert stats["mapper"] == "hybrid", stats
+    assert stats["settings"]["reconstruction_filter"] == "fixed"
+    assert abs(stats["reconstruction_filter_weight"] - 0.2) < 1e-9
+    assert "reconstruction_filter" in stats["shader_features"]
+    # The default frames before it: no filter.
+    assert result["statistics"]["settings"]["reconstruction_filter"] == "off"
+    assert result["statistics"]["reconstruction_filter_weight"] == 0
 
 
 def test_only_the_hybrid_mapper_drew_hybrid_frames(serial):
