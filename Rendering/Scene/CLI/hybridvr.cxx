@@ -171,28 +171,38 @@ void WriteAll(int fd, const char* text)
   }
 }
 
-// Removes a folder of plain files (orbit's frames) with unlink and rmdir only, so that the
-// signal handler can call it too.
+// Removes a folder of plain files (orbit's frames) with system calls only (open, getdents64,
+// unlinkat, rmdir: no opendir, which allocates), so that the signal handler can call it too: a
+// signal that interrupts malloc must not find the handler waiting on malloc's lock. Entries
+// are read in passes until a pass finds none left, since removing entries while reading the
+// directory may move the others.
 void RemoveFolder(const char* path)
 {
-  if (DIR* dir = ::opendir(path))
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0)
   {
-    char file[8192];
-    const size_t length = std::strlen(path);
-    while (const dirent* entry = ::readdir(dir))
+    alignas(8) char buffer[4096];
+    bool removed = true;
+    for (int pass = 0; removed && pass < 64; ++pass)
     {
-      const size_t nameLength = std::strlen(entry->d_name);
-      if (std::strcmp(entry->d_name, ".") == 0 || std::strcmp(entry->d_name, "..") == 0 ||
-        length + nameLength + 2 > sizeof(file))
+      removed = false;
+      ::lseek(fd, 0, SEEK_SET);
+      ssize_t n = 0;
+      while ((n = ::getdents64(fd, buffer, sizeof(buffer))) > 0)
       {
-        continue;
+        for (ssize_t at = 0; at < n;)
+        {
+          const auto* entry = reinterpret_cast<const struct dirent64*>(buffer + at);
+          at += entry->d_reclen;
+          if (std::strcmp(entry->d_name, ".") != 0 && std::strcmp(entry->d_name, "..") != 0 &&
+            ::unlinkat(fd, entry->d_name, 0) == 0)
+          {
+            removed = true;
+          }
+        }
       }
-      std::memcpy(file, path, length);
-      file[length] = '/';
-      std::memcpy(file + length + 1, entry->d_name, nameLength + 1);
-      ::unlink(file);
     }
-    ::closedir(dir);
+    ::close(fd);
   }
   ::rmdir(path);
 }
