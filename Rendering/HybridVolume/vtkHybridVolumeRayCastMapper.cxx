@@ -452,12 +452,15 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
   gen->SetGrid(f.Classify >= 0 ? this->Grid.Get() : nullptr);
   gen->SetCropping(f.Cropping, f.CropPlanes, this->CroppingRegionFlags);
   gen->SetSampleDistance(f.St.SampleDistance);
-  f.Features.Jitter = this->UseJittering && !preintegrated;
-  gen->SetJitter(f.Features.Jitter);
   f.FilterWeight = f.Blend == COMPOSITE_BLEND
     ? this->ComputeReconstructionFilterWeight(f.St.SampleDistance / f.VoxelSize)
     : 0.0;
   f.St.ReconstructionFilterWeight = f.FilterWeight;
+  // The reconstruction filter averages neighbouring rays: jittered, they sample at different
+  // phases, and the average is that of nine sampling patterns (numerics.md, "Reconstruction
+  // filter"); unjittered, neighbours share their errors.
+  f.Features.Jitter = (this->UseJittering || f.FilterWeight > 0.0) && !preintegrated;
+  gen->SetJitter(f.Features.Jitter);
   gen->SetPreIntegration(preintegrated);
   // Packets of rays share one traversal; tiles and the rectangle align to them.
   const int packet = gen->ChoosePacketSize(f.Rect);

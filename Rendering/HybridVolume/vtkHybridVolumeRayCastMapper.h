@@ -129,8 +129,10 @@ public:
    * AUTOMATIC takes w = 0.25 min(1, max(0, (r - 1) / 6)), r the sample distance over the
    * smallest voxel spacing: no filter up to one voxel, 0.125 at 4, 0.25 from 7 voxels up
    * (Documentation/numerics.md, "Reconstruction filter", has the measurements); FIXED takes
-   * ReconstructionFilterWeight. Composite blend only; the frame statistics report the weight
-   * used. A filtered frame always writes the ray state and runs the composite pass, which on a
+   * ReconstructionFilterWeight. While the filter is on, the first sample of each ray is
+   * jittered as with UseJittering (unless pre-integration is on), so that the nine rays it
+   * averages sample at different phases. Composite blend only; the frame statistics report the
+   * weight used. A filtered frame always writes the ray state and runs the composite pass, which on a
    * software rasterizer costs 15 to 40 % of a coarse frame (numerics.md has the numbers).
    * Default RECONSTRUCTION_FILTER_OFF: the mapper shows its rays as VTK's mappers do.
    */

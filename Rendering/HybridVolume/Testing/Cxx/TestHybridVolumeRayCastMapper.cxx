@@ -1086,10 +1086,21 @@ int ReconstructionFilter()
       std::fabs(m->ComputeReconstructionFilterWeight(1.0)) < 1e-12,
     "automatic: no filter at one voxel or for a non-finite distance");
 
-  // Fixed weight against the CPU's filter of the unfiltered image, holes included.
+  // The filter jitters the rays' first samples, also without UseJittering.
+  auto jittered = [&]() {
+    return m->GetShaderSource(vtkHybridVolumeRayCastMapper::SLAB_PASS).find(
+             "#define HYBRID_JITTER") != std::string::npos;
+  };
+  Check(!m->GetUseJittering() && jittered(), "filtered frames are jittered");
+
+  // Fixed weight against the CPU's filter of the unfiltered image (the same jittered samples),
+  // holes included.
   m->SetSampleDistance(3.0);
   m->SetSlabSteps(4);
   m->SetReconstructionFilterToOff();
+  c.S.Render(m);
+  Check(!jittered(), "unfiltered frames are not jittered unless UseJittering");
+  m->UseJitteringOn();
   const std::vector<float> off = c.S.Render(m);
   Check(weightOf() == 0.0 && !composed(), "off: weight 0, no filter code");
   m->SetReconstructionFilterToFixed();
@@ -1105,8 +1116,10 @@ int ReconstructionFilter()
   m->SetReconstructionFilterWeight(1.0);
   Check(std::fabs(m->GetReconstructionFilterWeight() - 1.0 / 3.0) < 1e-12, "the weight is clamped to 1/3");
 
-  // Closer to the exact image at a coarse, jittered distance, on a volume with detail finer
-  // than the step along every ray (a ball of waves two voxels long).
+  m->UseJitteringOff();
+  // Closer to the exact image at a coarse distance, on a volume with detail finer than the
+  // step along every ray (a ball of waves two voxels long); unfiltered with and without
+  // jittering, which alone does not help.
   const int waves = 48;
   auto ball = MakeVolume(waves, waves, waves, [&](double x, double y, double z) {
     const double r = std::sqrt(x * x + y * y + z * z);
@@ -1122,14 +1135,18 @@ int ReconstructionFilter()
   m->SetReconstructionFilterToOff();
   m->SetSampleDistance(0.25);
   const std::vector<float> fine = c.S.Render(m);
-  m->UseJitteringOn();
   m->SetSampleDistance(8.0);
   const std::vector<float> coarse = c.S.Render(m);
+  m->UseJitteringOn();
+  const std::vector<float> coarseJittered = c.S.Render(m);
+  m->UseJitteringOff();
   m->SetReconstructionFilterToAutomatic();
   const std::vector<float> coarseFiltered = c.S.Render(m);
-  std::cout << "8 voxels, jittered: rmse to 0.25 voxel " << RMSE(coarse, fine) << " unfiltered, "
-            << RMSE(coarseFiltered, fine) << " filtered\n";
-  Check(RMSE(coarseFiltered, fine) < 0.8 * RMSE(coarse, fine),
+  const double unfiltered = std::min(RMSE(coarse, fine), RMSE(coarseJittered, fine));
+  std::cout << "8 voxels: rmse to 0.25 voxel " << RMSE(coarse, fine) << " unfiltered, "
+            << RMSE(coarseJittered, fine) << " unfiltered jittered, " << RMSE(coarseFiltered, fine)
+            << " filtered (automatic)\n";
+  Check(RMSE(coarseFiltered, fine) < 0.8 * unfiltered,
     "the automatic filter lowers the coarse image's error by a fifth or more");
 
   // Other blend modes are not filtered.
