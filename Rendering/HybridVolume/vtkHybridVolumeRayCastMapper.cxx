@@ -873,9 +873,9 @@ double vtkHybridVolumeRayCastMapper::ComputeReconstructionFilterWeight(double vo
     case RECONSTRUCTION_FILTER_FIXED:
       return this->ReconstructionFilterWeight;
     case RECONSTRUCTION_FILTER_AUTOMATIC:
-      // Documentation/numerics.md, "Reconstruction filter": none up to a voxel, then growing
-      // with the sample distance to 0.25 at 7 voxels.
-      return std::isfinite(voxels) ? 0.25 * std::min(1.0, std::max(0.0, (voxels - 1.0) / 6.0))
+      // Documentation/numerics.md, "Reconstruction filter": none up to two voxels, then
+      // growing with the sample distance to 0.25 at 5 voxels.
+      return std::isfinite(voxels) ? 0.25 * std::min(1.0, std::max(0.0, (voxels - 2.0) / 3.0))
                                    : 0.0;
     default:
       return 0.0;

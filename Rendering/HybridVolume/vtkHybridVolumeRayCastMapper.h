@@ -126,8 +126,8 @@ public:
    * rays miss or hit thin structure by chance, and the error of the image is mostly noise from
    * pixel to pixel; a pixel filtered over its 3x3 neighbourhood, weights the tensor product of
    * (w, 1 - 2w, w), is closer to the exact image, at the price of a blur of under a pixel.
-   * AUTOMATIC takes w = 0.25 min(1, max(0, (r - 1) / 6)), r the sample distance over the
-   * smallest voxel spacing: no filter up to one voxel, 0.125 at 4, 0.25 from 7 voxels up
+   * AUTOMATIC takes w = 0.25 min(1, max(0, (r - 2) / 3)), r the sample distance over the
+   * smallest voxel spacing: no filter up to two voxels, 1/12 at 3, 1/6 at 4, 0.25 from 5 up
    * (Documentation/numerics.md, "Reconstruction filter", has the measurements); FIXED takes
    * ReconstructionFilterWeight. While the filter is on, the first sample of each ray is
    * jittered as with UseJittering (unless pre-integration is on), so that the nine rays it

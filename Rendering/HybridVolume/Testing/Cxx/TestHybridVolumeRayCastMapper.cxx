@@ -1069,22 +1069,23 @@ int ReconstructionFilter()
   Check(weightOf() == 0.0 && !composed() && RanPass(m->GetFrameStatisticsJSON(), "direct"),
     "by default no filter, even at 10 voxels");
   m->SetReconstructionFilterToAutomatic();
-  // Automatic: no filter at half a voxel (the direct path stays), 0.125 at 4, 0.25 at 10.
+  // Automatic: no filter at half a voxel (the direct path stays), 1/6 at 4, 0.25 at 10.
   m->SetSampleDistance(0.5);
   c.S.Render(m);
   Check(weightOf() == 0.0 && RanPass(m->GetFrameStatisticsJSON(), "direct"),
     "automatic at 0.5 voxel: no filter, tiles blended straight into the window");
   m->SetSampleDistance(4.0);
   c.S.Render(m);
-  Check(std::fabs(weightOf() - 0.125) < 1e-9 && composed() &&
+  Check(std::fabs(weightOf() - 1.0 / 6.0) < 1e-9 && composed() &&
       RanPass(m->GetFrameStatisticsJSON(), "composite"),
-    "automatic at 4 voxels: weight 0.125 (" + std::to_string(weightOf()) + "), composed in");
+    "automatic at 4 voxels: weight 1/6 (" + std::to_string(weightOf()) + "), composed in");
   m->SetSampleDistance(10.0);
   c.S.Render(m);
   Check(std::fabs(weightOf() - 0.25) < 1e-9, "automatic at 10 voxels: weight 0.25");
   Check(std::fabs(m->ComputeReconstructionFilterWeight(std::nan("")) - 0.0) < 1e-12 &&
-      std::fabs(m->ComputeReconstructionFilterWeight(1.0)) < 1e-12,
-    "automatic: no filter at one voxel or for a non-finite distance");
+      std::fabs(m->ComputeReconstructionFilterWeight(2.0)) < 1e-12 &&
+      std::fabs(m->ComputeReconstructionFilterWeight(3.0) - 0.25 / 3.0) < 1e-12,
+    "automatic: no filter up to two voxels or for a non-finite distance, 1/12 at 3");
 
   // The filter jitters the rays' first samples, also without UseJittering.
   auto jittered = [&]() {
