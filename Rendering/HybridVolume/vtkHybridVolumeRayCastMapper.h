@@ -133,7 +133,7 @@ public:
    * jittered as with UseJittering (unless pre-integration is on), so that the nine rays it
    * averages sample at different phases. Composite blend only; the frame statistics report the
    * weight used. A filtered frame always writes the ray state and runs the composite pass, which on a
-   * software rasterizer costs 15 to 40 % of a coarse frame (numerics.md has the numbers).
+   * software rasterizer costs up to 45 % of a coarse frame (numerics.md has the numbers).
    * Default RECONSTRUCTION_FILTER_OFF: the mapper shows its rays as VTK's mappers do.
    */
   vtkSetClampMacro(
