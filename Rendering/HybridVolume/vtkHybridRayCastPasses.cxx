@@ -1037,7 +1037,11 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
 bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2],
   const int rect[4], bool holes, float filterWeight)
 {
-  vtkHybridShaderFeatures f = this->Features;
+  // The composite shader depends on the blend mode, the hole state and the filter only (the
+  // composer reads nothing else for it): a change of a slab feature (span trimming while the
+  // governor explores it, jittering, ...) keeps the program.
+  vtkHybridShaderFeatures f;
+  f.BlendMode = this->Features.BlendMode;
   f.Holes = holes;
   f.Filter = filterWeight > 0.0f && f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
   const int which = (holes ? 1 : 0) + (f.Filter ? 2 : 0);
@@ -1061,7 +1065,7 @@ bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int vie
     this->CompositeFeatures[which] = f;
     this->CompositeSources[which] = fs;
   }
-  this->Sources[COMPOSITE] = this->CompositeSources[which];
+  this->CompositeUsed = which;
   // The filter writes one pixel around the rays' rectangle too.
   const int grow = f.Filter ? 1 : 0;
   const int x0 = std::max(rect[0] - grow, 0), y0 = std::max(rect[1] - grow, 0);
@@ -1210,7 +1214,11 @@ bool vtkHybridRayCastPasses::IsSoftwareRenderer(const std::string& name)
 const std::string& vtkHybridRayCastPasses::GetShaderSource(int pass) const
 {
   static const std::string none;
-  return pass >= SLAB && pass <= COMPOSITE ? this->Sources[pass] : none;
+  if (pass == COMPOSITE)
+  {
+    return this->CompositeUsed >= 0 ? this->CompositeSources[this->CompositeUsed] : none;
+  }
+  return pass == SLAB || pass == HOLE ? this->Sources[pass] : none;
 }
 
 //------------------------------------------------------------------------------

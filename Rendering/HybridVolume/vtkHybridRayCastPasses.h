@@ -267,8 +267,9 @@ protected:
   std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[4];
   vtkHybridShaderFeatures CompositeFeatures[4];
   std::string CompositeSources[4];
+  int CompositeUsed = -1; // the last frame's composite program (its source for GetShaderSource)
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
-  std::string Sources[3];
+  std::string Sources[2]; // of the slab and hole programs last composed
 
   vtkHybridShaderFeatures Features;
   vtkHybridShaderFeatures HoleFeatures;
