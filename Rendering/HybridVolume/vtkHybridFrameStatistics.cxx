@@ -56,6 +56,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"sample_distance\": " << Number(this->SampleDistance)
     << ", \"reconstruction_filter_weight\": " << Number(this->ReconstructionFilterWeight)
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
+    << ", \"ray_width\": " << this->RayWidth << ", \"ray_height\": " << this->RayHeight
     << ", \"shader_features\": " << List(this->ShaderFeatures)
     << ", \"passes\": " << List(this->Passes)
     << ", \"cpu_features\": " << List(this->CPUFeatures)

@@ -58,7 +58,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   int SlabStepsUsed = 0; ///< this frame's N (MaximumSamplesPerRay: one pass, no split)
   double SampleDistance = 0.0;
   double ReconstructionFilterWeight = 0.0; ///< the composite's filter weight w (0: no filter)
-  int Width = 0, Height = 0;
+  int Width = 0, Height = 0;       ///< the viewport
+  int RayWidth = 0, RayHeight = 0; ///< the ray grid (smaller with ImageSampleDistance > 1)
   std::vector<std::string> ShaderFeatures;
   std::vector<std::string> Passes;
   std::vector<std::string> CPUFeatures; ///< CPU work that ran (empty-space skipping, ...)

@@ -18,6 +18,7 @@
 #include "vtk_glew.h"
 
 #include <algorithm>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 
@@ -1035,16 +1036,17 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
 
 //------------------------------------------------------------------------------
 bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2],
-  const int rect[4], bool holes, float filterWeight)
+  const int viewportSize[2], const int rect[4], bool holes, float filterWeight)
 {
-  // The composite shader depends on the blend mode, the hole state and the filter only (the
-  // composer reads nothing else for it): a change of a slab feature (span trimming while the
-  // governor explores it, jittering, ...) keeps the program.
+  // The composite shader depends on the blend mode, the hole state, the filter and the
+  // upsampling only (the composer reads nothing else for it): a change of a slab feature (span
+  // trimming while the governor explores it, jittering, ...) keeps the program.
   vtkHybridShaderFeatures f;
   f.BlendMode = this->Features.BlendMode;
   f.Holes = holes;
   f.Filter = filterWeight > 0.0f && f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
-  const int which = (holes ? 1 : 0) + (f.Filter ? 2 : 0);
+  f.Upsample = viewportSize[0] != this->Width || viewportSize[1] != this->Height;
+  const int which = (holes ? 1 : 0) + (f.Filter ? 2 : 0) + (f.Upsample ? 4 : 0);
   std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->CompositeQuad[which];
   if (!quad || this->CompositeFeatures[which] != f)
   {
@@ -1066,10 +1068,15 @@ bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int vie
     this->CompositeSources[which] = fs;
   }
   this->CompositeUsed = which;
-  // The filter writes one pixel around the rays' rectangle too.
-  const int grow = f.Filter ? 1 : 0;
-  const int x0 = std::max(rect[0] - grow, 0), y0 = std::max(rect[1] - grow, 0);
-  const int x1 = std::min(rect[2] + grow, this->Width), y1 = std::min(rect[3] + grow, this->Height);
+  // The filter and the bilinear upsampling reach one ray beyond the rays' rectangle; in
+  // pixels, ray i covers [i, i + 1) * viewport / grid.
+  const int grow = (f.Filter || f.Upsample) ? 1 : 0;
+  const double sx = static_cast<double>(viewportSize[0]) / this->Width;
+  const double sy = static_cast<double>(viewportSize[1]) / this->Height;
+  const int x0 = std::max(static_cast<int>(std::floor((rect[0] - grow) * sx)), 0);
+  const int y0 = std::max(static_cast<int>(std::floor((rect[1] - grow) * sy)), 0);
+  const int x1 = std::min(static_cast<int>(std::ceil((rect[2] + grow) * sx)), viewportSize[0]);
+  const int y1 = std::min(static_cast<int>(std::ceil((rect[3] + grow) * sy)), viewportSize[1]);
   WindowBlendPass pass(
     win->GetState(), viewportOrigin[0] + x0, viewportOrigin[1] + y0, x1 - x0, y1 - y0);
 
@@ -1078,7 +1085,7 @@ bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int vie
   this->SlabTexture->Activate();
   p->SetUniformi("slabTex", this->SlabTexture->GetTextureUnit());
   const float size[2] = { static_cast<float>(this->Width), static_cast<float>(this->Height) };
-  p->SetUniform2f("viewSize", size);
+  p->SetUniform2f("raySize", size);
   if (f.Filter)
   {
     p->SetUniformf("filterWeight", filterWeight);

@@ -141,14 +141,17 @@ public:
   bool DrawHoles(vtkOpenGLRenderWindow* win, const std::vector<vtkHybridHoleDraw>& draws,
     const std::vector<float>& points, bool pixels, int unroll, bool compensated);
   /**
-   * Composite the rays' state over the current framebuffer in rect = (x0, y0, x1, y1) of the
-   * viewport; `holes`: add the hole-filling state (the frame had a hole pass).
-   * `filterWeight` > 0 (composite blend, at most 1/3): each pixel is the reconstruction filter
-   * of the 3x3 rays around it, weights the tensor product of (w, 1 - 2w, w), and the pass
-   * covers rect widened by one pixel (within the viewport).
+   * Composite the rays' state over the current framebuffer, for the rays of rect = (x0, y0,
+   * x1, y1) of the ray grid (the size given to BeginFrame); `holes`: add the hole-filling state
+   * (the frame had a hole pass). `filterWeight` > 0 (composite blend, at most 1/3): each ray's
+   * colour is the reconstruction filter of the 3x3 rays around it, weights the tensor product
+   * of (w, 1 - 2w, w), and the pass covers rect widened by one ray. `viewportSize`: the
+   * viewport's pixels; when the ray grid is coarser (ImageSampleDistance), each pixel is the
+   * bilinear interpolation of the four rays around its centre, and the pass covers the pixels
+   * of rect widened by one ray.
    */
-  bool Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2], const int rect[4],
-    bool holes, float filterWeight = 0.0f);
+  bool Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2],
+    const int viewportSize[2], const int rect[4], bool holes, float filterWeight = 0.0f);
   /// The frame's last command has been issued (stops the frame timer).
   void EndFrame(vtkOpenGLRenderWindow* win);
 
@@ -264,9 +267,9 @@ protected:
   std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
   // Composite programs: without / with the hole state, without / with the filter, each for
   // the features it was composed for.
-  std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[4];
-  vtkHybridShaderFeatures CompositeFeatures[4];
-  std::string CompositeSources[4];
+  std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[8];
+  vtkHybridShaderFeatures CompositeFeatures[8];
+  std::string CompositeSources[8];
   int CompositeUsed = -1; // the last frame's composite program (its source for GetShaderSource)
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
   std::string Sources[2]; // of the slab and hole programs last composed

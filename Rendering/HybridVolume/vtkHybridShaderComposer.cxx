@@ -309,6 +309,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("reconstruction_filter");
   }
+  if (this->Upsample)
+  {
+    names.emplace_back("image_upsampling");
+  }
   return names;
 }
 
@@ -336,6 +340,10 @@ bool vtkHybridShaderComposer::FragmentShader(
   if (f.Filter && composite && pass == COMPOSITE)
   {
     defines += "#define HYBRID_FILTER\n";
+  }
+  if (f.Upsample && pass == COMPOSITE)
+  {
+    defines += "#define HYBRID_UPSAMPLE\n";
   }
   const bool shading = composite && f.Shading;
   const bool gradientOpacity = composite && f.GradientOpacity;

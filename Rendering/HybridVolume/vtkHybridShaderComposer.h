@@ -32,6 +32,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   bool Direct = false;        ///< slab blended straight into the window (composite, no holes)
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool Filter = false;        ///< composite pass: the reconstruction filter (composite blend)
+  bool Upsample = false;      ///< composite pass: rays on a coarser grid than the pixels
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
@@ -39,7 +40,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
       this->PreIntegration == o.PreIntegration && this->HolePixels == o.HolePixels &&
       this->Compensated == o.Compensated && this->Planes == o.Planes && this->Depth == o.Depth &&
       this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Trim == o.Trim &&
-      this->Direct == o.Direct && this->Unroll == o.Unroll && this->Filter == o.Filter;
+      this->Direct == o.Direct && this->Unroll == o.Unroll && this->Filter == o.Filter &&
+      this->Upsample == o.Upsample;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

@@ -63,9 +63,10 @@ struct vtkHybridVolumeRayCastMapper::Frame
   vtkVolumeProperty* Property = nullptr;
   int Blend = 0;
   bool Linear = true;
-  int Width = 0, Height = 0, X0 = 0, Y0 = 0;
-  int Rect[4] = { 0, 0, 0, 0 };  // the volume's screen rectangle in the viewport
-  int Drawn[4] = { 0, 0, 0, 0 }; // the drawn tiles' bounding rectangle
+  int Width = 0, Height = 0, X0 = 0, Y0 = 0; // the viewport
+  int RayWidth = 0, RayHeight = 0; // the ray grid (the viewport unless ImageSampleDistance > 1)
+  int Rect[4] = { 0, 0, 0, 0 };  // the volume's screen rectangle in the ray grid
+  int Drawn[4] = { 0, 0, 0, 0 }; // the drawn tiles' bounding rectangle (ray grid)
   vtkHybridShaderFeatures Features;
   double NDCToWorld[16];
   double WorldToIndex[16];
@@ -240,6 +241,13 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   f.Renderer->GetTiledSizeAndOrigin(&f.Width, &f.Height, &f.X0, &f.Y0);
   f.St.Width = f.Width;
   f.St.Height = f.Height;
+  // Rays on a grid of ceil(size / d) points (a size that is a multiple of d gets exactly
+  // size / d, whatever the rounding of the division).
+  const double isd = this->ImageSampleDistance;
+  f.RayWidth = isd > 1.0 ? static_cast<int>(std::ceil(f.Width / isd - 1e-9)) : f.Width;
+  f.RayHeight = isd > 1.0 ? static_cast<int>(std::ceil(f.Height / isd - 1e-9)) : f.Height;
+  f.St.RayWidth = f.RayWidth;
+  f.St.RayHeight = f.RayHeight;
   vtkHybridShaderFeatures& features = f.Features;
   const bool composite = f.Blend == COMPOSITE_BLEND;
   features.BlendMode = f.Blend;
@@ -310,7 +318,7 @@ bool vtkHybridVolumeRayCastMapper::ComputeGeometry(Frame& f)
   ToArray(indexToWorld, f.WorldToIndex);
   f.VoxelSize = scaleMin;
   f.St.SampleDistance = this->AutoAdjustSampleDistances ? 0.5 * scaleMin : this->SampleDistance;
-  if (!this->ScreenRect(f.Renderer, f.Volume, f.Width, f.Height, f.Rect))
+  if (!this->ScreenRect(f.Renderer, f.Volume, f.RayWidth, f.RayHeight, f.Rect))
   {
     f.Done = true; // the volume is off screen
   }
@@ -416,6 +424,24 @@ bool vtkHybridVolumeRayCastMapper::CaptureDepth(Frame& f)
       return false;
     }
     f.St.CPUFeatures.emplace_back("opaque_depth");
+    if (f.RayWidth != f.Width || f.RayHeight != f.Height)
+    {
+      // Each ray takes the depth of the pixel under its centre.
+      std::vector<float> rays(static_cast<size_t>(f.RayWidth) * f.RayHeight);
+      for (int y = 0; y < f.RayHeight; ++y)
+      {
+        const int py = std::min(f.Height - 1,
+          static_cast<int>((y + 0.5) * f.Height / static_cast<double>(f.RayHeight)));
+        for (int x = 0; x < f.RayWidth; ++x)
+        {
+          const int px = std::min(f.Width - 1,
+            static_cast<int>((x + 0.5) * f.Width / static_cast<double>(f.RayWidth)));
+          rays[static_cast<size_t>(y) * f.RayWidth + x] =
+            f.Depth[static_cast<size_t>(py) * f.Width + px];
+        }
+      }
+      f.Depth.swap(rays);
+    }
   }
   this->BuildPlanes(f.Planes);
   f.Cropping = this->BuildCropping(f.Input, f.CropPlanes);
@@ -443,7 +469,7 @@ void vtkHybridVolumeRayCastMapper::ConfigureRays(Frame& f)
     box[2 * a] = -sliver;
     box[2 * a + 1] = dims[a] - 1.0 + sliver;
   }
-  gen->SetViewport(f.Width, f.Height);
+  gen->SetViewport(f.RayWidth, f.RayHeight);
   gen->SetNDCToWorld(f.NDCToWorld);
   gen->SetWorldToIndex(f.WorldToIndex);
   gen->SetVolumeBox(box);
@@ -552,7 +578,7 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   // A scene change that can change what the stages are worth (not the camera).
   std::ostringstream key;
   key << this->Table->GetMTime() << " " << this->Volume->GetBuildTime() << " " << this->GetMTime()
-      << " " << f.Width << "x" << f.Height << " " << f.Blend << f.Linear << f.Features.Shading
+      << " " << f.RayWidth << "x" << f.RayHeight << " " << f.Blend << f.Linear << f.Features.Shading
       << f.Features.GradientOpacity << " " << this->SlabSteps;
   if (key.str() != this->SceneKey)
   {
@@ -627,7 +653,7 @@ bool vtkHybridVolumeRayCastMapper::PrepareGPU(Frame& f)
       this->AverageIPScalarRange[0], this->AverageIPScalarRange[1], this->Volume->GetRange());
   }
   ok = ok &&
-    passes->BeginFrame(f.Window, f.Width, f.Height, f.Features, static_cast<float>(f.TauMax),
+    passes->BeginFrame(f.Window, f.RayWidth, f.RayHeight, f.Features, static_cast<float>(f.TauMax),
       f.SlabSteps, f.St.FrameId);
   f.GPUStarted = ok;
   ok = ok && passes->SetRays(f.Window, f.Rays) &&
@@ -652,9 +678,12 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   f.St.TileSize = tileSize;
   const int origin[2] = { f.X0, f.Y0 };
   // Tiles blend straight into the window unless the composite pass has work: the prediction's
-  // verification reads the state back, the reconstruction filter reads the rays around a pixel.
-  this->Scheduler->SetDirect(
-    f.Blend == COMPOSITE_BLEND && !this->VerifyPrediction && f.FilterWeight <= 0.0, origin);
+  // verification reads the state back, the reconstruction filter reads the rays around a pixel,
+  // a coarser ray grid is interpolated to the pixels.
+  const bool rayPerPixel = f.RayWidth == f.Width && f.RayHeight == f.Height;
+  this->Scheduler->SetDirect(f.Blend == COMPOSITE_BLEND && !this->VerifyPrediction &&
+      f.FilterWeight <= 0.0 && rayPerPixel,
+    origin);
   if (!this->Scheduler->Run(f.Window, this->Generator, this->Predictor, this->Passes, f.Rect,
         tileSize, f.Predict, this->SynchronizeStages, r))
   {
@@ -669,8 +698,8 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   f.St.TilesDrawn = r.TilesDrawn;
   f.St.GPUIdleTiles = r.GPUIdleTiles;
   f.St.PredictedSaturated = r.PredictedSaturated;
-  f.Drawn[0] = f.Width;
-  f.Drawn[1] = f.Height;
+  f.Drawn[0] = f.RayWidth;
+  f.Drawn[1] = f.RayHeight;
   f.Drawn[2] = f.Drawn[3] = 0;
   for (const vtkHybridRayTile& tile : this->Scheduler->GetTiles())
   {
@@ -813,7 +842,7 @@ void vtkHybridVolumeRayCastMapper::VerifyHoles(Frame& f)
     for (size_t k = 0; tile.HolesExact && k < tile.Holes.size(); ++k)
     {
       const vtkHybridHoleRay& hole = tile.Holes[k];
-      const float tau = slab[4 * (static_cast<size_t>(hole.Y) * f.Width + hole.X) + 3];
+      const float tau = slab[4 * (static_cast<size_t>(hole.Y) * f.RayWidth + hole.X) + 3];
       const bool saturated = tau >= static_cast<float>(f.TauMax);
       const bool predicted = k < tile.PredictedSaturated.size() && tile.PredictedSaturated[k];
       f.St.FalseHoles += (!predicted && saturated) ? 1 : 0;
@@ -836,8 +865,9 @@ bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
   }
   const Clock::time_point t = Clock::now();
   const int origin[2] = { f.X0, f.Y0 };
+  const int viewport[2] = { f.Width, f.Height };
   if (!this->Passes->Composite(
-        f.Window, origin, f.Drawn, f.Holes, static_cast<float>(f.FilterWeight)))
+        f.Window, origin, viewport, f.Drawn, f.Holes, static_cast<float>(f.FilterWeight)))
   {
     this->LastError = this->Passes->GetError();
     return false;
@@ -861,6 +891,10 @@ bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
   if (f.FilterWeight > 0.0)
   {
     f.St.ShaderFeatures.emplace_back("reconstruction_filter");
+  }
+  if (f.RayWidth != f.Width || f.RayHeight != f.Height)
+  {
+    f.St.ShaderFeatures.emplace_back("image_upsampling");
   }
   return true;
 }
@@ -1104,6 +1138,7 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
                                                                         : "Automatic")
      << "\n";
   os << indent << "ReconstructionFilterWeight: " << this->ReconstructionFilterWeight << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent << "OpacityThreshold: " << this->OpacityThreshold << "\n";
   os << indent << "MacroCellSize: " << this->MacroCellSize << "\n";
   os << indent << "UseJittering: " << this->UseJittering << "\n";

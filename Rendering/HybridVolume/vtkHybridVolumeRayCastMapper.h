@@ -166,6 +166,25 @@ public:
 
   ///@{
   /**
+   * Distance between rays in pixels, as vtkGPUVolumeRayCastMapper and
+   * vtkFixedPointVolumeRayCastMapper have it: rays are cast on a grid of ceil(W / d) x
+   * ceil(H / d) points spread over the W x H viewport, and the composite pass shows each pixel
+   * as the bilinear interpolation of the four rays around its centre (premultiplied colour and
+   * opacity). d = 2 casts a quarter of the rays: at coarse sample distances, where an image's
+   * error is mostly the rays' sampling noise, the interpolation's smoothing can lower the error
+   * against the exact image while the frame costs about half (Documentation/numerics.md,
+   * "Image sample distance", has the measurements); at fine ones it blurs edges by up to d
+   * pixels. The opaque geometry's depth clips each ray where the pixel under the ray's centre
+   * has it, so along a geometry's silhouette the interpolated image can bleed by up to d
+   * pixels. Every frame with d > 1 writes the ray state and runs the composite pass. Clamped to
+   * [1, 32]; default 1 (a ray per pixel).
+   */
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
    * Safety limits on the work of one frame: steps of one ray (at most 2^24, where float
    * counts stay exact) and steps of all rays together. When a frame would exceed one, its
    * sample distance is raised for that frame with a warning (a tiny SampleDistance must not
@@ -365,6 +384,7 @@ protected:
   bool PreIntegration = false;
   int ReconstructionFilter = RECONSTRUCTION_FILTER_OFF;
   double ReconstructionFilterWeight = 0.25;
+  double ImageSampleDistance = 1.0;
   double MaximumSamplesPerRay = 16777216.0;
   double MaximumSamplesPerFrame = 4294967296.0;
   bool AutoBalance = false;

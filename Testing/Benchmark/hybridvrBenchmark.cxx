@@ -89,7 +89,8 @@ const char* const Usage =
   "         [--rounds R] [--probes P] [--path auto|orbit|fly|static] [--step S]\n"
   "         [--swing DEG] [--reference-tolerance T] [--window NAME] [--interleave]\n"
   "         [--verbose]\n"
-  "  SPEC: mapper=hybrid|vtk-gpu|vtk-cpu[,sd=WORLD|sdf=FACTOR][,label=TEXT][,KNOB=VALUE]...\n"
+  "  SPEC: mapper=hybrid|vtk-gpu|vtk-cpu[,sd=WORLD|sdf=FACTOR][,isd=PIXELS][,label=TEXT]\n"
+  "        [,KNOB=VALUE]...\n"
   "  KNOB (hybrid): n, tile, hp, ess, ab, mcs, ot, jitter, sync, verify, hole_fill (or the\n"
   "        long keys of hybridvrBenchmarkConfig.cxx)\n";
 
@@ -587,13 +588,21 @@ Instance Benchmark::Create(const Config& c, double sd)
   {
     c.Apply(m.Hybrid, this->Scene->GetSlabSteps(), this->Scene->GetJitter());
     m.Hybrid->SetSampleDistance(sd);
+    m.Hybrid->SetImageSampleDistance(c.ImageSampleDistance);
   }
   else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(m.Mapper))
+  {
     gpu->SetSampleDistance(static_cast<float>(sd));
+    gpu->SetImageSampleDistance(static_cast<float>(c.ImageSampleDistance));
+  }
   else if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(m.Mapper))
   {
     cpu->SetSampleDistance(static_cast<float>(sd));
     cpu->SetInteractiveSampleDistance(static_cast<float>(sd));
+    const float isd = static_cast<float>(c.ImageSampleDistance);
+    cpu->SetImageSampleDistance(isd);
+    cpu->SetMinimumImageSampleDistance(isd);
+    cpu->SetMaximumImageSampleDistance(isd);
   }
   this->Renderer->AddVolume(m.Volume);
   this->Messages->Errors.clear();

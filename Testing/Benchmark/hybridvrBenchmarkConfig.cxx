@@ -252,6 +252,10 @@ std::string Config::MakeLabel(double sampleDistance) const
           : v.is_boolean() ? std::string(v.get<bool>() ? "1" : "0")
                            : FormatNumber(knob.second));
   }
+  if (this->ImageSampleDistance != 1.0)
+  {
+    label += " isd=" + FormatNumber(this->ImageSampleDistance);
+  }
   label += this->SampleDistanceFactor > 0
     ? " sd=" + FormatNumber(this->SampleDistanceFactor) + "vox"
     : " sd=" + FormatNumber(sampleDistance);
@@ -314,6 +318,11 @@ Config ParseConfig(const Json& object)
     if (key == "sample_distance_factor" || key == "sdf")
     {
       c.SampleDistanceFactor = ParseNumber(key, v, 1e-6, 1e6);
+      continue;
+    }
+    if (key == "image_sample_distance" || key == "isd")
+    {
+      c.ImageSampleDistance = ParseNumber(key, v, 1.0, 32.0);
       continue;
     }
     const auto& knobs = HybridKnobs();

@@ -7,6 +7,9 @@
 //   sample_distance (sd)  world units; or
 //   sample_distance_factor (sdf)  times the smallest voxel spacing of the volume
 //                         (neither given: the scene's sampling.sample_distance)
+//   image_sample_distance (isd)  pixels between rays, in [1, 32], for every mapper (its
+//                         SetImageSampleDistance; the fixed-point mapper's minimum and maximum
+//                         too, so that it never adapts it); default 1
 //   hybrid only: the keys of HybridKnobs() (hybridvrBenchmarkConfig.cxx), one table row per
 //   setter of vtkHybridVolumeRayCastMapper; a key that is in no row is an error.
 // A knob that a configuration does not give keeps the mapper's default, except slab_steps and
@@ -74,6 +77,7 @@ struct Config
   std::string Label;
   double SampleDistance = -1.0;       ///< world units; < 0: not given
   double SampleDistanceFactor = -1.0; ///< x smallest spacing; < 0: not given
+  double ImageSampleDistance = 1.0;   ///< pixels between rays, every mapper (1: not given)
   std::vector<std::pair<const Knob*, double>> Knobs; ///< hybrid knobs as given, in order
   Json Given;                                        ///< the keys as given, for the rows
 

@@ -11,9 +11,10 @@ of every frame and the probe frames with their reference images. This script nee
 project: only the `vtk` it runs with (and no numpy).
 
 CONFIG.json: {"configs": [{"mapper": "vtk-gpu" | "vtk-cpu", "sdf": F | "sd": WORLD,
-"label": TEXT}, ...]}; any other key is an error. Both mappers are set up as hybridvr-benchmark
-sets up VTK 9.1's in its own process: automatic sample distances off, sample distance not locked
-to the input spacing, image sample distance 1 (the fixed-point mapper's minimum and maximum too),
+"isd": PIXELS, "label": TEXT}, ...]}; any other key is an error. Both mappers are set up as
+hybridvr-benchmark sets up VTK 9.1's in its own process: automatic sample distances off, sample
+distance not locked to the input spacing, image sample distance "isd" (default 1; the
+fixed-point mapper's minimum and maximum too),
 the fixed-point mapper's interactive sample distance = its sample distance; the window: the
 exported size, no multisampling, alpha bit planes, background alpha 0.
 
@@ -102,7 +103,8 @@ def parse_configs(path):
         if not isinstance(c, dict):
             raise UsageError("a configuration must be a JSON object, got %r" % (c,))
         for key in c:
-            if key not in ("mapper", "sd", "sample_distance", "sdf", "sample_distance_factor", "label"):
+            if key not in ("mapper", "sd", "sample_distance", "sdf", "sample_distance_factor", "label",
+                           "isd", "image_sample_distance"):
                 raise UsageError('unknown configuration key "%s"' % key)
         if c.get("mapper") not in ("vtk-gpu", "vtk-cpu"):
             raise UsageError("unknown mapper %r; the peer renders vtk-gpu or vtk-cpu" % c.get("mapper"))
@@ -120,12 +122,22 @@ def sample_distance(c, scene):
     return scene["scene_sample_distance"]
 
 
+def image_sample_distance(c):
+    """Pixels between rays (the configuration's "isd", 1 to 32; default 1)."""
+    isd = float(c.get("isd", c.get("image_sample_distance", 1.0)))
+    if not 1.0 <= isd <= 32.0:
+        raise UsageError("image_sample_distance must lie in [1, 32], got %r" % isd)
+    return isd
+
+
 def label_of(c, sd, scene):
     if "label" in c:
         return str(c["label"])
+    isd = image_sample_distance(c)
+    extra = " isd=%g" % isd if isd != 1.0 else ""
     if "sdf" in c or "sample_distance_factor" in c:
-        return "%s %s sd=%gvox" % (c["mapper"], VERSION, round(sd / scene["min_spacing"], 4))
-    return "%s %s sd=%g" % (c["mapper"], VERSION, sd)
+        return "%s %s%s sd=%gvox" % (c["mapper"], VERSION, extra, round(sd / scene["min_spacing"], 4))
+    return "%s %s%s sd=%g" % (c["mapper"], VERSION, extra, sd)
 
 
 # ----------------------------------------------------------------------------- the scene
@@ -171,7 +183,7 @@ def make_mapper(c, sd, scene, volume_data):
         m.SetAutoAdjustSampleDistances(0)
         m.SetLockSampleDistanceToInputSpacing(0)
         m.SetSampleDistance(sd)
-        m.SetImageSampleDistance(1.0)
+        m.SetImageSampleDistance(image_sample_distance(c))
         m.SetUseJittering(1 if scene["jitter"] else 0)
     else:
         m = vtkFixedPointVolumeRayCastMapper()
@@ -179,9 +191,10 @@ def make_mapper(c, sd, scene, volume_data):
         m.SetLockSampleDistanceToInputSpacing(0)
         m.SetSampleDistance(sd)
         m.SetInteractiveSampleDistance(sd)
-        m.SetImageSampleDistance(1.0)
-        m.SetMinimumImageSampleDistance(1.0)
-        m.SetMaximumImageSampleDistance(1.0)
+        isd = image_sample_distance(c)
+        m.SetImageSampleDistance(isd)
+        m.SetMinimumImageSampleDistance(isd)
+        m.SetMaximumImageSampleDistance(isd)
     m.SetInputData(volume_data)
     m.SetBlendMode(scene["blend_mode"])
     return m

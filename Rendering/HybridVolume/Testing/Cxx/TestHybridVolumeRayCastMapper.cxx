@@ -1158,6 +1158,154 @@ int ReconstructionFilter()
   return 0;
 }
 
+// ImageSampleDistance: rays on a coarser grid than the pixels, each pixel the bilinear
+// interpolation of the four rays around its centre. A W x H frame at d = 2 casts exactly the
+// rays of a W/2 x H/2 frame of the same camera (the same NDC ray centres), so its image is the
+// CPU's bilinear upsampling of that frame's image (edges clamped, premultiplied colour).
+std::vector<float> Upsampled(const std::vector<float>& img, int w, int h, int W, int H)
+{
+  std::vector<float> out(static_cast<size_t>(W) * H * 4, 0.0f);
+  auto at = [&](int x, int y, int c) {
+    x = std::min(std::max(x, 0), w - 1);
+    y = std::min(std::max(y, 0), h - 1);
+    return static_cast<double>(img[4 * (static_cast<size_t>(y) * w + x) + c]);
+  };
+  for (int Y = 0; Y < H; ++Y)
+  {
+    const double ry = (Y + 0.5) * h / H - 0.5;
+    const int y0 = static_cast<int>(std::floor(ry));
+    const double ty = ry - y0;
+    for (int X = 0; X < W; ++X)
+    {
+      const double rx = (X + 0.5) * w / W - 0.5;
+      const int x0 = static_cast<int>(std::floor(rx));
+      const double tx = rx - x0;
+      for (int c = 0; c < 4; ++c)
+      {
+        const double lo = at(x0, y0, c) * (1 - tx) + at(x0 + 1, y0, c) * tx;
+        const double hi = at(x0, y0 + 1, c) * (1 - tx) + at(x0 + 1, y0 + 1, c) * tx;
+        out[4 * (static_cast<size_t>(Y) * W + X) + c] = static_cast<float>(lo * (1 - ty) + hi * ty);
+      }
+    }
+  }
+  return out;
+}
+
+int ImageSampleDistance()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.9, 64))
+    return 125;
+  vtkHybridVolumeRayCastMapper* m = c.Hybrid;
+  m->SetVerifyPrediction(false);
+  auto number = [&](const char* key) {
+    const std::string j = m->GetFrameStatisticsJSON();
+    const size_t at = j.find(std::string("\"") + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::atof(j.c_str() + at + std::strlen(key) + 4);
+  };
+  auto upsampling = [&]() {
+    return m->GetShaderSource(vtkHybridVolumeRayCastMapper::COMPOSITE_PASS).find(
+             "#define HYBRID_UPSAMPLE") != std::string::npos &&
+      m->GetFrameStatisticsJSON().find("\"image_upsampling\"") != std::string::npos;
+  };
+  Check(m->GetImageSampleDistance() == 1.0, "1 by default");
+  m->SetImageSampleDistance(0.5);
+  Check(m->GetImageSampleDistance() == 1.0, "clamped to 1 from below");
+  m->SetImageSampleDistance(100.0);
+  Check(m->GetImageSampleDistance() == 32.0, "clamped to 32 from above");
+  m->SetImageSampleDistance(1.0);
+  const std::vector<float> full = c.S.Render(m);
+  Check(number("ray_width") == 64 && number("ray_height") == 64 &&
+      RanPass(m->GetFrameStatisticsJSON(), "direct"),
+    "d = 1: a ray per pixel, tiles blended straight into the window");
+
+  // One pass and with a hole pass (N = 4), composite and MIP, and with the reconstruction
+  // filter (its 3x3 neighbourhood taken on the ray grid): the 64x64 frame at d = 2 against the
+  // upsampled 32x32 frame.
+  struct Variant
+  {
+    const char* Name;
+    int Steps;
+    int Blend;
+    bool Filter;
+  };
+  const Variant variants[] = { { "one pass", 128, vtkVolumeMapper::COMPOSITE_BLEND, false },
+    { "hole pass", 4, vtkVolumeMapper::COMPOSITE_BLEND, false },
+    { "MIP", 128, vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, false },
+    { "reconstruction filter", 128, vtkVolumeMapper::COMPOSITE_BLEND, true } };
+  m->SetSampleDistance(2.0);
+  for (const Variant& v : variants)
+  {
+    m->SetSlabSteps(v.Steps);
+    m->SetBlendMode(v.Blend);
+    m->SetReconstructionFilter(v.Filter ? vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_FIXED
+                                        : vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_OFF);
+    m->SetImageSampleDistance(1.0);
+    c.S.Window->SetSize(32, 32);
+    const std::vector<float> small = c.S.Render(m);
+    c.S.Window->SetSize(64, 64);
+    m->SetImageSampleDistance(2.0);
+    const std::vector<float> big = c.S.Render(m);
+    const std::vector<float> expected = Upsampled(small, 32, 32, 64, 64);
+    const std::string what = std::string(v.Name) + ", d = 2";
+    std::cout << what << ": max |gpu - cpu upsampling| " << MaxAbs(big, expected) << ", coverage "
+              << Coverage(big) << "\n";
+    Check(m->GetLastError().empty() && AllFinite(big) && Coverage(big) > 0.05,
+      what + ": rendered, not blank");
+    Check(number("ray_width") == 32 && number("ray_height") == 32 && upsampling() &&
+        RanPass(m->GetFrameStatisticsJSON(), "composite"),
+      what + ": a 32x32 ray grid, upsampled in the composite pass");
+    if (v.Steps <= 4)
+    {
+      Check(RanPass(m->GetFrameStatisticsJSON(), "hole_filling"), what + ": hole filling ran");
+    }
+    Check(MaxAbs(big, expected) < 2.5 / 255.0, what + ": the upsampled image of the ray grid");
+  }
+  m->SetBlendModeToComposite();
+  m->SetReconstructionFilterToOff();
+  m->SetSlabSteps(128);
+
+  // Grids that do not divide the viewport: ceil(W / d) x ceil(H / d) rays.
+  c.S.Window->SetSize(63, 47);
+  m->SetImageSampleDistance(2.0);
+  std::vector<float> odd = c.S.Render(m);
+  Check(number("ray_width") == 32 && number("ray_height") == 24 && AllFinite(odd) &&
+      Coverage(odd) > 0.05,
+    "63x47 at d = 2: a 32x24 ray grid, rendered");
+  m->SetImageSampleDistance(2.5);
+  odd = c.S.Render(m);
+  Check(number("ray_width") == 26 && number("ray_height") == 19 && AllFinite(odd) &&
+      Coverage(odd) > 0.05,
+    "63x47 at d = 2.5: a 26x19 ray grid, rendered");
+
+  // Opaque geometry in front: each ray is clipped at the depth of the pixel under its centre;
+  // away from the silhouette the image is the full-resolution one.
+  c.S.Window->SetSize(64, 64);
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(5, -5, 0);
+  sphere->SetRadius(8);
+  sphere->SetThetaResolution(32);
+  sphere->SetPhiResolution(32);
+  vtkNew<vtkPolyDataMapper> pm;
+  pm->SetInputConnection(sphere->GetOutputPort());
+  vtkNew<vtkActor> actor;
+  actor->SetMapper(pm);
+  c.S.Renderer->AddActor(actor);
+  m->SetImageSampleDistance(1.0);
+  const std::vector<float> geometry1 = c.S.Render(m);
+  m->SetImageSampleDistance(2.0);
+  const std::vector<float> geometry2 = c.S.Render(m);
+  c.S.Renderer->RemoveActor(actor);
+  const std::vector<float> none2 = c.S.Render(m);
+  std::cout << "opaque geometry: rmse d = 2 against d = 1 " << RMSE(geometry2, geometry1)
+            << ", without geometry " << RMSE(none2, full) << "\n";
+  Check(m->GetLastError().empty() && RMSE(geometry2, geometry1) < 0.03 &&
+      RMSE(geometry2, geometry1) > 0.0,
+    "opaque geometry at d = 2: close to d = 1");
+  Check(RMSE(geometry2, none2) > 0.02, "the geometry is in the picture");
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   const std::string which = argc > 1 ? argv[1] : "composite";
@@ -1171,6 +1319,7 @@ int main(int argc, char* argv[])
   else if (which == "shader-source") rc = ShaderSource();
   else if (which == "preintegration") rc = PreIntegration();
   else if (which == "reconstruction-filter") rc = ReconstructionFilter();
+  else if (which == "image-sample-distance") rc = ImageSampleDistance();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
