@@ -296,6 +296,21 @@ def same_sd(a, b):
         1.0, a["sample_distance_factor"])
 
 
+ISD_KEYS = ("isd", "image_sample_distance")
+
+
+def image_sd(c):
+    """A configuration's image sample distance (pixels between rays; 1 unless given)."""
+    given = c.get("config") or {}
+    return float(next((given[k] for k in ISD_KEYS if k in given), 1.0))
+
+
+def is_matched_hybrid(c):
+    """A hybrid configuration that sets nothing but sample distances (image too)."""
+    return c["mapper"] == "hybrid" and all(k in SD_KEYS or k in ISD_KEYS
+                                           for k in c.get("config", {}))
+
+
 def analyse(group):
     """The comparisons of one scene and size."""
     good = ok(group)
@@ -303,10 +318,13 @@ def analyse(group):
     defaults = sorted((c for c in hybrids if c["default"]), key=lambda c: c["sample_distance"])
     peers = [c for c in good if c["mapper"] != "hybrid"]
     matches = []
-    for p in sorted(peers, key=lambda c: (family_order(c["family"]), c["sample_distance"])):
+    for p in sorted(peers, key=lambda c: (family_order(c["family"]), image_sd(c),
+                                          c["sample_distance"])):
         h = best_hybrid_for(p, hybrids)
         ratio, conservative = ratios(p, h)
-        d = next((x for x in defaults if same_sd(x, p)), None)
+        # Matched: the hybrid mapper at the peer's sample distances (image one too), no knob.
+        d = next((x for x in hybrids if is_matched_hybrid(x) and same_sd(x, p)
+                  and image_sd(x) == image_sd(p)), None)
         matched, matched_cons = ratios(p, d)
         matches.append({"peer": p, "hybrid": h, "ratio": ratio, "conservative": conservative,
                         "matched": d, "matched_ratio": matched, "matched_conservative": matched_cons})
@@ -512,17 +530,21 @@ def peer_table(a):
 
 
 def matched_table(a):
-    """Peer ms / default hybrid ms at the same sample distance, per peer mapper."""
-    sds = sorted({round(m["peer"]["sample_distance_factor"], 6) for m in a["matches"] if m["matched"]})
+    """Peer ms / hybrid ms at the same sample distance (and image sample distance: the hybrid
+    mapper's default otherwise), per peer mapper."""
+    sds = sorted({(image_sd(m["peer"]), round(m["peer"]["sample_distance_factor"], 6))
+                  for m in a["matches"] if m["matched"]})
     if not sds:
         return []
     fams = sorted({m["peer"]["family"] for m in a["matches"]}, key=family_order)
-    out = ["| matched sample distance (voxels) | " + " | ".join("%g" % s for s in sds) + " |",
+    out = ["| matched sample distance (voxels) | " +
+           " | ".join("%g" % s if i == 1 else "%g, isd=%g" % (s, i) for i, s in sds) + " |",
            "|---|" + "---:|" * len(sds)]
     for f in fams:
         cells = []
-        for s in sds:
+        for i, s in sds:
             m = next((m for m in a["matches"] if m["peer"]["family"] == f and m["matched"]
+                      and image_sd(m["peer"]) == i
                       and abs(m["peer"]["sample_distance_factor"] - s) < 1e-6), None)
             cells.append("%.2fx" % m["matched_ratio"] if m else "-")
         out.append("| %s ms / hybrid ms | %s |" % (family_name(f), " | ".join(cells)))

@@ -64,6 +64,22 @@ def peer_sample_distances(quick, size):
     return [0.5, 1.0, 2.0, 4.0, 8.0] if size < 512 else [1.0, 2.0, 4.0, 8.0]
 
 
+def peer_image_sample_distances(quick, size):
+    """VTK's mappers with fewer rays than pixels (their ImageSampleDistance), at their coarse
+    sample distances, where the hybrid mapper's image sample distance variants compete: 2 at
+    256x256, 2 and 4 from 512x512 up."""
+    if quick:
+        return []
+    isds = [2.0] if size < 512 else [2.0, 4.0]
+    return [(isd, sdf) for isd in isds for sdf in (4.0, 8.0)]
+
+
+def peer_rows(mapper, quick, size):
+    rows = [{"mapper": mapper, "sdf": s} for s in peer_sample_distances(quick, size)]
+    return rows + [{"mapper": mapper, "isd": i, "sdf": s}
+                   for i, s in peer_image_sample_distances(quick, size)]
+
+
 def hybrid_configs(quick, size):
     """The hybrid mapper: the default configuration over a sweep of sample distances, then knob
     variants (keys of hybridvrBenchmarkConfig.cxx's table) each at the distances given."""
@@ -74,19 +90,24 @@ def hybrid_configs(quick, size):
         fixed = {"adaptive": False, "n": 1048576, "tile": 4096, "hp": False}
         variants = [(fixed, [1.0, 2.0, 4.0, 8.0]), ({"pi": True}, [2.0, 4.0]),
                     ({"adaptive": False, "n": 32}, [2.0]),
-                    ({"rf": "automatic"}, [3.0, 4.0, 6.0, 8.0, 12.0, 16.0])]
+                    ({"rf": "automatic"}, [3.0, 4.0, 6.0, 8.0, 12.0, 16.0]),
+                    ({"isd": 2.0}, [2.0, 4.0, 8.0]),
+                    ({"isd": 4.0}, [2.0, 4.0, 6.0, 8.0, 12.0])]
     else:
         # Below the peers' finest (0.5) too, and between their coarse ones: a user can set any
         # sample distance, and the fastest hybrid setting at a peer's error lies in between.
         sweep = [0.25, 0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 16.0]
         # One pass, one tile, no prediction, fixed (what the governor ends with on a software
         # rasterizer, without its explorations); pre-integration; the paper's split at N; the
-        # reconstruction filter at the coarse distances, where it applies (from 3 voxels).
+        # reconstruction filter at the coarse distances, where it applies (from 3 voxels); a
+        # ray every 2 pixels (ImageSampleDistance; from 512x512 also every 4), as the peers have
+        # it too at their coarse distances (peer_image_sample_distances).
         fixed = {"adaptive": False, "n": 1048576, "tile": 4096, "hp": False}
         variants = [(fixed, [1.0, 2.0, 4.0, 6.0, 8.0]), ({"pi": True}, [1.0, 2.0, 4.0, 8.0]),
                     ({"adaptive": False, "n": 32}, [1.0, 4.0]), ({"sync": True}, [2.0]),
                     ({"tile": 256}, [2.0]),
-                    ({"rf": "automatic"}, [3.0, 4.0, 6.0, 8.0, 10.0, 12.0, 16.0])]
+                    ({"rf": "automatic"}, [3.0, 4.0, 6.0, 8.0, 10.0, 12.0, 16.0]),
+                    ({"isd": 2.0}, [1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0])]
     rows = [{"mapper": "hybrid", "sdf": s} for s in sweep]
     for knobs, distances in variants:
         for sdf in distances:
@@ -103,7 +124,7 @@ def cxx_configs(quick, size, override=None):
         return override["cxx"]
     rows = hybrid_configs(quick, size)
     for mapper in ("vtk-gpu", "vtk-cpu"):
-        rows += [{"mapper": mapper, "sdf": s} for s in peer_sample_distances(quick, size)]
+        rows += peer_rows(mapper, quick, size)
     return rows
 
 
@@ -119,8 +140,7 @@ def schedule_for(size, args):
 def peer_configs(quick, size, override=None):
     if override is not None:
         return override["peer"]
-    return [{"mapper": m, "sdf": s} for m in ("vtk-gpu", "vtk-cpu")
-            for s in peer_sample_distances(quick, size)]
+    return [c for m in ("vtk-gpu", "vtk-cpu") for c in peer_rows(m, quick, size)]
 
 
 # ----------------------------------------------------------------------------- the peer's venv

@@ -29,7 +29,8 @@ def test_peer_renders_the_same_frames(tmp_path):
     configs = os.path.join(d, "configs.json")
     with open(configs, "w") as f:
         json.dump({"cxx": [{"mapper": "hybrid", "sdf": 1}, {"mapper": "vtk-gpu", "sdf": 1}],
-                   "peer": [{"mapper": "vtk-gpu", "sdf": 1}, {"mapper": "vtk-cpu", "sdf": 1}]}, f)
+                   "peer": [{"mapper": "vtk-gpu", "sdf": 1}, {"mapper": "vtk-cpu", "sdf": 1},
+                            {"mapper": "vtk-cpu", "sdf": 1, "isd": 2}]}, f)
     out = os.path.join(d, "out")
     p = subprocess.run([sys.executable, os.path.join(HERE, "benchmark.py"), "--build", BINARY_DIR,
                         "--scene", scene, "--sizes", str(SIZE), "--configs", configs,
@@ -41,7 +42,7 @@ def test_peer_renders_the_same_frames(tmp_path):
     assert "SKIPPED" not in p.stderr
     rows = benchmark.read_rows(os.path.join(out, "rows", "smoke_scene-%dx%d.peer.jsonl" % (SIZE, SIZE)))
     assert [(r["mapper"], r["round"]) for r in rows] == [
-        ("vtk-gpu", 0), ("vtk-cpu", 0), ("vtk-gpu", 1), ("vtk-cpu", 1)]
+        ("vtk-gpu", 0), ("vtk-cpu", 0), ("vtk-cpu", 0), ("vtk-gpu", 1), ("vtk-cpu", 1), ("vtk-cpu", 1)]
     assert all(r["vtk_version"] == benchmark.PEER_VTK and r["status"] == "ok" for r in rows)
     assert all(r["window"] == "vtkEGLRenderWindow" and len(r["times_ms"]) == 2 for r in rows)
     with open(os.path.join(out, "results.json")) as f:
@@ -55,6 +56,13 @@ def test_peer_renders_the_same_frames(tmp_path):
         summary = f.read()
     assert "VTK %s GPU sd=1" % benchmark.PEER_VTK in summary
     assert "VTK %s fixed-point sd=1" % benchmark.PEER_VTK in summary
+    # The image sample distance reaches the peer's mapper: a ray every 2 pixels changes the image.
+    assert "isd=2" in rows[2]["label"] and "isd=2" not in rows[1]["label"]
+    with open(os.path.join(out, "results.json")) as f:
+        cpu97 = {c["label"]: c for c in json.load(f)["configs"]
+                 if c["process"] == "peer_vtk.py" and c["mapper"] == "vtk-cpu"}
+    one, two = cpu97[rows[1]["label"]], cpu97[rows[2]["label"]]
+    assert math.isfinite(two["rmse"]) and abs(two["rmse"] - one["rmse"]) > 1e-4, (one, two)
 
 
 if __name__ == "__main__":

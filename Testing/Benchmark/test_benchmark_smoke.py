@@ -205,6 +205,27 @@ def test_knob_table(scenes, workdir):
     assert r["label"] == "hybrid tile=32 hole_fill=points hp=0 ot=0.99 sd=2vox"
 
 
+def test_image_sample_distance(scenes, workdir):
+    """isd is every mapper's ImageSampleDistance: the hybrid mapper casts a ray every 2 pixels
+    (its statistics say so), VTK's mappers take it too, and the labels name it."""
+    rows_file = os.path.join(workdir, "isd.jsonl")
+    p = run([scenes[0], "--run", "mapper=hybrid,isd=2,sdf=1", "--run", "mapper=vtk-cpu,isd=2,sdf=1",
+             "--run", "mapper=vtk-gpu,isd=2,sdf=1", "--run", "mapper=hybrid,sdf=1",
+             "--frames", "1", "--warmup", "0", "--rounds", "1", "--probes", "1",
+             "--output", rows_file, "--cache", workdir, "--probe-dir", workdir])
+    assert p.returncode == 0, p.stderr
+    rows = read_jsonl(rows_file)
+    assert [r["label"] for r in rows] == ["hybrid isd=2 sd=1vox", "vtk-cpu isd=2 sd=1vox",
+                                          "vtk-gpu isd=2 sd=1vox", "hybrid sd=1vox"]
+    assert all(r["status"] == "ok" for r in rows), rows
+    assert rows[0]["frame_stats"][-1]["ray_width"] == SIZE // 2
+    assert rows[3]["frame_stats"][-1]["ray_width"] == SIZE
+    scored = bench_report.score_rows(rows)
+    assert all(math.isfinite(r["error_metrics"]["rmse"]) for r in scored)
+    p = run([scenes[0], "--run", "mapper=vtk-cpu,isd=0.5"])
+    assert p.returncode == 2 and 'configuration key "isd"' in p.stderr, p.stderr
+
+
 def test_bad_configuration(scenes, workdir):
     p = run([scenes[0], "--run", "mapper=hybrid,colour=1"])
     assert p.returncode == 2 and 'unknown configuration key "colour"' in p.stderr
