@@ -167,6 +167,11 @@ void vtkHybridGPUVolumeRayCastMapper::ConfigureHybrid(vtkVolume* vol)
   hybrid->SetUseJittering(this->GetUseJittering() != 0);
   hybrid->SetAutoAdjustSampleDistances(false);
   hybrid->SetSampleDistance(this->ComputeSampleDistance(input, vol));
+  // As vtkOpenGLGPUVolumeRayCastMapper: ImageSampleDistance when the sample distances are not
+  // adjusted automatically (the automatic reduction from the render time does not apply: a ray
+  // every pixel).
+  hybrid->SetImageSampleDistance(
+    this->AutoAdjustSampleDistances ? 1.0 : static_cast<double>(this->ImageSampleDistance));
 }
 
 //------------------------------------------------------------------------------
@@ -270,6 +275,7 @@ std::string vtkHybridGPUVolumeRayCastMapper::GetFrameStatisticsJSON() const
         << ", \"auto_balance\": " << (h->GetAutoBalance() ? "true" : "false")
         << ", \"hole_prediction\": " << (h->GetHolePrediction() ? "true" : "false")
         << ", \"sample_distance\": " << h->GetSampleDistance()
+        << ", \"image_sample_distance\": " << h->GetImageSampleDistance()
         << ", \"reconstruction_filter\": \""
         << (h->GetReconstructionFilter() == vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_OFF
                ? "off"

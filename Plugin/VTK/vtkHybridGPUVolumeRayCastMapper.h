@@ -21,8 +21,10 @@
  * The sample distance follows vtkOpenGLGPUVolumeRayCastMapper's rules: with
  * AutoAdjustSampleDistances (on by default) the smallest voxel spacing in world units; else
  * with LockSampleDistanceToInputSpacing vtkVolumeMapper's spacing-adjusted distance; else
- * SampleDistance. ImageSampleDistance and the interactive reduction factor do not apply (the
- * hybrid mapper renders every pixel).
+ * SampleDistance. ImageSampleDistance applies as in vtkOpenGLGPUVolumeRayCastMapper when
+ * AutoAdjustSampleDistances is off (a ray every ImageSampleDistance pixels, values below 1 taken
+ * as 1); with it on, the interactive reduction from the allocated render time does not apply
+ * (a ray every pixel).
  *
  * The hybrid mapper's own settings (SlabSteps, TileSize, AutoBalance, HolePrediction, ...)
  * and its frame statistics are reached through GetHybridMapper().

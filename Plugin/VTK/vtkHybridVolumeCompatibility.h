@@ -23,7 +23,7 @@
  * - a render pass that changes the volume's shaders (vtkOpenGLRenderPass keys on the volume:
  *   dual depth peeling of volumes among translucent geometry), hardware selection (picking);
  * - volumetric scattering (VTK 9.2's VolumetricScatteringBlending > 0).
- * Settings with no effect on the picture the hybrid mapper renders at full quality anyway
+ * Settings the hybrid mapper follows or that have no effect on its picture
  * (ImageSampleDistance, MaxMemoryInBytes, ReportProgress, partitions) are not reasons.
  *
  * @code{.py}

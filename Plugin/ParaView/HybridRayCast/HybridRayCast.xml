@@ -80,8 +80,8 @@
         <Documentation>
           Show each pixel as a filter of the 3x3 rays around it (weights w, 1 - 2w, w per
           axis), which lowers the error of coarse sample distances, where it is mostly noise
-          from pixel to pixel. Automatic: no filter up to one voxel, a weight growing to 0.25 at
-          7 voxels; Fixed: ReconstructionFilterWeight.
+          from pixel to pixel. Automatic: no filter up to two voxels, a weight growing to 0.25
+          at 5 voxels; Fixed: ReconstructionFilterWeight.
         </Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ReconstructionFilterWeight"

@@ -304,6 +304,22 @@ int TestForwarding()
           g->LockSampleDistanceToInputSpacingOn();
       },
       (3.0 / 6.0) * (0.01 + 0.99 * std::pow(39.0 * 39.0 * 39.0, 0.333) / 100.0) },
+    { "image sample distance 2 (sample distances not adjusted automatically)",
+      [](vtkVolumeMapper* m) {
+        if (auto* g = vtkGPUVolumeRayCastMapper::SafeDownCast(m))
+          g->SetImageSampleDistance(2.0f);
+        else
+          vtkHybridVolumeRayCastMapper::SafeDownCast(m)->SetImageSampleDistance(2.0);
+      },
+      (3.0 / 6.0) * (0.01 + 0.99 * std::pow(39.0 * 39.0 * 39.0, 0.333) / 100.0) },
+    { "image sample distance 2 with automatic sample distances: a ray every pixel",
+      [](vtkVolumeMapper* m) {
+        if (auto* g = vtkGPUVolumeRayCastMapper::SafeDownCast(m))
+          g->AutoAdjustSampleDistancesOn();
+        else
+          vtkHybridVolumeRayCastMapper::SafeDownCast(m)->SetImageSampleDistance(1.0);
+      },
+      1.0 },
   };
   for (const Setting& setting : settings)
   {

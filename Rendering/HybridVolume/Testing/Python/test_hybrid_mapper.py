@@ -85,3 +85,21 @@ def test_settings_and_defaults():
     m.SetHoleFillModeToPoints()
     assert m.GetHoleFillMode() == m.HOLE_FILL_POINTS
     assert "SlabSteps: 1" in str(m)
+
+
+def test_image_sample_distance():
+    """A ray every 2 pixels from Python: a 32x32 ray grid for the 64x64 window, the image close
+    to the one with a ray per pixel, and the setting clamped and printed."""
+    m = hybridvr.vtkHybridVolumeRayCastMapper()
+    assert m.GetImageSampleDistance() == 1.0
+    m.SetImageSampleDistance(0.25)
+    assert m.GetImageSampleDistance() == 1.0  # clamped to [1, 32]
+    m.SetSampleDistance(0.5)
+    full = render(m)
+    m.SetImageSampleDistance(2.0)
+    assert "ImageSampleDistance: 2" in str(m)
+    half = render(m)
+    stats = hybridvr.frame_statistics(m)
+    assert (stats["width"], stats["ray_width"], stats["ray_height"]) == (64, 32, 32)
+    assert "image_upsampling" in stats["shader_features"] and "composite" in stats["passes"]
+    assert 0.0 < rmse(full, half) < 0.03
