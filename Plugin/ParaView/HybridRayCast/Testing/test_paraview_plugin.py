@@ -43,6 +43,7 @@ def test_statistics_reach_python(serial):
     assert "slab" in stats["passes"]
     assert stats["settings"] == {"slab_steps": 32, "tile_size": 64, "auto_balance": False,
                                  "hole_prediction": True, "sample_distance": 1,
+                                 "image_sample_distance": 1,
                                  "reconstruction_filter": "off",
                                  "reconstruction_filter_weight": 0.25}
     assert stats["input_extent"] == result["extent"]
