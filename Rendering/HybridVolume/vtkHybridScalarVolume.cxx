@@ -56,7 +56,8 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
   if (t == this->InputTime && image == this->LastInput &&
     this->LastArray == (arrayName ? arrayName : "") && !this->Data.empty())
   {
-    if (this->GPUFloat != this->GPUFloatBuilt)
+    if (this->GPUFloat != this->GPUFloatBuilt ||
+      (this->Input8Bit && this->GPUNearest != this->GPUNearestBuilt))
     {
       // Only the GPU's format changed: convert again for it (the texture follows BuildTime).
       this->BuildGPUData(scalars);
@@ -185,7 +186,26 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
       break;
   }
   this->GPUData16.clear();
+  this->GPUData8.clear();
   this->GPUFloatBuilt = this->GPUFloat;
+  this->GPUNearestBuilt = this->GPUNearest;
+  this->Input8Bit = levels == 255.0;
+  if (this->Input8Bit && this->GPUNearest)
+  {
+    // Fetched unfiltered, the byte comes back exactly: v = (s - typeMin) / 255.
+    this->GPUType = VTK_UNSIGNED_CHAR;
+    this->GPUScale = levels / width;
+    this->GPUBias = (typeMin - lo) / width;
+    this->GPUData8.resize(count);
+    uint8_t* out = this->GPUData8.data();
+    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        out[i] = static_cast<uint8_t>(scalars->GetComponent(i, 0) - typeMin);
+      }
+    });
+    return;
+  }
   if (levels == 0.0 || this->GPUFloat)
   {
     this->GPUType = VTK_FLOAT;
@@ -217,6 +237,8 @@ const void* vtkHybridScalarVolume::GetGPUData() const
   {
     case VTK_UNSIGNED_SHORT:
       return this->GPUData16.data();
+    case VTK_UNSIGNED_CHAR:
+      return this->GPUData8.data();
     default:
       return this->Data.data();
   }
@@ -232,4 +254,5 @@ void vtkHybridScalarVolume::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NonFinite: " << this->NonFinite << "\n";
   os << indent << "GPUType: " << vtkImageScalarTypeNameMacro(this->GPUType) << "\n";
   os << indent << "GPUFloat: " << this->GPUFloat << "\n";
+  os << indent << "GPUNearest: " << this->GPUNearest << "\n";
 }

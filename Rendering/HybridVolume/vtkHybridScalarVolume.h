@@ -49,8 +49,9 @@ public:
   ///@{
   /**
    * What the GPU gets: GetGPUData() holds GetGPUType() voxels (VTK_UNSIGNED_SHORT for 8- and
-   * 16-bit scalars, as normalized integers; else the floats of GetData()); a fetched value v in
-   * [0, 1] is the normalized scalar v * GetGPUScale() + GetGPUBias().
+   * 16-bit scalars, as normalized integers; VTK_UNSIGNED_CHAR for 8-bit scalars with
+   * GPUNearest; else the floats of GetData()); a fetched value v in [0, 1] is the normalized
+   * scalar v * GetGPUScale() + GetGPUBias().
    */
   const void* GetGPUData() const;
   int GetGPUType() const { return this->GPUType; }
@@ -65,6 +66,20 @@ public:
    */
   vtkSetMacro(GPUFloat, bool);
   vtkGetMacro(GPUFloat, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The volume is sampled with nearest interpolation: 8-bit scalars go to the GPU as normalized
+   * 8-bit integers (VTK_UNSIGNED_CHAR; GPUFloat aside). Unfiltered, a fetch returns the stored
+   * byte exactly, so nothing is lost, and the texture takes a quarter of the floats' memory
+   * (on a software rasterizer a coarse step's fetch is a cache miss, and a smaller texture
+   * misses less). Interpolated, 8-bit textures may be filtered in 8-bit arithmetic, hence
+   * nearest only. Default false; the mapper sets it from the volume property's interpolation.
+   * A change takes effect at the next Update (8-bit scalars only).
+   */
+  vtkSetMacro(GPUNearest, bool);
+  vtkGetMacro(GPUNearest, bool);
   double GetGPUScale() const { return this->GPUScale; }
   double GetGPUBias() const { return this->GPUBias; }
   ///@}
@@ -125,9 +140,13 @@ protected:
 
   std::vector<float> Data;
   std::vector<uint16_t> GPUData16;
+  std::vector<uint8_t> GPUData8;
   int GPUType = VTK_FLOAT;
   bool GPUFloat = false;
   bool GPUFloatBuilt = false; // GPUFloat when the GPU data were last built
+  bool GPUNearest = false;
+  bool GPUNearestBuilt = false; // GPUNearest when the GPU data were last built
+  bool Input8Bit = false;       // the input's scalars are 8-bit integers
   double GPUScale = 1.0;
   double GPUBias = 0.0;
   int Dimensions[3] = { 0, 0, 0 };

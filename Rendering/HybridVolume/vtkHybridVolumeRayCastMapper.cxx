@@ -223,11 +223,17 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     this->LastError = "cell scalars are not supported yet";
     return false;
   }
+  // Unfiltered, 8-bit scalars lose nothing in an 8-bit texture (a quarter of the floats').
+  this->Volume->SetGPUNearest(f.Property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION);
   if (!this->Volume->Update(f.Input, arrayName))
   {
     this->LastError = this->Volume->GetError();
     return false;
   }
+  const int gpuType = this->Volume->GetGPUType();
+  f.St.VolumeTexture = gpuType == VTK_UNSIGNED_CHAR ? "unorm8"
+    : gpuType == VTK_UNSIGNED_SHORT                 ? "unorm16"
+                                                    : "float32";
   f.Blend = this->GetBlendMode();
   if (f.Blend != COMPOSITE_BLEND && f.Blend != MAXIMUM_INTENSITY_BLEND &&
     f.Blend != MINIMUM_INTENSITY_BLEND && f.Blend != AVERAGE_INTENSITY_BLEND &&

@@ -54,6 +54,11 @@ double GPUDeviation(vtkHybridScalarVolume* v)
       g = static_cast<const uint16_t*>(v->GetGPUData())[i] / 65535.0 * v->GetGPUScale() +
         v->GetGPUBias();
     }
+    else if (v->GetGPUType() == VTK_UNSIGNED_CHAR)
+    {
+      g = static_cast<const uint8_t*>(v->GetGPUData())[i] / 255.0 * v->GetGPUScale() +
+        v->GetGPUBias();
+    }
     else
     {
       g = static_cast<const float*>(v->GetGPUData())[i] * v->GetGPUScale() + v->GetGPUBias();
@@ -86,6 +91,35 @@ int main()
   Check(v->Update(bytes) && v->GetGPUType() == VTK_UNSIGNED_SHORT && v->GetBuildTime() > second &&
       GPUDeviation(v) < 1e-6,
     "back to 16-bit integers when GPUFloat is turned off");
+
+  // Nearest interpolation: 8-bit scalars as 8-bit integers (exact unfiltered), whatever
+  // GPUFloat says; other types are not affected and not converted again.
+  v->SetGPUFloat(true);
+  v->SetGPUNearest(true);
+  const vtkMTimeType third = v->GetBuildTime();
+  Check(v->Update(bytes) && v->GetGPUType() == VTK_UNSIGNED_CHAR && v->GetBuildTime() > third &&
+      GPUDeviation(v) < 1e-6,
+    "GPUNearest: 8-bit scalars go as 8-bit integers, their mapped value the CPU's float");
+  auto signedBytes = Ramp(VTK_SIGNED_CHAR);
+  for (vtkIdType i = 0; i < 7 * 5 * 3; ++i)
+  {
+    signedBytes->GetPointData()->GetScalars()->SetComponent(i, 0, (i * 37) % 250 - 125);
+  }
+  vtkNew<vtkHybridScalarVolume> sv;
+  sv->SetGPUNearest(true);
+  Check(sv->Update(signedBytes) && sv->GetGPUType() == VTK_UNSIGNED_CHAR && GPUDeviation(sv) < 1e-6,
+    "GPUNearest: signed 8-bit scalars too (shifted by 128)");
+  v->SetGPUNearest(false);
+  Check(v->Update(bytes) && v->GetGPUType() == VTK_FLOAT, "GPUNearest off: floats again (GPUFloat)");
+  v->SetGPUFloat(false);
+  vtkNew<vtkHybridScalarVolume> shorts;
+  auto words = Ramp(VTK_UNSIGNED_SHORT);
+  Check(shorts->Update(words) && shorts->GetGPUType() == VTK_UNSIGNED_SHORT, "16-bit scalars");
+  const vtkMTimeType built = shorts->GetBuildTime();
+  shorts->SetGPUNearest(true);
+  Check(shorts->Update(words) && shorts->GetGPUType() == VTK_UNSIGNED_SHORT &&
+      shorts->GetBuildTime() == built,
+    "GPUNearest leaves 16-bit scalars as they are, without converting them again");
 
   vtkNew<vtkHybridScalarVolume> f;
   Check(f->Update(Ramp(VTK_DOUBLE)) && f->GetGPUType() == VTK_FLOAT && GPUDeviation(f) == 0.0,

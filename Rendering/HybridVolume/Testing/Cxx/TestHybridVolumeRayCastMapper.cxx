@@ -8,6 +8,7 @@
 #include "vtkActor.h"
 #include "vtkCallbackCommand.h"
 #include "vtkCommand.h"
+#include "vtkFloatArray.h"
 #include "vtkGPUVolumeRayCastMapper.h"
 #include "vtkHybridRayCastPasses.h"
 #include "vtkHybridVolumeRayCastMapper.h"
@@ -15,6 +16,7 @@
 #include "vtkOpenGLRenderWindow.h"
 #include "vtkPlane.h"
 #include "vtkPlaneCollection.h"
+#include "vtkPointData.h"
 #include "vtkPolyDataMapper.h"
 #include "vtkSphereSource.h"
 #include "vtkTestErrorObserver.h"
@@ -152,6 +154,45 @@ int Composite(bool nearest, bool points = false)
   const std::string j2 = c.Hybrid->GetFrameStatisticsJSON();
   Check(!RanPass(j2, "hole_filling") && c.Hybrid->GetNumberOfHoleRays() == 0,
     "no hole pass when the slab covers every ray");
+  Check(j2.find("\"volume_texture\": \"float32\"") != std::string::npos,
+    "float scalars: a float texture");
+  if (nearest)
+  {
+    // 8-bit scalars sampled unfiltered go as an 8-bit texture (rows of an odd number of bytes):
+    // the same image as VTK's mapper, and as the hybrid mapper's own with the volume's values in
+    // a float texture (the same scalars as float: linear texture formats, same picture).
+    auto bytes = MakeVolume(41, 37, 23, [](double x, double y, double z) {
+      const double r = std::sqrt(x * x + y * y + 1.3 * z * z);
+      return r < 0.8 ? std::floor(150.0 * (1.0 - r) * (1.0 + 0.3 * std::sin(6.0 * x))) : 0.0;
+    }, VTK_UNSIGNED_CHAR);
+    bytes->SetOrigin(-20, -18, -11);
+    bytes->SetSpacing(1.0, 1.0, 1.6);
+    Case u;
+    if (!u.Init(bytes, 0.0, 200.0, 0.4, 64))
+      return 125;
+    u.S.Property->SetInterpolationTypeToNearest();
+    const std::vector<float> b8 = u.Compare(0.012, "8-bit scalars, nearest");
+    const std::string j8 = u.Hybrid->GetFrameStatisticsJSON();
+    Check(j8.find("\"volume_texture\": \"unorm8\"") != std::string::npos, "an 8-bit texture");
+    auto floats = vtkSmartPointer<vtkImageData>::New();
+    floats->DeepCopy(bytes);
+    vtkNew<vtkFloatArray> values;
+    values->DeepCopy(bytes->GetPointData()->GetScalars());
+    floats->GetPointData()->SetScalars(values);
+    u.Hybrid->SetInputData(floats);
+    u.S.Render(u.Hybrid);
+    const std::vector<float> bf = u.S.Render(u.Hybrid);
+    Check(u.Hybrid->GetFrameStatisticsJSON().find("\"volume_texture\": \"unorm8\"") ==
+          std::string::npos && MaxAbs(b8, bf) < 1.5 / 255.0,
+      "the same picture as the float scalars' (max |d| " + std::to_string(MaxAbs(b8, bf)) + ")");
+    // Interpolated, 8-bit scalars do not go as 8 bits.
+    u.Hybrid->SetInputData(bytes);
+    u.S.Property->SetInterpolationTypeToLinear();
+    u.S.Render(u.Hybrid);
+    Check(u.Hybrid->GetFrameStatisticsJSON().find("\"volume_texture\": \"unorm8\"") ==
+        std::string::npos,
+      "linear interpolation: not an 8-bit texture");
+  }
   return 0;
 }
 
