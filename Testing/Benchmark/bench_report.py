@@ -328,17 +328,24 @@ def analyse(group):
         matched, matched_cons = ratios(p, d)
         matches.append({"peer": p, "hybrid": h, "ratio": ratio, "conservative": conservative,
                         "matched": d, "matched_ratio": matched, "matched_conservative": matched_cons})
-    worst = None
-    for m in matches:
-        key = -1.0 if m["ratio"] is None else m["ratio"]
-        if worst is None or key < (-1.0 if worst["ratio"] is None else worst["ratio"]):
-            worst = m
+    def worst_of(ms):
+        worst = None
+        for m in ms:
+            key = -1.0 if m["ratio"] is None else m["ratio"]
+            if worst is None or key < (-1.0 if worst["ratio"] is None else worst["ratio"]):
+                worst = m
+        return worst
+    worst = worst_of(matches)
+    # The issue's peer configurations (a ray per pixel, VTK's default), apart from those with
+    # fewer rays than pixels (isd), which a user can choose too.
+    worst_ray_per_pixel = worst_of([m for m in matches if image_sd(m["peer"]) == 1.0])
     follows = None
     d1 = next((x for x in defaults if abs(x["sample_distance_factor"] - 1) < 1e-6), None)
     d4 = next((x for x in defaults if abs(x["sample_distance_factor"] - 4) < 1e-6), None)
     if d1 and d4:
         follows = d4["median_ms"] / d1["median_ms"]
-    return {"matches": matches, "worst": worst, "defaults": defaults, "hybrids": hybrids,
+    return {"matches": matches, "worst": worst, "worst_ray_per_pixel": worst_ray_per_pixel,
+            "defaults": defaults, "hybrids": hybrids,
             "peers": peers, "follows_4_over_1": follows, "prediction": prediction_pairs(hybrids)}
 
 
@@ -461,24 +468,30 @@ def ms_range(c):
 def short(c):
     """A configuration without scene and size, compact."""
     if c["mapper"] != "hybrid":
-        return "%s sd=%g" % (family_name(c["family"]), round(c["sample_distance_factor"], 4))
+        isd = image_sd(c)
+        return "%s %ssd=%g" % (family_name(c["family"]), "isd=%g " % isd if isd != 1.0 else "",
+                              round(c["sample_distance_factor"], 4))
     v = c["variant"]
     return "hybrid %ssd=%g" % ("" if v == "default" else v + " ", round(c["sample_distance_factor"], 4))
 
 
-def headline_table(groups, keys):
+def headline_table(groups, keys, which="worst"):
+    """which: "worst" (over every peer configuration) or "worst_ray_per_pixel" (over those at
+    VTK's default image sample distance, a ray per pixel)."""
     out = ["| scene | size | worst case over the peers' configurations | peer ms (RMSE) | "
            "fastest hybrid at <= error | hybrid ms (RMSE) | ratio [conservative] | ratio over "
            "all peer configurations: min / median / max | hybrid 4 vox / 1 vox |",
            "|---|---|---|---:|---|---:|---:|---|---:|"]
     for key in keys:
         a = groups[key]["analysis"]
-        w = a["worst"]
+        w = a[which]
         if not w:
             out.append("| %s | %s | no peer results | | | | | | |" % key)
             continue
-        rs = [m["ratio"] for m in a["matches"] if m["ratio"] is not None]
-        missing = sum(1 for m in a["matches"] if m["ratio"] is None)
+        considered = [m for m in a["matches"]
+                      if which == "worst" or image_sd(m["peer"]) == 1.0]
+        rs = [m["ratio"] for m in considered if m["ratio"] is not None]
+        missing = sum(1 for m in considered if m["ratio"] is None)
         spread = ("%.2fx / %.2fx / %.2fx" % (min(rs), median(rs), max(rs)) if rs else "-") + (
             " (%d with no hybrid at <= error)" % missing if missing else "")
         p, h = w["peer"], w["hybrid"]
@@ -506,8 +519,10 @@ def family_table(groups, keys):
                 cells.append("-")
                 continue
             w = min(ms, key=lambda m: -1.0 if m["ratio"] is None else m["ratio"])
-            cells.append("%s at sd=%g" % (ratio_text(w["ratio"]),
-                                          round(w["peer"]["sample_distance_factor"], 4)))
+            isd = image_sd(w["peer"])
+            cells.append("%s at %ssd=%g" % (ratio_text(w["ratio"]),
+                                            "isd=%g " % isd if isd != 1.0 else "",
+                                            round(w["peer"]["sample_distance_factor"], 4)))
         out.append("| %s | %s | %s |" % (key[0], key[1], " | ".join(cells)))
     return out
 
@@ -588,20 +603,23 @@ def stage_table(a):
 
 def goal_lines(groups, keys):
     lines = []
+    def goal1(w):
+        return ("no peer results" if not w else
+                "met (worst %s vs %s)" % (ratio_text(w["ratio"], w["conservative"]), short(w["peer"]))
+                if w["ratio"] is not None and w["ratio"] >= 1 else
+                "NOT met: %s vs %s" % (ratio_text(w["ratio"], w["conservative"]), short(w["peer"])))
     for key in keys:
         a = groups[key]["analysis"]
-        w = a["worst"]
-        g1 = ("no peer results" if not w else
-              "met (worst %s vs %s)" % (ratio_text(w["ratio"], w["conservative"]), short(w["peer"]))
-              if w["ratio"] is not None and w["ratio"] >= 1 else
-              "NOT met: %s vs %s" % (ratio_text(w["ratio"], w["conservative"]), short(w["peer"])))
+        g1 = "%s; with the peers' isd configurations too: %s" % (
+            goal1(a["worst_ray_per_pixel"]), goal1(a["worst"]))
         f = a["follows_4_over_1"]
         g2 = "-" if f is None else ("met (%.2f)" % f if f <= 0.5 else "NOT met (%.2f)" % f)
         slower = [p for p in a["prediction"] if p["slower_beyond_noise"]]
         g3 = ("no hp on/off pairs" if not a["prediction"] else
               "met (%d pairs)" % len(a["prediction"]) if not slower else
               "NOT met: " + "; ".join("%s %.2fx of hp=0" % (short(p["on"]), p["ratio"]) for p in slower))
-        lines.append("- %s %s: faster than every peer configuration at <= error: %s; 4 vox <= "
+        lines.append("- %s %s: faster than every peer configuration at <= error (peers at a ray per "
+                     "pixel): %s; 4 vox <= "
                      "half of 1 vox: %s; hole prediction never slower beyond noise: %s" % (
                          key[0], key[1], g1, g2, g3))
     return lines
@@ -628,7 +646,9 @@ def write_summary(path, groups, keys, meta, plots):
     out += meta_lines(meta) + ["", PROTOCOL, ""]
     out += ["Plots: " + ", ".join("[%s](%s)" % (os.path.basename(p), os.path.basename(p)) for p in plots),
             "", "## Headline (paste into the README)", ""]
-    out += headline_table(groups, keys)
+    out += headline_table(groups, keys, "worst_ray_per_pixel")
+    out += ["", "The same over every peer configuration, those with a ray every 2 or 4 pixels "
+            "(isd) included:", ""] + headline_table(groups, keys, "worst")
     out += ["", "Worst ratio against each peer mapper (over its sample distances; > 1: the hybrid "
             "mapper is faster at equal or lower error):", ""] + family_table(groups, keys)
     out += ["", "## Goals of issue 7", ""] + goal_lines(groups, keys)
