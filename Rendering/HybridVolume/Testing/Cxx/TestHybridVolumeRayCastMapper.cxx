@@ -78,6 +78,30 @@ vtkSmartPointer<vtkImageData> Blob(int n = 40, int type = VTK_FLOAT, double scal
   return img;
 }
 
+// An opaque sphere in front of the Blob's centre, seen from Case's camera.
+vtkSmartPointer<vtkActor> OpaqueSphere()
+{
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(5, -5, 0);
+  sphere->SetRadius(8);
+  sphere->SetThetaResolution(32);
+  sphere->SetPhiResolution(32);
+  sphere->Update();
+  vtkNew<vtkPolyDataMapper> pm;
+  pm->SetInputData(sphere->GetOutput());
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(pm);
+  return actor;
+}
+
+// A number of the mapper's frame statistics (-1 when the key is not there).
+double StatisticNumber(vtkHybridVolumeRayCastMapper* m, const std::string& key)
+{
+  const std::string j = m->GetFrameStatisticsJSON();
+  const size_t at = j.find("\"" + key + "\": ");
+  return at == std::string::npos ? -1.0 : std::atof(j.c_str() + at + key.size() + 4);
+}
+
 struct Case
 {
   Scene S;
@@ -336,15 +360,7 @@ int Geometry()
   Case c;
   if (!c.Init(Blob(), 0.0, 1.3, 0.3))
     return 125;
-  vtkNew<vtkSphereSource> sphere;
-  sphere->SetCenter(5, -5, 0);
-  sphere->SetRadius(8);
-  sphere->SetThetaResolution(32);
-  sphere->SetPhiResolution(32);
-  vtkNew<vtkPolyDataMapper> pm;
-  pm->SetInputConnection(sphere->GetOutputPort());
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(pm);
+  vtkSmartPointer<vtkActor> actor = OpaqueSphere();
   c.S.Renderer->AddActor(actor);
   c.Compare(0.015, "opaque geometry");
   Check(c.Hybrid->GetFrameStatisticsJSON().find("opaque_depth") != std::string::npos,
@@ -1094,11 +1110,7 @@ int ReconstructionFilter()
   vtkHybridVolumeRayCastMapper* m = c.Hybrid;
   m->SetVerifyPrediction(false);
   const int n = 64;
-  auto weightOf = [&]() {
-    const std::string j = m->GetFrameStatisticsJSON();
-    const size_t at = j.find("\"reconstruction_filter_weight\": ");
-    return at == std::string::npos ? -1.0 : std::atof(j.c_str() + at + 32);
-  };
+  auto weightOf = [&]() { return StatisticNumber(m, "reconstruction_filter_weight"); };
   auto composed = [&]() {
     return m->GetShaderSource(vtkHybridVolumeRayCastMapper::COMPOSITE_PASS).find(
              "#define HYBRID_FILTER") != std::string::npos;
@@ -1239,11 +1251,7 @@ int ImageSampleDistance()
     return 125;
   vtkHybridVolumeRayCastMapper* m = c.Hybrid;
   m->SetVerifyPrediction(false);
-  auto number = [&](const char* key) {
-    const std::string j = m->GetFrameStatisticsJSON();
-    const size_t at = j.find(std::string("\"") + key + "\": ");
-    return at == std::string::npos ? -1.0 : std::atof(j.c_str() + at + std::strlen(key) + 4);
-  };
+  auto number = [&](const char* key) { return StatisticNumber(m, key); };
   auto upsampling = [&]() {
     return m->GetShaderSource(vtkHybridVolumeRayCastMapper::COMPOSITE_PASS).find(
              "#define HYBRID_UPSAMPLE") != std::string::npos &&
@@ -1322,15 +1330,7 @@ int ImageSampleDistance()
   // Opaque geometry in front: each ray is clipped at the depth of the pixel under its centre;
   // away from the silhouette the image is the full-resolution one.
   c.S.Window->SetSize(64, 64);
-  vtkNew<vtkSphereSource> sphere;
-  sphere->SetCenter(5, -5, 0);
-  sphere->SetRadius(8);
-  sphere->SetThetaResolution(32);
-  sphere->SetPhiResolution(32);
-  vtkNew<vtkPolyDataMapper> pm;
-  pm->SetInputConnection(sphere->GetOutputPort());
-  vtkNew<vtkActor> actor;
-  actor->SetMapper(pm);
+  vtkSmartPointer<vtkActor> actor = OpaqueSphere();
   c.S.Renderer->AddActor(actor);
   m->SetImageSampleDistance(1.0);
   const std::vector<float> geometry1 = c.S.Render(m);
