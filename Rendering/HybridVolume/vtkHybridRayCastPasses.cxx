@@ -72,8 +72,10 @@ bool AllocateState(vtkTextureObject* tex, vtkOpenGLRenderWindow* win, int w, int
   }
   tex->ReleaseGraphicsResources(win);
   tex->SetContext(win);
-  tex->SetMinificationFilter(vtkTextureObject::Nearest);
-  tex->SetMagnificationFilter(vtkTextureObject::Nearest);
+  // Linear: the composite pass interpolates resolved colours with one fetch (texelFetch, which
+  // every other read uses, ignores the filter).
+  tex->SetMinificationFilter(vtkTextureObject::Linear);
+  tex->SetMagnificationFilter(vtkTextureObject::Linear);
   tex->SetWrapS(vtkTextureObject::ClampToEdge);
   tex->SetWrapT(vtkTextureObject::ClampToEdge);
   return tex->Allocate2D(w, h, 4, VTK_FLOAT);
@@ -620,6 +622,7 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
   this->Width = width;
   this->Height = height;
   this->StateUsed = false;
+  this->Resolved = false;
   return this->CheckGLErrors("frame set-up");
 }
 
@@ -838,7 +841,8 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
   f.Unroll = vtkHybridShaderComposer::UnrollFor(steps);
   f.Compensated = steps > vtkHybridShaderComposer::CompactSteps;
   vtkOpenGLQuadHelper* quad = this->ReadySlabProgram(win, f);
-  if (!quad || (!direct && !this->UseState(win)))
+  const bool intoWindow = direct && !this->Resolved;
+  if (!quad || (!intoWindow && !this->UseState(win)))
   {
     return false;
   }
@@ -872,7 +876,7 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
     }
     this->DeactivateIntegrationTextures();
   };
-  if (direct)
+  if (intoWindow)
   {
     // Premultiplied color over what the window holds, in the renderer's viewport.
     WindowBlendPass pass(win->GetState(), viewportOrigin[0] + tile.X0,
@@ -881,6 +885,7 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
   }
   else
   {
+    // The ray state, or (resolved) the final premultiplied colours, into the state texture.
     OffscreenPass pass(win->GetState(), this->SlabFramebuffer, this->Width, this->Height);
     pass.Restrict(tile.X0, tile.Y0, tile.X0 + tile.Width, tile.Y0 + tile.Height);
     draw();
@@ -1046,7 +1051,9 @@ bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int vie
   f.Holes = holes;
   f.Filter = filterWeight > 0.0f && f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND;
   f.Upsample = viewportSize[0] != this->Width || viewportSize[1] != this->Height;
-  const int which = (holes ? 1 : 0) + (f.Filter ? 2 : 0) + (f.Upsample ? 4 : 0);
+  f.Resolved = this->Resolved && f.BlendMode == vtkVolumeMapper::COMPOSITE_BLEND && !holes;
+  const int which =
+    (holes ? 1 : 0) + (f.Filter ? 2 : 0) + (f.Upsample ? 4 : 0) + (f.Resolved ? 8 : 0);
   std::unique_ptr<vtkOpenGLQuadHelper>& quad = this->CompositeQuad[which];
   if (!quad || this->CompositeFeatures[which] != f)
   {

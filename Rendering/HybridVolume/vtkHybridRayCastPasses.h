@@ -152,6 +152,17 @@ public:
    */
   bool Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2],
     const int viewportSize[2], const int rect[4], bool holes, float filterWeight = 0.0f);
+
+  /**
+   * This frame's direct tiles (DrawSlab's `direct`) write their final premultiplied colour and
+   * opacity into the state texture instead of blending into the window, and the composite pass
+   * reads those colours: no 1 - exp(-tau) per tap, and a coarser ray grid is interpolated by
+   * one linear-filtered fetch. For frames whose every tile is direct (one pass, no hole) that
+   * still need the composite pass (reconstruction filter, ImageSampleDistance > 1). Set before
+   * the frame's slab passes; BeginFrame resets it.
+   */
+  void SetResolvedState(bool resolved) { this->Resolved = resolved; }
+  bool GetResolvedState() const { return this->Resolved; }
   /// The frame's last command has been issued (stops the frame timer).
   void EndFrame(vtkOpenGLRenderWindow* win);
 
@@ -264,12 +275,13 @@ protected:
   std::vector<std::pair<vtkHybridShaderFeatures, std::unique_ptr<vtkOpenGLQuadHelper>>> SlabPrograms;
   std::vector<vtkHybridShaderFeatures> SlabFeaturesUsed; // this frame's slab variants
   bool StateUsed = false; // this frame cleared and wrote the ray state
+  bool Resolved = false;  // the direct tiles resolve into the state (SetResolvedState)
   std::unique_ptr<vtkOpenGLQuadHelper> HoleQuad;
   // Composite programs: without / with the hole state, without / with the filter, each for
   // the features it was composed for.
-  std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[8];
-  vtkHybridShaderFeatures CompositeFeatures[8];
-  std::string CompositeSources[8];
+  std::unique_ptr<vtkOpenGLQuadHelper> CompositeQuad[16];
+  vtkHybridShaderFeatures CompositeFeatures[16];
+  std::string CompositeSources[16];
   int CompositeUsed = -1; // the last frame's composite program (its source for GetShaderSource)
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
   std::string Sources[2]; // of the slab and hole programs last composed

@@ -313,6 +313,10 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("image_upsampling");
   }
+  if (this->Resolved)
+  {
+    names.emplace_back("resolved_state");
+  }
   return names;
 }
 
@@ -344,6 +348,10 @@ bool vtkHybridShaderComposer::FragmentShader(
   if (f.Upsample && pass == COMPOSITE)
   {
     defines += "#define HYBRID_UPSAMPLE\n";
+  }
+  if (f.Resolved && composite && pass == COMPOSITE)
+  {
+    defines += "#define HYBRID_RESOLVED\n";
   }
   const bool shading = composite && f.Shading;
   const bool gradientOpacity = composite && f.GradientOpacity;

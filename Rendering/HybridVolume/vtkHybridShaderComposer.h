@@ -33,6 +33,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
   int Unroll = 1;             ///< samples per unrolled block (1: a plain loop)
   bool Filter = false;        ///< composite pass: the reconstruction filter (composite blend)
   bool Upsample = false;      ///< composite pass: rays on a coarser grid than the pixels
+  bool Resolved = false;      ///< composite pass: the state holds final premultiplied colours
   bool operator==(const vtkHybridShaderFeatures& o) const
   {
     return this->BlendMode == o.BlendMode && this->Linear == o.Linear && this->Holes == o.Holes &&
@@ -41,7 +42,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
       this->Compensated == o.Compensated && this->Planes == o.Planes && this->Depth == o.Depth &&
       this->Cropping == o.Cropping && this->Jitter == o.Jitter && this->Trim == o.Trim &&
       this->Direct == o.Direct && this->Unroll == o.Unroll && this->Filter == o.Filter &&
-      this->Upsample == o.Upsample;
+      this->Upsample == o.Upsample && this->Resolved == o.Resolved;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
   /// The names of the features that are on (for the frame statistics).

@@ -83,7 +83,7 @@ bool vtkHybridTileScheduler::Run(vtkOpenGLRenderWindow* win, vtkHybridRayGenerat
     }
     t = Clock::now();
     const int slot = r.TilesDrawn++;
-    const bool direct = this->Direct && !tile.HasHoleCandidates();
+    const bool direct = this->Direct && (this->AllTilesDirect || !tile.HasHoleCandidates());
     if (!passes->DrawSlab(win, tile, slot, direct, this->ViewportOrigin))
     {
       this->Error = passes->GetError();

@@ -63,10 +63,14 @@ public:
   /**
    * Tiles without hole candidates blend straight into the window (composite blend only, when
    * nothing reads the ray state back). Default off. The viewport's origin in the window.
+   * `allTiles`: every tile is drawn so, hole candidates or not (a frame whose rays end in the
+   * slab by construction: the passes resolve them into the state, see
+   * vtkHybridRayCastPasses::SetResolvedState).
    */
-  void SetDirect(bool direct, const int viewportOrigin[2])
+  void SetDirect(bool direct, const int viewportOrigin[2], bool allTiles = false)
   {
     this->Direct = direct;
+    this->AllTilesDirect = direct && allTiles;
     this->ViewportOrigin[0] = viewportOrigin[0];
     this->ViewportOrigin[1] = viewportOrigin[1];
   }
@@ -85,6 +89,7 @@ protected:
   std::vector<int> Slots;
   std::string Error;
   bool Direct = false;
+  bool AllTilesDirect = false;
   int ViewportOrigin[2] = { 0, 0 };
 
 private:

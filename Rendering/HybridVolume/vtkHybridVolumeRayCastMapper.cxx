@@ -84,6 +84,7 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool CanSplit = false, Split = true;
   int SlabSteps = 128; // N of this frame
   bool Holes = false;
+  bool Resolved = false;     // one-pass tiles write final colours for the composite pass
   double VoxelSize = 1.0;    // the smallest world spacing of the voxels
   double FilterWeight = 0.0; // the composite's reconstruction filter (0: none)
   bool GPUStarted = false;
@@ -685,11 +686,17 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   const int origin[2] = { f.X0, f.Y0 };
   // Tiles blend straight into the window unless the composite pass has work: the prediction's
   // verification reads the state back, the reconstruction filter reads the rays around a pixel,
-  // a coarser ray grid is interpolated to the pixels.
+  // a coarser ray grid is interpolated to the pixels. A one-pass frame (no split at N: every
+  // ray's steps, up to MaximumSamplesPerRay, in the slab) that needs the composite pass has its
+  // tiles write their final colours into the state instead, so that the composite pass reads
+  // colours (no 1 - exp(-tau) per tap; the interpolation one linear-filtered fetch).
+  const bool composite = f.Blend == COMPOSITE_BLEND;
   const bool rayPerPixel = f.RayWidth == f.Width && f.RayHeight == f.Height;
-  this->Scheduler->SetDirect(f.Blend == COMPOSITE_BLEND && !this->VerifyPrediction &&
-      f.FilterWeight <= 0.0 && rayPerPixel,
-    origin);
+  const bool needsComposite = f.FilterWeight > 0.0 || !rayPerPixel;
+  f.Resolved = composite && !this->VerifyPrediction && needsComposite && !f.Split;
+  this->Passes->SetResolvedState(f.Resolved);
+  this->Scheduler->SetDirect(
+    composite && !this->VerifyPrediction && (!needsComposite || f.Resolved), origin, f.Resolved);
   if (!this->Scheduler->Run(f.Window, this->Generator, this->Predictor, this->Passes, f.Rect,
         tileSize, f.Predict, this->SynchronizeStages, r))
   {
@@ -740,6 +747,10 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
 //------------------------------------------------------------------------------
 bool vtkHybridVolumeRayCastMapper::FillHoles(Frame& f)
 {
+  if (f.Resolved)
+  {
+    return true; // every tile was drawn whole (one pass): no hole state to add to
+  }
   // Step 4: the tiles that may keep a hole (pixel mode: each pixel resumes its own ray or
   // discards at once), or one point per hole ray (point mode).
   const bool pixels = this->HoleFillMode == HOLE_FILL_PIXELS;
@@ -901,6 +912,10 @@ bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
   if (f.RayWidth != f.Width || f.RayHeight != f.Height)
   {
     f.St.ShaderFeatures.emplace_back("image_upsampling");
+  }
+  if (f.Resolved)
+  {
+    f.St.ShaderFeatures.emplace_back("resolved_state");
   }
   return true;
 }

@@ -27,7 +27,9 @@ float hybridAlphaOf(float x)
 vec4 hybridRayColor(ivec2 pix)
 {
   vec4 state = texelFetch(slabTex, pix, 0);
-#if defined(HYBRID_COMPOSITE)
+#if defined(HYBRID_RESOLVED)
+  return state; // the slab wrote the final colour (a one-pass frame)
+#elif defined(HYBRID_COMPOSITE)
 #ifdef HYBRID_HOLES
   state += texelFetch(holeTex, pix, 0);
 #endif
@@ -83,7 +85,11 @@ vec4 hybridPixelColor(ivec2 pix)
 
 void main()
 {
-#ifdef HYBRID_UPSAMPLE
+#if defined(HYBRID_UPSAMPLE) && defined(HYBRID_RESOLVED) && !defined(HYBRID_FILTER)
+  // The same bilinear interpolation as below, of colours already final: one linear-filtered
+  // fetch (the state texture clamps to its edge; texel centres are the rays).
+  vec4 color = texture(slabTex, texCoord);
+#elif defined(HYBRID_UPSAMPLE)
   // Rays cast on a coarser grid than the pixels (ImageSampleDistance): the pixel centre's
   // bilinear interpolation of the four ray colours around it (premultiplied, so a ray that
   // missed the volume counts as transparent black); beyond the grid its edge repeats.

@@ -1314,6 +1314,48 @@ int ImageSampleDistance()
   m->SetReconstructionFilterToOff();
   m->SetSlabSteps(128);
 
+  // A one-pass frame (the split at N off, as the governor leaves it on a software rasterizer)
+  // has its tiles write their final colours into the state, and the composite pass
+  // interpolates (one linear-filtered fetch) or filters those: the same images.
+  m->AdaptiveStagesOn();
+  auto resolvedFrame = [&]() {
+    std::vector<float> img;
+    for (int k = 0; k < 12; ++k)
+    {
+      img = c.S.Render(m);
+      const std::string j = m->GetFrameStatisticsJSON();
+      if (j.find("\"resolved_state\"") != std::string::npos)
+      {
+        return img;
+      }
+    }
+    return std::vector<float>();
+  };
+  m->SetImageSampleDistance(1.0);
+  c.S.Window->SetSize(32, 32);
+  const std::vector<float> small = c.S.Render(m);
+  c.S.Window->SetSize(64, 64);
+  m->SetImageSampleDistance(2.0);
+  const std::vector<float> resolved = resolvedFrame();
+  Check(!resolved.empty() && RanPass(m->GetFrameStatisticsJSON(), "composite") &&
+      !RanPass(m->GetFrameStatisticsJSON(), "hole_filling"),
+    "one pass at d = 2: resolved into the state, composited");
+  Check(!resolved.empty() && MaxAbs(resolved, Upsampled(small, 32, 32, 64, 64)) < 2.5 / 255.0,
+    "one pass at d = 2: the upsampled image of the ray grid (max |d| " +
+      std::to_string(resolved.empty() ? -1.0 : MaxAbs(resolved, Upsampled(small, 32, 32, 64, 64))) +
+      ")");
+  m->SetImageSampleDistance(1.0);
+  m->UseJitteringOn(); // the filter jitters; the unfiltered reference must take the same samples
+  const std::vector<float> unfiltered = c.S.Render(m);
+  m->SetReconstructionFilterToFixed();
+  m->SetReconstructionFilterWeight(0.25);
+  const std::vector<float> filtered = resolvedFrame();
+  Check(!filtered.empty() && MaxAbs(filtered, Filtered(unfiltered, 64, 64, 0.25)) < 2.5 / 255.0,
+    "one pass, filtered: the filter of the unfiltered image");
+  m->UseJitteringOff();
+  m->SetReconstructionFilterToOff();
+  m->AdaptiveStagesOff();
+
   // Grids that do not divide the viewport: ceil(W / d) x ceil(H / d) rays.
   c.S.Window->SetSize(63, 47);
   m->SetImageSampleDistance(2.0);
