@@ -54,7 +54,14 @@ if (HYBRIDVR_SANITIZE)
       LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
   endif ()
   set(_keep "${CMAKE_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}/hybridvr_keep_drivers_loaded.so")
-  set(_asan "halt_on_error=1:abort_on_error=0:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=0:malloc_context_size=30:verify_asan_link_order=0")
+  # intercept_tls_get_addr=0: the runtime of GCC up to 13 (and LLVM up to 16) takes a dynamic TLS
+  # block whose address happens to lie at a certain offset in its page for one with the header
+  # of glibc before 2.25, reads a bogus range from it and LeakSanitizer's tracer dies of SIGSEGV
+  # at exit ("Tracer caught signal 11", no leak reported: a failed test whose body passed, by
+  # chance of the allocation layout; seen in 1 of 3 to 1 of 8 runs of one mapper test, none in
+  # 12 with the option). Without the interceptor LeakSanitizer does not scan those blocks, which
+  # could only report more leaks, never hide one.
+  set(_asan "halt_on_error=1:abort_on_error=0:strict_init_order=1:check_initialization_order=1:detect_stack_use_after_return=0:malloc_context_size=30:verify_asan_link_order=0:intercept_tls_get_addr=0")
   set(HYBRIDVR_SANITIZER_OPTIONS
     "LD_PRELOAD=${_keep}"
     "ASAN_OPTIONS=detect_leaks=1:${_asan}"
