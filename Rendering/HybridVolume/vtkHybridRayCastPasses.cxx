@@ -1043,9 +1043,9 @@ bool vtkHybridRayCastPasses::DrawHoles(vtkOpenGLRenderWindow* win,
 bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int viewportOrigin[2],
   const int viewportSize[2], const int rect[4], bool holes, float filterWeight)
 {
-  // The composite shader depends on the blend mode, the hole state, the filter and the
-  // upsampling only (the composer reads nothing else for it): a change of a slab feature (span
-  // trimming while the governor explores it, jittering, ...) keeps the program.
+  // The composite shader depends on the blend mode, the hole state, the filter, the upsampling
+  // and the resolved state only (the composer reads nothing else for it): a change of a slab
+  // feature (span trimming while the governor explores it, jittering, ...) keeps the program.
   vtkHybridShaderFeatures f;
   f.BlendMode = this->Features.BlendMode;
   f.Holes = holes;
