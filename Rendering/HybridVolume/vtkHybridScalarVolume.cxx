@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 vtkStandardNewMacro(vtkHybridScalarVolume);
 
@@ -190,23 +191,8 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   this->GPUFloatBuilt = this->GPUFloat;
   this->GPUNearestBuilt = this->GPUNearest;
   this->Input8Bit = levels == 255.0;
-  if (this->Input8Bit && this->GPUNearest)
-  {
-    // Fetched unfiltered, the byte comes back exactly: v = (s - typeMin) / 255.
-    this->GPUType = VTK_UNSIGNED_CHAR;
-    this->GPUScale = levels / width;
-    this->GPUBias = (typeMin - lo) / width;
-    this->GPUData8.resize(count);
-    uint8_t* out = this->GPUData8.data();
-    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        out[i] = static_cast<uint8_t>(scalars->GetComponent(i, 0) - typeMin);
-      }
-    });
-    return;
-  }
-  if (levels == 0.0 || this->GPUFloat)
+  const bool bytes = this->Input8Bit && this->GPUNearest;
+  if (levels == 0.0 || (this->GPUFloat && !bytes))
   {
     this->GPUType = VTK_FLOAT;
     this->GPUScale = 1.0;
@@ -215,19 +201,29 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   }
   this->GPUScale = levels / width;
   this->GPUBias = (typeMin - lo) / width;
+  // (s - typeMin) * factor into out, in parallel.
+  auto convert = [&](auto& out, double factor) {
+    using T = typename std::decay<decltype(out)>::type::value_type;
+    out.resize(count);
+    T* o = out.data();
+    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        o[i] = static_cast<T>((scalars->GetComponent(i, 0) - typeMin) * factor);
+      }
+    });
+  };
+  if (bytes)
+  {
+    // Fetched unfiltered, the byte comes back exactly: v = (s - typeMin) / 255.
+    this->GPUType = VTK_UNSIGNED_CHAR;
+    convert(this->GPUData8, 1.0);
+    return;
+  }
   // 8-bit scalars go as 16-bit ones too (v * 257): some rasterizers (llvmpipe) filter 8-bit
   // textures in 8-bit arithmetic, which moves interpolated values by whole units of the data.
-  const double factor = levels == 255.0 ? 257.0 : 1.0;
   this->GPUType = VTK_UNSIGNED_SHORT;
-  this->GPUScale = levels / width;
-  this->GPUData16.resize(count);
-  uint16_t* out = this->GPUData16.data();
-  vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
-    for (vtkIdType i = b; i < e; ++i)
-    {
-      out[i] = static_cast<uint16_t>((scalars->GetComponent(i, 0) - typeMin) * factor);
-    }
-  });
+  convert(this->GPUData16, levels == 255.0 ? 257.0 : 1.0);
 }
 
 //------------------------------------------------------------------------------
