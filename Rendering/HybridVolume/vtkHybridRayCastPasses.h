@@ -126,6 +126,15 @@ public:
   /// Whether some tile of this frame went through the ray state (needs the composite pass).
   bool GetStateUsed() const { return this->StateUsed; }
   /// The slab program variants this frame used (direct, unrolled, compensated, ...).
+  /**
+   * The features of the last composite program drawn (its Filter, Upsample, Resolved and Holes
+   * say what the composite pass did; default features before the first).
+   */
+  const vtkHybridShaderFeatures& GetCompositeFeaturesUsed() const
+  {
+    static const vtkHybridShaderFeatures none;
+    return this->CompositeUsed >= 0 ? this->CompositeFeatures[this->CompositeUsed] : none;
+  }
   const std::vector<vtkHybridShaderFeatures>& GetSlabFeaturesUsed() const
   {
     return this->SlabFeaturesUsed;

@@ -305,18 +305,6 @@ std::vector<std::string> vtkHybridShaderFeatures::Names() const
   {
     names.emplace_back("gradient");
   }
-  if (this->Filter && this->BlendMode == vtkVolumeMapper::COMPOSITE_BLEND)
-  {
-    names.emplace_back("reconstruction_filter");
-  }
-  if (this->Upsample)
-  {
-    names.emplace_back("image_upsampling");
-  }
-  if (this->Resolved)
-  {
-    names.emplace_back("resolved_state");
-  }
   return names;
 }
 

@@ -45,7 +45,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridShaderFeatures
       this->Upsample == o.Upsample && this->Resolved == o.Resolved;
   }
   bool operator!=(const vtkHybridShaderFeatures& o) const { return !(*this == o); }
-  /// The names of the features that are on (for the frame statistics).
+  /// The names of the slab and hole passes' features that are on (for the frame statistics;
+  /// the composite pass's own, Filter, Upsample and Resolved, the mapper names from what ran).
   std::vector<std::string> Names() const;
 };
 

@@ -905,15 +905,17 @@ bool vtkHybridVolumeRayCastMapper::CompositeFrame(Frame& f)
   {
     f.St.ShaderFeatures.emplace_back("early_termination");
   }
-  if (f.FilterWeight > 0.0)
+  // What the composite program did, as the passes composed it.
+  const vtkHybridShaderFeatures& drawn = this->Passes->GetCompositeFeaturesUsed();
+  if (drawn.Filter)
   {
     f.St.ShaderFeatures.emplace_back("reconstruction_filter");
   }
-  if (f.RayWidth != f.Width || f.RayHeight != f.Height)
+  if (drawn.Upsample)
   {
     f.St.ShaderFeatures.emplace_back("image_upsampling");
   }
-  if (f.Resolved)
+  if (drawn.Resolved)
   {
     f.St.ShaderFeatures.emplace_back("resolved_state");
   }
