@@ -335,16 +335,16 @@ def analyse(group):
             if worst is None or key < (-1.0 if worst["ratio"] is None else worst["ratio"]):
                 worst = m
         return worst
-    worst = worst_of(matches)
     # The peer configurations (a ray per pixel, VTK's default), apart from those with
     # fewer rays than pixels (isd), which a user can choose too.
-    worst_ray_per_pixel = worst_of([m for m in matches if image_sd(m["peer"]) == 1.0])
+    ray_per_pixel = [m for m in matches if image_sd(m["peer"]) == 1.0]
     follows = None
     d1 = next((x for x in defaults if abs(x["sample_distance_factor"] - 1) < 1e-6), None)
     d4 = next((x for x in defaults if abs(x["sample_distance_factor"] - 4) < 1e-6), None)
     if d1 and d4:
         follows = d4["median_ms"] / d1["median_ms"]
-    return {"matches": matches, "worst": worst, "worst_ray_per_pixel": worst_ray_per_pixel,
+    return {"matches": matches, "worst": worst_of(matches),
+            "ray_per_pixel_matches": ray_per_pixel, "worst_ray_per_pixel": worst_of(ray_per_pixel),
             "defaults": defaults, "hybrids": hybrids,
             "peers": peers, "follows_4_over_1": follows, "prediction": prediction_pairs(hybrids)}
 
@@ -488,8 +488,7 @@ def headline_table(groups, keys, which="worst"):
         if not w:
             out.append("| %s | %s | no peer results | | | | | | |" % key)
             continue
-        considered = [m for m in a["matches"]
-                      if which == "worst" or image_sd(m["peer"]) == 1.0]
+        considered = a["matches"] if which == "worst" else a["ray_per_pixel_matches"]
         rs = [m["ratio"] for m in considered if m["ratio"] is not None]
         missing = sum(1 for m in considered if m["ratio"] is None)
         spread = ("%.2fx / %.2fx / %.2fx" % (min(rs), median(rs), max(rs)) if rs else "-") + (
