@@ -119,6 +119,7 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
       {
         this->Exploring = k;
         this->ExplorationStep = 0;
+        ++this->ExplorationSerial;
         this->Costs[0].clear();
         this->Costs[1].clear();
         this->FailedFast = false;
@@ -143,6 +144,7 @@ std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector
     arms[k] = alternative ? !this->Knobs[k].Choice : this->Knobs[k].Choice;
     record.Explored = k;
     record.Arm = arms[k];
+    record.Exploration = this->ExplorationSerial;
   }
   if (this->Exploring >= 0)
   {
@@ -178,7 +180,7 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
         this->Baseline.pop_front();
       }
     }
-    else if (r.Explored == this->Exploring)
+    else if (r.Explored == this->Exploring && r.Exploration == this->ExplorationSerial)
     {
       this->Costs[r.Arm ? 1 : 0].push_back(milliseconds);
       // Fail fast: an alternative that costs FailFastRatio times the usual frame has lost; no
@@ -217,6 +219,29 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
         this->FailedFastGain = (k.Choice ? -1.0 : 1.0) * loss;
       }
     }
+    return;
+  }
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::Discard(long long id)
+{
+  for (FrameRecord& r : this->Recent)
+  {
+    if (r.Id != id)
+    {
+      continue;
+    }
+    if (r.Explored >= 0 && r.Explored == this->Exploring &&
+      r.Exploration == this->ExplorationSerial)
+    {
+      // The exploration's frames are no longer alike: measure again, later.
+      this->Knobs[r.Explored].NeedsExploration = true;
+      this->Exploring = -1;
+      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+      this->QuietUntil = std::max(this->QuietUntil, last + 1 + this->SettlingFrames);
+    }
+    r.Id = -1; // its cost, when it comes, is nobody's
     return;
   }
 }

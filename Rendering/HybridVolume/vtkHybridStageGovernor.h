@@ -86,6 +86,12 @@ public:
 
   /// The measured cost of frame `id` (milliseconds).
   void Report(long long id, double milliseconds);
+  /**
+   * Frame `id` (decided, its cost not yet reported) carries a one-time cost that says nothing
+   * about its arms (a stage's first use building its data): its cost will be ignored, and an
+   * exploration it belonged to starts over after SettlingFrames frames.
+   */
+  void Discard(long long id);
 
   /// Something changed that can change what the knobs are worth: explore them all again.
   void Invalidate();
@@ -130,6 +136,7 @@ protected:
     long long Id = -1;
     int Explored = -1; // knob being explored, -1: none
     bool Arm = false;  // that knob's arm in this frame
+    long long Exploration = -1; // which exploration (ExplorationSerial) it belonged to
   };
   void FinishExploration();
   void Learn(const Knob& k);
@@ -138,6 +145,7 @@ protected:
   std::deque<FrameRecord> Recent;
   int Exploring = -1;          // knob under exploration
   int ExplorationStep = 0;     // frames of it issued
+  long long ExplorationSerial = 0; // counts explorations (late costs of an ended one are ignored)
   std::vector<double> Costs[2]; // measured costs of its off / on frames
   std::deque<double> Baseline;  // costs of recent frames of the chosen arms
   bool FailedFast = false;      // the alternative of this exploration cost FailFastRatio x usual

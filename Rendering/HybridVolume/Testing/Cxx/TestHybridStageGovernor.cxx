@@ -1,7 +1,7 @@
 // vtkHybridStageGovernor on synthetic frame costs: it keeps the cheaper arm of a knob, measures
 // arms in ABBA order with late-arriving costs, re-measures noise instead of deciding on it,
-// switches only on a win in every pair, explores again after Invalidate() but not because frames pass under a moving camera, and
-// leaves a knob that does not apply off.
+// switches only on a win in every pair, explores again after Invalidate() but not because frames pass under a moving camera,
+// ignores a frame's one-time cost it is told to Discard(), and leaves a knob that does not apply off.
 #include "vtkHybridStageGovernor.h"
 #include "vtkNew.h"
 
@@ -228,6 +228,43 @@ int main()
     id = 0;
     Run(other, id, 2, { true }, cheaperOn);
     Check(!other->GetChoice(0), "another machine's governor does not");
+  }
+  {
+    // A one-time cost in the first frame of an arm (a stage building its data): reported as it
+    // is, it makes the cheaper arm lose at once (fail fast); discarded, the arm is measured again
+    // and wins.
+    for (bool discard : { false, true })
+    {
+      vtkNew<vtkHybridStageGovernor> g;
+      g->AddKnob("k", false);
+      long long id = 0;
+      bool built = false;
+      std::deque<std::pair<long long, double>> pending;
+      for (int f = 0; f < 60; ++f)
+      {
+        ++id;
+        while (!pending.empty() && pending.front().first <= id - 2)
+        {
+          g->Report(pending.front().first, pending.front().second);
+          pending.pop_front();
+        }
+        const bool on = g->Decide(id, { true })[0];
+        double cost = on ? 5.0 : 10.0;
+        if (on && !built)
+        {
+          built = true;
+          cost += 200.0;
+          if (discard)
+          {
+            g->Discard(id);
+          }
+        }
+        pending.emplace_back(id, cost);
+      }
+      Check(g->GetChoice(0) == discard,
+        discard ? "a discarded one-time cost: the cheaper arm wins"
+                : "(reported, the one-time cost makes it lose)");
+    }
   }
   {
     // A knob that does not apply is off and not explored; costs that never arrive do not
