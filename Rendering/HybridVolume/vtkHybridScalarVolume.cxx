@@ -163,6 +163,7 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   // the normalized scalar with v * GPUScale + GPUBias. Everything else goes as the floats of
   // Data.
   const int type = scalars->GetDataType();
+  this->InputType = type;
   const vtkIdType count = static_cast<vtkIdType>(this->Data.size());
   const double lo = this->Range[0], width = this->Range[1] - this->Range[0];
   double typeMin = 0.0, levels = 0.0;

@@ -55,6 +55,8 @@ public:
    */
   const void* GetGPUData() const;
   int GetGPUType() const { return this->GPUType; }
+  /// The VTK scalar type of the input's scalars (of the last Update).
+  int GetInputType() const { return this->InputType; }
   ///@}
 
   ///@{
@@ -142,6 +144,7 @@ protected:
   std::vector<uint16_t> GPUData16;
   std::vector<uint8_t> GPUData8;
   int GPUType = VTK_FLOAT;
+  int InputType = VTK_FLOAT;
   bool GPUFloat = false;
   bool GPUFloatBuilt = false; // GPUFloat when the GPU data were last built
   bool GPUNearest = false;
