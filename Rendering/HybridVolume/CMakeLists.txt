@@ -2,6 +2,8 @@ set(classes
   vtkHybridVolumeRayCastMapper)
 
 set(nowrap_classes
+  vtkHybridBrickedScalars
+  vtkHybridCPUCompositor
   vtkHybridFrameTimer
   vtkHybridHolePredictor
   vtkHybridMacroCellGrid

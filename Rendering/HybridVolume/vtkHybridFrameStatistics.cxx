@@ -47,6 +47,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"gpu_samples\": " << Number(this->SlabSamples + this->HoleSamples)
     << ", \"slab_samples\": " << Number(this->SlabSamples)
     << ", \"hole_samples\": " << Number(this->HoleSamples)
+    << ", \"cpu_samples\": " << Number(this->CPUSamples)
     << ", \"skipped_samples\": " << Number(this->SkippedSamples) << ", \"tiles\": " << this->Tiles
     << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"tile_size\": " << this->TileSize
     << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles << ", \"packets\": " << this->Packets

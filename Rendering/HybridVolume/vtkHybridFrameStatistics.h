@@ -34,6 +34,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   double HolePredictionMs = 0.0;
   double HoleFillingMs = 0.0;
   double CompositeMs = 0.0;
+  double CPUCompositingMs = 0.0; ///< the CPU compositor's rays and their upload (in SlabMs too)
   double SynchronizeMs = 0.0; ///< SynchronizeStages: time spent waiting for the GPU
   long long FrameId = 0;     ///< frames rendered by this mapper, this one included
   double GPUFrameMs = -1.0;  ///< real cost of frame MeasuredFrame (-1: none measured yet)
@@ -45,6 +46,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   long long FalseHoles = -1;     ///< VerifyPrediction: drawn but already saturated (-1: not checked)
   long long MissedHoles = -1;    ///< VerifyPrediction: predicted saturated but not (must be 0)
   double SlabSamples = 0.0;
+  double CPUSamples = 0.0; ///< samples the CPU compositor took
   double HoleSamples = 0.0;      ///< upper bound: early termination takes fewer
   double SkippedSamples = 0.0;
   int Tiles = 0;

@@ -896,6 +896,32 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
 }
 
 //------------------------------------------------------------------------------
+bool vtkHybridRayCastPasses::WriteResolvedTile(
+  vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, const std::vector<float>& rgba)
+{
+  if (!this->Resolved)
+  {
+    this->Error = "colours computed on the CPU need the resolved ray state";
+    return false;
+  }
+  if (rgba.size() != 4 * static_cast<size_t>(tile.Width) * tile.Height || tile.X0 < 0 ||
+    tile.Y0 < 0 || tile.X0 + tile.Width > this->Width || tile.Y0 + tile.Height > this->Height)
+  {
+    this->Error = "a tile of CPU colours does not fit the ray grid";
+    return false;
+  }
+  if (!this->UseState(win))
+  {
+    return false;
+  }
+  this->SlabTexture->Bind();
+  win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, tile.X0, tile.Y0, tile.Width, tile.Height, GL_RGBA, GL_FLOAT,
+    rgba.data());
+  return this->CheckGLErrors("CPU colour upload");
+}
+
+//------------------------------------------------------------------------------
 bool vtkHybridRayCastPasses::IsSlabFinished(int slot)
 {
   if (slot < 0 || slot >= static_cast<int>(this->Slots.size()) || !this->Slots[slot]->Fence)

@@ -123,6 +123,14 @@ public:
    */
   bool DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, int slot, bool direct,
     const int viewportOrigin[2]);
+  /**
+   * Write final premultiplied colours and opacities computed elsewhere (the CPU: see
+   * vtkHybridCPUCompositor) for the rays of `tile` into the state texture, as a resolved slab
+   * pass of the tile would (SetResolvedState must be on). `rgba`: tile.Width x tile.Height
+   * pixels of 4 floats, row 0 at the bottom.
+   */
+  bool WriteResolvedTile(
+    vtkOpenGLRenderWindow* win, const vtkHybridRayTile& tile, const std::vector<float>& rgba);
   /// Whether some tile of this frame went through the ray state (needs the composite pass).
   bool GetStateUsed() const { return this->StateUsed; }
   /// The slab program variants this frame used (direct, unrolled, compensated, ...).

@@ -1,5 +1,6 @@
 #include "vtkHybridTileScheduler.h"
 
+#include "vtkHybridCPUCompositor.h"
 #include "vtkHybridHolePredictor.h"
 #include "vtkHybridRayCastPasses.h"
 #include "vtkHybridRayGenerator.h"
@@ -76,6 +77,21 @@ bool vtkHybridTileScheduler::Run(vtkOpenGLRenderWindow* win, vtkHybridRayGenerat
     {
       tile.PredictedSaturated.clear();
       continue; // no GPU draw for a tile that no ray enters
+    }
+    if (this->CPUCompositor)
+    {
+      // The tile's colours from the CPU, into the resolved state: no slab, nothing to predict.
+      t = Clock::now();
+      r.CPUSamples += this->CPUCompositor->Composite(tile, this->Colors);
+      ++r.TilesDrawn;
+      if (!passes->WriteResolvedTile(win, tile, this->Colors))
+      {
+        this->Error = passes->GetError();
+        return false;
+      }
+      r.CPUCompositingMs += Ms(t, Clock::now());
+      tile.PredictedSaturated.clear();
+      continue;
     }
     if (pending >= 0 && passes->IsSlabFinished(this->Slots[pending]))
     {

@@ -12,6 +12,9 @@
  * frames), the rest that the CPU work was hidden behind GPU work. All GL calls happen on the
  * calling (context) thread; the worker threads of vtkSMPTools only fill CPU buffers.
  *
+ * With a CPU compositor set (SetCPUCompositor), a tile's rays are composited on the CPU
+ * instead, and their colours written into the resolved ray state; no slab pass runs.
+ *
  * A tile that no ray enters is not drawn. The tiles (their rays, segments, holes and
  * predictions) stay available until the next Run for the hole-filling pass.
  */
@@ -25,6 +28,7 @@
 #include <string> // for std::string
 #include <vector> // for std::vector
 
+class vtkHybridCPUCompositor;
 class vtkHybridHolePredictor;
 class vtkHybridRayCastPasses;
 class vtkHybridRayGenerator;
@@ -44,6 +48,8 @@ public:
     double SlabMs = 0.0;             ///< CPU time to upload and submit the slab passes
     double HolePredictionMs = 0.0;   ///< CPU: hole prediction
     double SynchronizeMs = 0.0;      ///< waiting for the GPU after each slab (synchronize only)
+    double CPUCompositingMs = 0.0;   ///< CPU: compositing and writing the tiles' colours
+    double CPUSamples = 0.0;         ///< samples the CPU compositor took
     int Tiles = 0;
     int TilesDrawn = 0;
     int GPUIdleTiles = 0; ///< tiles whose predecessor the GPU had finished before their submission
@@ -75,6 +81,13 @@ public:
     this->ViewportOrigin[1] = viewportOrigin[1];
   }
 
+  /**
+   * Composite every drawn tile's rays with `compositor` on the CPU and write the colours into
+   * the resolved state (the passes' SetResolvedState must be on), instead of slab passes;
+   * nullptr (the default): slab passes. Not owned; set for each run.
+   */
+  void SetCPUCompositor(vtkHybridCPUCompositor* compositor) { this->CPUCompositor = compositor; }
+
   /// The tiles of the last run (row-major over the rectangle).
   std::vector<vtkHybridRayTile>& GetTiles() { return this->Tiles; }
   /// Per tile of the last run: its slot in the passes (-1: not drawn).
@@ -87,6 +100,8 @@ protected:
 
   std::vector<vtkHybridRayTile> Tiles; // kept between frames: their buffers keep their capacity
   std::vector<int> Slots;
+  std::vector<float> Colors; // a CPU-composited tile's colours
+  vtkHybridCPUCompositor* CPUCompositor = nullptr;
   std::string Error;
   bool Direct = false;
   bool AllTilesDirect = false;

@@ -79,13 +79,17 @@ public:
     return u > static_cast<float>(this->Size - 1) ? static_cast<float>(this->Size - 1) : u;
   }
 
-  /// sigma at a normalized scalar: the nearest entry, as a GL_NEAREST fetch picks it.
-  float SigmaAt(float sn) const
+  /// The entry (r, g, b, sigma) of a normalized scalar: the nearest, as a GL_NEAREST fetch
+  /// picks it.
+  const float* EntryAt(float sn) const
   {
     const int i = std::min(static_cast<int>(std::floor(this->TexelCoordinate(sn) + 0.5f)),
       this->Size - 1);
-    return this->Table[4 * i + 3];
+    return &this->Table[4 * static_cast<size_t>(i)];
   }
+
+  /// sigma at a normalized scalar (of the nearest entry).
+  float SigmaAt(float sn) const { return this->EntryAt(sn)[3]; }
 
   /**
    * The smallest sigma that any look-up of a scalar in [snMin, snMax] can return (nearest or

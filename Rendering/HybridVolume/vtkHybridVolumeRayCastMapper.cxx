@@ -2,6 +2,7 @@
 
 #include "vtkCamera.h"
 #include "vtkCommand.h"
+#include "vtkHybridCPUCompositor.h"
 #include "vtkHybridHolePredictor.h"
 #include "vtkHybridLighting.h"
 #include "vtkHybridMacroCellGrid.h"
@@ -82,6 +83,7 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool CanTile = false, Tile = false;
   bool CanTrim = false;
   bool CanSplit = false, Split = true;
+  bool CanCPU = false, CPU = false; // the CPU composites this frame's rays (CPUCompositing)
   int SlabSteps = 128; // N of this frame
   bool Holes = false;
   bool Resolved = false;     // one-pass tiles write final colours for the composite pass
@@ -101,6 +103,7 @@ vtkHybridVolumeRayCastMapper::vtkHybridVolumeRayCastMapper()
   this->TilingKnob = this->Governor->AddKnob("tiling", false);
   this->TrimmingKnob = this->Governor->AddKnob("span_trimming", true);
   this->SplitKnob = this->Governor->AddKnob("slab_split", false);
+  this->CPUKnob = this->Governor->AddKnob("cpu_compositing", false);
   this->Governor->SetExploitationFrames(150);
 }
 
@@ -196,12 +199,11 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     vtkLog(TRACE, "discarded " << n << " OpenGL error(s) pending before the frame");
   }
   this->ReportFrameCosts(f.Window);
-  if (this->Governor->GetProfile().empty())
+  if (this->RendererName.empty())
   {
-    const std::string renderer = this->Passes->GetRendererName(f.Window);
-    this->Governor->SetProfile(renderer);
+    this->RendererName = this->Passes->GetRendererName(f.Window);
     // Software rasterizers filter float textures faster than normalized 16-bit ones.
-    this->Volume->SetGPUFloat(vtkHybridRayCastPasses::IsSoftwareRenderer(renderer));
+    this->Volume->SetGPUFloat(vtkHybridRayCastPasses::IsSoftwareRenderer(this->RendererName));
   }
   if (this->GetNumberOfInputConnections(0) > 0)
   {
@@ -255,6 +257,12 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   f.RayHeight = isd > 1.0 ? static_cast<int>(std::ceil(f.Height / isd - 1e-9)) : f.Height;
   f.St.RayWidth = f.RayWidth;
   f.St.RayHeight = f.RayHeight;
+  // What this machine's other mappers learned applies to frames of about as many rays: the
+  // stages' worth changes with the ray count (the CPU compositor's most of all), so the
+  // profile is the renderer and the ray count's power of 4.
+  const double rays = std::max(1.0, static_cast<double>(f.RayWidth) * f.RayHeight);
+  this->Governor->SetProfile(this->RendererName + ", rays 4^" +
+    std::to_string(static_cast<int>(std::floor(std::log(rays) / std::log(4.0) + 1e-9))));
   vtkHybridShaderFeatures& features = f.Features;
   const bool composite = f.Blend == COMPOSITE_BLEND;
   features.BlendMode = f.Blend;
@@ -581,6 +589,13 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
     split;
   const int rw = f.Rect[2] - f.Rect[0], rh = f.Rect[3] - f.Rect[1];
   f.CanTile = this->TileSize < rw || this->TileSize < rh;
+  // The CPU compositor does the plain composite blend of a one-pass frame that goes through the
+  // composite pass anyway (it writes resolved colours).
+  const bool needsComposite =
+    f.FilterWeight > 0.0 || f.RayWidth != f.Width || f.RayHeight != f.Height;
+  f.CanCPU = this->CPUCompositing != CPU_COMPOSITING_OFF && composite && needsComposite &&
+    !this->VerifyPrediction && !f.Features.Shading && !f.Features.GradientOpacity &&
+    !f.Features.PreIntegration && !split;
 
   // A scene change that can change what the stages are worth (not the camera).
   std::ostringstream key;
@@ -600,17 +615,20 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   // Span trimming costs a short DDA per span on the GPU and saves the steps of the dilated
   // grid's extra cells: worth it when steps are many.
   f.CanTrim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1;
-  std::vector<bool> eligible(4, false);
+  std::vector<bool> eligible(this->Governor->GetNumberOfKnobs(), false);
   eligible[this->PredictionKnob] = f.CanPredict;
   eligible[this->TilingKnob] = f.CanTile;
   eligible[this->TrimmingKnob] = f.CanTrim;
   eligible[this->SplitKnob] = f.CanSplit;
+  eligible[this->CPUKnob] = f.CanCPU && this->CPUCompositing == CPU_COMPOSITING_AUTOMATIC;
   std::vector<bool> arms = eligible;
   if (this->AdaptiveStages)
   {
     arms = this->Governor->Decide(f.St.FrameId, eligible);
   }
   f.Split = arms[this->SplitKnob];
+  f.CPU = f.CanCPU && !f.Split &&
+    (this->CPUCompositing == CPU_COMPOSITING_ALWAYS || arms[this->CPUKnob]);
   f.Predict = arms[this->PredictionKnob] && f.Split;
   f.Tile = arms[this->TilingKnob];
   f.SlabSteps = f.Split ? this->SlabSteps : static_cast<int>(this->MaximumSamplesPerRay);
@@ -697,6 +715,22 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   this->Passes->SetResolvedState(f.Resolved);
   this->Scheduler->SetDirect(
     composite && !this->VerifyPrediction && (!needsComposite || f.Resolved), origin, f.Resolved);
+  if (f.CPU)
+  {
+    vtkHybridCPUCompositor* cpu = this->CPUCompositor;
+    cpu->SetVolume(this->Volume);
+    cpu->SetTable(this->Table);
+    cpu->SetGenerator(this->Generator);
+    cpu->SetTerminationDepth(f.TauMax);
+    cpu->SetLinearInterpolation(f.Linear);
+    cpu->SetMaximumSteps(f.SlabSteps);
+    if (cpu->Update())
+    {
+      // Its first frame also copies the scalars: that cost is no measure of the stage.
+      this->Governor->Discard(f.St.FrameId);
+    }
+  }
+  this->Scheduler->SetCPUCompositor(f.CPU ? this->CPUCompositor.Get() : nullptr);
   if (!this->Scheduler->Run(f.Window, this->Generator, this->Predictor, this->Passes, f.Rect,
         tileSize, f.Predict, this->SynchronizeStages, r))
   {
@@ -704,9 +738,12 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
     return false;
   }
   f.St.RayDeterminationMs = r.RayDeterminationMs;
-  f.St.SlabMs = r.SlabMs;
+  // A frame composited on the CPU has that instead of the slab pass: its slab stage.
+  f.St.SlabMs = r.SlabMs + r.CPUCompositingMs;
   f.St.HolePredictionMs = r.HolePredictionMs;
   f.St.SynchronizeMs += r.SynchronizeMs;
+  f.St.CPUCompositingMs = r.CPUCompositingMs;
+  f.St.CPUSamples = r.CPUSamples;
   f.St.Tiles = r.Tiles;
   f.St.TilesDrawn = r.TilesDrawn;
   f.St.GPUIdleTiles = r.GPUIdleTiles;
@@ -719,7 +756,7 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
     f.St.Rays += tile.Rays;
     f.St.Packets += tile.Packets;
     f.St.RefusedPackets += tile.RefusedPackets;
-    f.St.SlabSamples += tile.SlabSamples;
+    f.St.SlabSamples += f.CPU ? 0.0 : tile.SlabSamples;
     f.St.SkippedSamples += std::max(0.0, tile.BoxSamples - tile.PlannedSamples);
     f.St.LongestRay = std::max(f.St.LongestRay, tile.LongestRay);
     if (tile.Packets > 0)
@@ -736,7 +773,7 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
     f.Done = true; // no ray meets non-empty space
     return true;
   }
-  f.St.Passes.emplace_back("slab");
+  f.St.Passes.emplace_back(f.CPU ? "cpu_compositing" : "slab");
   if (r.Predicted)
   {
     f.St.Passes.emplace_back("hole_prediction");
@@ -952,7 +989,8 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   }
   vtkHybridFrameStatistics& st = f.St;
   const bool adaptive = this->AdaptiveStages;
-  auto stage = [&](const char* name, int knob, bool eligible, bool ran, double cost) {
+  auto stage = [&](const char* name, int knob, bool eligible, bool ran, double cost,
+                 bool forced = false) {
     vtkHybridFrameStatistics::Stage s;
     s.Name = name;
     s.Eligible = eligible;
@@ -962,7 +1000,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
     s.GainMs = this->Governor->GetMeasuredGain(knob);
     s.Explorations = this->Governor->GetNumberOfExplorations(knob);
     s.Reason = !eligible ? "does_not_apply"
-      : !adaptive        ? (ran ? "always_on" : "off")
+      : !adaptive || forced ? (ran ? "always_on" : "off")
       : s.Exploring      ? "measuring"
       : ran              ? "pays_off"
                          : "costs_more_than_it_saves";
@@ -973,6 +1011,8 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   stage("tiling", this->TilingKnob, f.CanTile, f.Tile, -1.0);
   stage("span_trimming", this->TrimmingKnob, f.CanTrim, f.Features.Trim, -1.0);
   stage("slab_split", this->SplitKnob, f.CanSplit, f.Split, -1.0);
+  stage("cpu_compositing", this->CPUKnob, f.CanCPU, f.CPU, f.CPU ? st.CPUCompositingMs : 0.0,
+    this->CPUCompositing == CPU_COMPOSITING_ALWAYS);
   for (const vtkHybridShaderFeatures& g : this->Passes->GetSlabFeaturesUsed())
   {
     const std::vector<std::string> extra = { g.Unroll > 1 ? "unrolled_" + std::to_string(g.Unroll) : "",
@@ -1173,4 +1213,9 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaximumSamplesPerFrame: " << this->MaximumSamplesPerFrame << "\n";
   os << indent << "HoleFillMode: "
      << (this->HoleFillMode == HOLE_FILL_PIXELS ? "pixels" : "points") << "\n";
+  os << indent << "CPUCompositing: "
+     << (this->CPUCompositing == CPU_COMPOSITING_OFF   ? "Off"
+            : this->CPUCompositing == CPU_COMPOSITING_ALWAYS ? "Always"
+                                                             : "Automatic")
+     << "\n";
 }

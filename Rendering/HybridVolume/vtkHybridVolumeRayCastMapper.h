@@ -18,8 +18,9 @@
  * rays exist they are uploaded and its slab drawn, while the CPU goes on with the next tile and
  * predicts the previous tile's holes. All OpenGL work lives in vtkHybridRayCastPasses.
  *
- * Stages that pay only on some machines and scenes (hole prediction; tiling) are chosen per
- * frame by measurement (AdaptiveStages, vtkHybridStageGovernor): each frame's real cost, CPU
+ * Stages that pay only on some machines and scenes (hole prediction; tiling; compositing a
+ * one-pass frame's rays on the CPU instead of in the slab pass, vtkHybridCPUCompositor) are
+ * chosen per frame by measurement (AdaptiveStages, vtkHybridStageGovernor): each frame's real cost, CPU
  * and GPU together, is read back from GPU timer queries without waiting, and the cheaper
  * choice is kept, re-checked now and then. Steps can be integrated with pre-integrated
  * transfer functions (PreIntegration, vtkHybridPreIntegrationTable), which keeps sharp transfer
@@ -43,6 +44,7 @@
 #include <string> // for std::string
 #include <vector> // for std::vector
 
+class vtkHybridCPUCompositor;
 class vtkHybridHolePredictor;
 class vtkHybridMacroCellGrid;
 class vtkHybridPreIntegrationTable;
@@ -273,6 +275,34 @@ public:
   vtkBooleanMacro(HolePrediction, bool);
   ///@}
 
+  /// Who may composite a one-pass frame's rays (see CPUCompositing).
+  enum CPUCompositingModes
+  {
+    CPU_COMPOSITING_OFF = 0,       ///< always the GPU's slab pass
+    CPU_COMPOSITING_AUTOMATIC = 1, ///< the CPU while it measurably costs less (AdaptiveStages)
+    CPU_COMPOSITING_ALWAYS = 2     ///< the CPU wherever it applies (testing, comparisons)
+  };
+
+  ///@{
+  /**
+   * Where the GPU is a software rasterizer on the CPU's own cores (Mesa's llvmpipe), frames
+   * with few rays (ImageSampleDistance > 1) cost less when the CPU composites their rays
+   * itself (vtkHybridCPUCompositor: the same rays, steps and arithmetic as the slab pass) and
+   * the composite pass only draws the colours. Applies to one-pass frames (no split at N) in
+   * composite blend without shading, gradient opacity or pre-integration that go through the
+   * composite pass (ImageSampleDistance > 1 or the reconstruction filter), and not with
+   * VerifyPrediction. CPU_COMPOSITING_AUTOMATIC (the default) leaves the choice to the stage
+   * governor (knob "cpu_compositing", measured like the other stages; AdaptiveStages off means
+   * the slab is split at N, so it never applies); CPU_COMPOSITING_OFF never, _ALWAYS wherever
+   * it applies (the split at N then follows the governor or AdaptiveStages as usual).
+   */
+  vtkSetClampMacro(CPUCompositing, int, CPU_COMPOSITING_OFF, CPU_COMPOSITING_ALWAYS);
+  vtkGetMacro(CPUCompositing, int);
+  void SetCPUCompositingToOff() { this->SetCPUCompositing(CPU_COMPOSITING_OFF); }
+  void SetCPUCompositingToAutomatic() { this->SetCPUCompositing(CPU_COMPOSITING_AUTOMATIC); }
+  void SetCPUCompositingToAlways() { this->SetCPUCompositing(CPU_COMPOSITING_ALWAYS); }
+  ///@}
+
   /// How the hole-filling pass reaches the hole rays.
   enum HoleFillModes
   {
@@ -398,12 +428,14 @@ protected:
   bool VerifyPrediction = false;
   bool SynchronizeStages = false;
   int HoleFillMode = HOLE_FILL_PIXELS;
+  int CPUCompositing = CPU_COMPOSITING_AUTOMATIC;
 
   vtkNew<vtkHybridScalarVolume> Volume;
   vtkNew<vtkHybridTransferFunctionTable> Table;
   vtkNew<vtkHybridMacroCellGrid> Grid;
   vtkNew<vtkHybridRayGenerator> Generator;
   vtkNew<vtkHybridHolePredictor> Predictor;
+  vtkNew<vtkHybridCPUCompositor> CPUCompositor;
   vtkNew<vtkHybridRayCastPasses> Passes;
   vtkNew<vtkHybridPreIntegrationTable> PreIntegrationTable;
   vtkNew<vtkHybridTileScheduler> Scheduler;
@@ -412,6 +444,7 @@ protected:
   int TilingKnob = -1;
   int TrimmingKnob = -1;
   int SplitKnob = -1;
+  int CPUKnob = -1;
 
   vtkHybridFrameStatistics Statistics;
   std::string LastError;
@@ -420,6 +453,7 @@ protected:
   int ClassifiedMode = -1;
   long long FrameCount = 0;
   std::string SceneKey; // what, when it changes, makes the governor explore again
+  std::string RendererName; // the GL renderer (set at the first frame)
   std::string LastLimitWarning;
 
   // AutoBalance state: the hill climb steps on the measured cost of frames rendered with the

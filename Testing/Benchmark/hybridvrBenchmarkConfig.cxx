@@ -102,6 +102,8 @@ const std::vector<Knob>& HybridKnobs()
       &M::SetReconstructionFilter, &M::GetReconstructionFilter),
     NumberKnob("reconstruction_filter_weight", "rfw", 0, 1.0 / 3.0,
       &M::SetReconstructionFilterWeight, &M::GetReconstructionFilterWeight),
+    ChoiceKnob("cpu_compositing", "cpu", { "off", "automatic", "always" }, &M::SetCPUCompositing,
+      &M::GetCPUCompositing),
     NumberKnob("maximum_samples_per_ray", "max_ray", 1, 16777216, &M::SetMaximumSamplesPerRay,
       &M::GetMaximumSamplesPerRay),
     NumberKnob("maximum_samples_per_frame", "max_frame", 1, 1e15, &M::SetMaximumSamplesPerFrame,

@@ -1389,6 +1389,151 @@ int ImageSampleDistance()
   return 0;
 }
 
+// A frame composited on the CPU (vtkHybridCPUCompositor) is the frame of the GPU's slab pass:
+// the same rays, steps and arithmetic, whatever the scalar type, interpolation, cropping,
+// clipping, opaque geometry or jitter; frames it does not apply to keep the slab pass.
+int CPUCompositing()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.9, 64))
+    return 125;
+  vtkHybridVolumeRayCastMapper* m = c.Hybrid;
+  m->SetVerifyPrediction(false);
+  Check(m->GetCPUCompositing() == vtkHybridVolumeRayCastMapper::CPU_COMPOSITING_AUTOMATIC,
+    "automatic by default");
+  m->SetCPUCompositing(7);
+  Check(m->GetCPUCompositing() == vtkHybridVolumeRayCastMapper::CPU_COMPOSITING_ALWAYS,
+    "clamped to the modes");
+  // One-pass frames: the governor's start (no split at N), explorations aside.
+  m->AdaptiveStagesOn();
+  m->SetSampleDistance(1.5);
+  m->SetImageSampleDistance(2.0);
+  // Whether the frame trimmed its spans (the governor explores that too; trimmed spans take
+  // other sample positions).
+  auto trimmed = [&]() {
+    const std::string j = m->GetFrameStatisticsJSON();
+    return j.find("\"span_trimming\": {\"eligible\": true, \"ran\": true") != std::string::npos;
+  };
+  // A frame that ran the wanted pass (the governor may explore a split for a few frames) and,
+  // with trim 0 or 1, trimmed its spans or not.
+  auto frameWith = [&](const char* pass, int trim = -1) {
+    std::vector<float> img;
+    for (int k = 0; k < 24; ++k)
+    {
+      img = c.S.Render(m);
+      if (RanPass(m->GetFrameStatisticsJSON(), pass) && (trim < 0 || trimmed() == (trim == 1)))
+      {
+        return img;
+      }
+    }
+    return std::vector<float>();
+  };
+  auto stageReason = [&]() {
+    const std::string j = m->GetFrameStatisticsJSON();
+    const size_t at = j.find("\"cpu_compositing\": {");
+    const size_t r = j.find("\"reason\": \"", at);
+    return at == std::string::npos || r == std::string::npos
+      ? std::string()
+      : j.substr(r + 11, j.find('"', r + 11) - r - 11);
+  };
+  auto compare = [&](const std::string& what) {
+    m->SetCPUCompositingToOff();
+    const std::vector<float> gpu = frameWith("slab");
+    const int trim = trimmed() ? 1 : 0;
+    m->SetCPUCompositingToAlways();
+    const std::vector<float> cpu = frameWith("cpu_compositing", trim);
+    const double samples = StatisticNumber(m, "cpu_samples");
+    const std::string reason = stageReason();
+    const double d = gpu.empty() || cpu.empty() ? 1.0 : MaxAbs(gpu, cpu);
+    std::cout << what << ": max |cpu - gpu| " << d << ", rmse "
+              << (gpu.empty() || cpu.empty() ? -1.0 : RMSE(gpu, cpu)) << ", coverage "
+              << (cpu.empty() ? 0.0 : Coverage(cpu)) << ", cpu samples " << samples << "\n";
+    Check(!gpu.empty() && !cpu.empty() && m->GetLastError().empty(),
+      what + ": frames with the slab pass and with CPU compositing");
+    Check(!cpu.empty() && AllFinite(cpu) && Coverage(cpu) > 0.05, what + ": not blank");
+    Check(samples > 0.0 && reason == "always_on", what + ": the statistics say so");
+    // (Read from the window's 8-bit channels: equal up to a rounding of one unit.)
+    Check(d < 1.5 / 255.0, what + ": the GPU's image");
+    return cpu;
+  };
+  const std::vector<float> linear = compare("float scalars, linear");
+  const int linearTrim = trimmed() ? 1 : 0;
+  c.S.Property->SetInterpolationTypeToNearest();
+  compare("float scalars, nearest");
+  c.S.Property->SetInterpolationTypeToLinear();
+  // 8- and 16-bit scalars go to the CPU's bricked copy as integers; odd sizes end bricks early.
+  for (int type : { VTK_UNSIGNED_CHAR, VTK_SHORT })
+  {
+    auto img = MakeVolume(41, 37, 23, [](double x, double y, double z) {
+      const double r = std::sqrt(x * x + y * y + z * z);
+      return r < 0.9 ? 200.0 * (1.0 - r) * (1.0 + 0.3 * std::sin(5.0 * x)) : 0.0;
+    }, type);
+    img->SetOrigin(-20, -18, -11);
+    m->SetInputData(img);
+    const std::string name = type == VTK_UNSIGNED_CHAR ? "8-bit" : "16-bit";
+    compare(name + " scalars, 41x37x23, linear");
+    c.S.Property->SetInterpolationTypeToNearest();
+    compare(name + " scalars, 41x37x23, nearest");
+    c.S.Property->SetInterpolationTypeToLinear();
+  }
+  m->SetInputData(c.Gpu->GetInput());
+  m->CroppingOn();
+  m->SetCroppingRegionPlanes(-20, 5, -20, 20, -3, 20);
+  m->SetCroppingRegionFlagsToSubVolume();
+  compare("cropping");
+  m->CroppingOff();
+  vtkNew<vtkPlane> plane;
+  plane->SetOrigin(0, 0, 0);
+  plane->SetNormal(1, 0.3, 0.2);
+  vtkNew<vtkPlaneCollection> planes;
+  planes->AddItem(plane);
+  m->SetClippingPlanes(planes);
+  compare("clipping plane");
+  m->RemoveAllClippingPlanes();
+  vtkSmartPointer<vtkActor> actor = OpaqueSphere();
+  c.S.Renderer->AddActor(actor);
+  compare("opaque geometry");
+  c.S.Renderer->RemoveActor(actor);
+  m->UseJitteringOn();
+  compare("jittered");
+  m->UseJitteringOff();
+  // With the reconstruction filter at a ray per pixel.
+  m->SetImageSampleDistance(1.0);
+  m->SetReconstructionFilterToFixed();
+  compare("reconstruction filter, a ray per pixel");
+  m->SetReconstructionFilterToOff();
+  m->SetImageSampleDistance(2.0);
+  const std::vector<float> again = frameWith("cpu_compositing", linearTrim);
+  Check(!again.empty() && MaxAbs(again, linear) == 0.0, "the same frame again: the same image");
+
+  // Where it does not apply: a ray per pixel without the filter (no composite pass), shading,
+  // MIP; and CPU_COMPOSITING_OFF.
+  m->SetImageSampleDistance(1.0);
+  c.S.Render(m);
+  Check(!RanPass(m->GetFrameStatisticsJSON(), "cpu_compositing") && stageReason() == "does_not_apply",
+    "a ray per pixel: does not apply");
+  m->SetImageSampleDistance(2.0);
+  c.S.Property->ShadeOn();
+  c.S.Render(m);
+  Check(!RanPass(m->GetFrameStatisticsJSON(), "cpu_compositing") && stageReason() == "does_not_apply",
+    "shading: does not apply");
+  c.S.Property->ShadeOff();
+  m->SetBlendModeToMaximumIntensity();
+  c.S.Render(m);
+  Check(!RanPass(m->GetFrameStatisticsJSON(), "cpu_compositing") && stageReason() == "does_not_apply",
+    "MIP: does not apply");
+  m->SetBlendModeToComposite();
+  m->SetCPUCompositingToOff();
+  bool never = true;
+  for (int k = 0; k < 8; ++k)
+  {
+    c.S.Render(m);
+    never = never && !RanPass(m->GetFrameStatisticsJSON(), "cpu_compositing");
+  }
+  Check(never && stageReason() == "does_not_apply", "off: never");
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   const std::string which = argc > 1 ? argv[1] : "composite";
@@ -1403,6 +1548,7 @@ int main(int argc, char* argv[])
   else if (which == "preintegration") rc = PreIntegration();
   else if (which == "reconstruction-filter") rc = ReconstructionFilter();
   else if (which == "image-sample-distance") rc = ImageSampleDistance();
+  else if (which == "cpu-compositing") rc = CPUCompositing();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
