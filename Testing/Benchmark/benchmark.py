@@ -92,7 +92,12 @@ def hybrid_configs(quick, size):
                     ({"adaptive": False, "n": 32}, [2.0]),
                     ({"rf": "automatic"}, [3.0, 4.0, 6.0, 8.0, 12.0, 16.0]),
                     ({"isd": 2.0}, [2.0, 4.0, 8.0]),
-                    ({"isd": 4.0}, [2.0, 4.0, 6.0, 8.0, 12.0])]
+                    ({"isd": 4.0}, [2.0, 4.0, 6.0, 8.0, 12.0]),
+                    ({"isd": 6.0}, [3.0, 4.0, 6.0, 8.0, 12.0]),
+                    ({"isd": 8.0}, [4.0, 6.0, 8.0, 12.0]),
+                    ({"isd": 4.0, "cpu": "always"}, [4.0, 6.0, 8.0]),
+                    ({"isd": 6.0, "cpu": "always"}, [4.0, 6.0, 8.0]),
+                    ({"isd": 8.0, "cpu": "always"}, [4.0, 6.0, 8.0])]
     else:
         # Below the peers' finest (0.5) too, and between their coarse ones: a user can set any
         # sample distance, and the fastest hybrid setting at a peer's error lies in between.
@@ -101,13 +106,21 @@ def hybrid_configs(quick, size):
         # rasterizer, without its explorations); pre-integration; the paper's split at N; the
         # reconstruction filter at the coarse distances, where it applies (from 3 voxels); a
         # ray every 2 pixels (ImageSampleDistance; from 512x512 also every 4), as the peers have
-        # it too at their coarse distances (peer_image_sample_distances).
+        # it too at their coarse distances (peer_image_sample_distances), and every 3 or 4
+        # (512x512: 6 or 8), coarser than the peers' grids, where the hybrid mapper's error is
+        # still at or below theirs; those also with the CPU compositing the rays (CPUCompositing
+        # always; by default the governor decides).
         fixed = {"adaptive": False, "n": 1048576, "tile": 4096, "hp": False}
         variants = [(fixed, [1.0, 2.0, 4.0, 6.0, 8.0]), ({"pi": True}, [1.0, 2.0, 4.0, 8.0]),
                     ({"adaptive": False, "n": 32}, [1.0, 4.0]), ({"sync": True}, [2.0]),
                     ({"tile": 256}, [2.0]),
                     ({"rf": "automatic"}, [3.0, 4.0, 6.0, 8.0, 10.0, 12.0, 16.0]),
-                    ({"isd": 2.0}, [1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0])]
+                    ({"isd": 2.0}, [1.0, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0, 16.0]),
+                    ({"isd": 3.0}, [2.0, 3.0, 4.0, 6.0, 8.0]),
+                    ({"isd": 4.0}, [2.0, 3.0, 4.0, 6.0, 8.0, 12.0]),
+                    ({"isd": 2.0, "cpu": "always"}, [4.0, 8.0]),
+                    ({"isd": 3.0, "cpu": "always"}, [3.0, 4.0, 6.0, 8.0]),
+                    ({"isd": 4.0, "cpu": "always"}, [2.0, 3.0, 4.0, 6.0, 8.0])]
     rows = [{"mapper": "hybrid", "sdf": s} for s in sweep]
     for knobs, distances in variants:
         for sdf in distances:
