@@ -103,3 +103,26 @@ def test_image_sample_distance():
     assert (stats["width"], stats["ray_width"], stats["ray_height"]) == (64, 32, 32)
     assert "image_upsampling" in stats["shader_features"] and "composite" in stats["passes"]
     assert 0.0 < rmse(full, half) < 0.03
+
+
+def test_cpu_compositing():
+    """CPUCompositing from Python: with a ray every 2 pixels the CPU composites the rays (the
+    statistics say so), and the image is the slab pass's."""
+    gpu = hybridvr.vtkHybridVolumeRayCastMapper()
+    assert gpu.GetCPUCompositing() == hybridvr.vtkHybridVolumeRayCastMapper.CPU_COMPOSITING_AUTOMATIC
+    gpu.SetCPUCompositingToOff()
+    cpu = hybridvr.vtkHybridVolumeRayCastMapper()
+    cpu.SetCPUCompositingToAlways()
+    assert "CPUCompositing: Always" in str(cpu)
+    for m in (gpu, cpu):
+        m.SetSampleDistance(1.0)
+        m.SetImageSampleDistance(2.0)
+    a = render(gpu)
+    b = render(cpu)
+    stats = hybridvr.frame_statistics(cpu)
+    assert "cpu_compositing" in stats["passes"] and "slab" not in stats["passes"]
+    assert stats["cpu_samples"] > 0 and stats["stages"]["cpu_compositing"]["ran"]
+    assert "slab" in hybridvr.frame_statistics(gpu)["passes"]
+    coverage = sum(1 for v in b[3::4] if v > 0.02) / (len(b) / 4)
+    assert coverage > 0.05, "blank image"
+    assert max(abs(x - y) for x, y in zip(a, b)) < 1.5 / 255.0
