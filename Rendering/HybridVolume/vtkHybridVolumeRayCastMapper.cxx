@@ -84,6 +84,7 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool CanTrim = false;
   bool CanSplit = false, Split = true;
   bool CanCPU = false, CPU = false; // the CPU composites this frame's rays (CPUCompositing)
+  bool NeedsComposite = false; // the filter or a coarser ray grid: the composite pass has work
   int SlabSteps = 128; // N of this frame
   bool Holes = false;
   bool Resolved = false;     // one-pass tiles write final colours for the composite pass
@@ -589,11 +590,12 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
     split;
   const int rw = f.Rect[2] - f.Rect[0], rh = f.Rect[3] - f.Rect[1];
   f.CanTile = this->TileSize < rw || this->TileSize < rh;
-  // The CPU compositor does the plain composite blend of a one-pass frame that goes through the
-  // composite pass anyway (it writes resolved colours).
-  const bool needsComposite =
-    f.FilterWeight > 0.0 || f.RayWidth != f.Width || f.RayHeight != f.Height;
-  f.CanCPU = this->CPUCompositing != CPU_COMPOSITING_OFF && composite && needsComposite &&
+  // The reconstruction filter reads the rays around a pixel, a coarser ray grid is interpolated
+  // to the pixels: the composite pass has work. The CPU compositor does the plain composite
+  // blend of a one-pass frame that goes through the composite pass anyway (it writes resolved
+  // colours).
+  f.NeedsComposite = f.FilterWeight > 0.0 || f.RayWidth != f.Width || f.RayHeight != f.Height;
+  f.CanCPU = this->CPUCompositing != CPU_COMPOSITING_OFF && composite && f.NeedsComposite &&
     !this->VerifyPrediction && !f.Features.Shading && !f.Features.GradientOpacity &&
     !f.Features.PreIntegration && !split;
 
@@ -703,14 +705,13 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   f.St.TileSize = tileSize;
   const int origin[2] = { f.X0, f.Y0 };
   // Tiles blend straight into the window unless the composite pass has work: the prediction's
-  // verification reads the state back, the reconstruction filter reads the rays around a pixel,
-  // a coarser ray grid is interpolated to the pixels. A one-pass frame (no split at N: every
-  // ray's steps, up to MaximumSamplesPerRay, in the slab) that needs the composite pass has its
-  // tiles write their final colours into the state instead, so that the composite pass reads
-  // colours (no 1 - exp(-tau) per tap; the interpolation one linear-filtered fetch).
+  // verification reads the state back, or f.NeedsComposite (ChooseStages). A one-pass frame (no
+  // split at N: every ray's steps, up to MaximumSamplesPerRay, in the slab) that needs the
+  // composite pass has its tiles write their final colours into the state instead, so that the
+  // composite pass reads colours (no 1 - exp(-tau) per tap; the interpolation one linear-filtered
+  // fetch).
   const bool composite = f.Blend == COMPOSITE_BLEND;
-  const bool rayPerPixel = f.RayWidth == f.Width && f.RayHeight == f.Height;
-  const bool needsComposite = f.FilterWeight > 0.0 || !rayPerPixel;
+  const bool needsComposite = f.NeedsComposite;
   f.Resolved = composite && !this->VerifyPrediction && needsComposite && !f.Split;
   this->Passes->SetResolvedState(f.Resolved);
   this->Scheduler->SetDirect(
