@@ -46,6 +46,15 @@ bool vtkHybridBrickedScalars::Update(const vtkHybridScalarVolume* volume)
     return false;
   }
   const int* dims = volume->GetDimensions();
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || !volume->GetData())
+  {
+    // No scalars (yet): nothing to sample.
+    std::vector<uint8_t>().swap(this->Storage);
+    this->Voxels = nullptr;
+    this->Bytes = 0;
+    this->BuiltVolume = nullptr;
+    return false;
+  }
   const double* range = volume->GetRange();
   const double width = range[1] - range[0];
   const int type = volume->GetInputType();

@@ -131,6 +131,12 @@ int main()
       Check(nearest < 1e-6, what + ": nearest samples");
     }
   }
+  {
+    // A scalar volume without scalars (never updated): nothing copied, nothing to sample.
+    vtkNew<vtkHybridScalarVolume> none;
+    vtkNew<vtkHybridBrickedScalars> bricks;
+    Check(!bricks->Update(none) && bricks->GetBytesPerVoxel() == 0, "no scalars: nothing copied");
+  }
   // A changed input is copied again.
   auto image = Volume(12, 12, 12, VTK_UNSIGNED_CHAR, 3);
   vtkNew<vtkHybridScalarVolume> volume;
