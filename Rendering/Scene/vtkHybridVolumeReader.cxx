@@ -3,6 +3,7 @@
 #include "vtkAbstractArray.h"
 #include "vtkAlgorithm.h"
 #include "vtkCommand.h"
+#include "vtkDataReader.h"
 #include "vtkDICOMImageReader.h"
 #include "vtkErrorCode.h"
 #include "vtkExecutive.h"
@@ -96,6 +97,9 @@ public:
     }
     return this->PipelineErrors.empty() ? std::string() : this->PipelineErrors.front();
   }
+
+  // The latest of the reader's own errors ("" when none).
+  std::string Last() const { return this->Errors.empty() ? std::string() : this->Errors.back(); }
 
   void Observe(vtkObject* object)
   {
@@ -901,6 +905,161 @@ void CheckLegacyCounts(const std::string& path)
   }
 }
 
+// Legacy VTK: vtkStructuredPointsReader (VTK 9.1) reads the dataset's own field data (a word
+// starting with "field", in any case, where a keyword belongs after DATASET STRUCTURED_POINTS
+// and before POINT_DATA or CELL_DATA) with vtkDataReader::ReadFieldData, then calls Delete() on
+// what that returned without checking it. A block that does not read returns a null pointer,
+// and the reader crashes on it (SEGV in ReadMeshSimple): a header that is not a name and a
+// number of arrays, an unknown type, a bit array cut short, or an array whose counts are not
+// numbers (its type is then never read, and ReadArray gets whatever the buffer holds: stack
+// garbage, or the previous array's type). Found by the fuzzer: "SPACING 0.5 1 2field" reads as
+// the spacing 0.5 1 2, the number stopping at "field", which is then the keyword; its field
+// "ORIGIversionN" of 1 array has the array "2" of 3 components with "POINT_DATA" where its
+// tuples belong. The information pass skips such a block, so it is read here first: the
+// keywords walked with VTK's own parser, in the order and with the values its reader reads
+// them, each block as ReadFieldData reads it (the arrays by VTK's ReadArray, their counts
+// bounded as CheckLegacyCounts bounds those of whole lines, before it allocates them). A block
+// that does not read is refused; so are counts that are not numbers, whatever the buffer would
+// have made of them. The field data of POINT_DATA and CELL_DATA, which VTK checks, is left to it.
+void CheckLegacyDatasetFields(const std::string& path)
+{
+  vtkNew<vtkStructuredPointsReader> walker;
+  vtkNew<vtkHybridVolumeReaderErrors> errors; // VTK's messages collected, not printed
+  errors->Observe(walker);
+  walker->SetFileName(path.c_str());
+  struct Closer // OpenVTKFile sets the global locale, CloseVTKFile restores it
+  {
+    vtkDataReader* Reader;
+    ~Closer() { this->Reader->CloseVTKFile(); }
+  } closer{ walker };
+  char word[256]; // as VTK's: ReadString reads at most 255 characters
+  std::string given; // the word as the file spells it
+  auto next = [&]() {
+    if (!walker->ReadString(word))
+    {
+      return false;
+    }
+    given = word;
+    walker->LowerCase(word);
+    return true;
+  };
+  auto is = [&](const char* keyword) {
+    return std::strncmp(word, keyword, std::strlen(keyword)) == 0; // VTK's: a prefix
+  };
+  if (!walker->OpenVTKFile(path.c_str()) || !walker->ReadHeader(path.c_str()) || !next() ||
+    !is("dataset") || !next() || !is("structured_points"))
+  {
+    return; // VTK's reader says what is wrong
+  }
+  const long long fileBytes = std::max(vtkHybridSceneFiles::Size(path), 0LL);
+  const double bound = 8.0 * static_cast<double>(fileBytes); // as in CheckLegacyCounts
+  auto quote = [](const std::string& text) {
+    return vtkHybridSceneStrings::Quote(text.size() > 60 ? text.substr(0, 60) + "..." : text);
+  };
+  bool dimensions = false;
+  while (next())
+  {
+    int read = 1;
+    if (is("field"))
+    {
+      const std::string field =
+        "its field data (" + quote(given) + " after DATASET STRUCTURED_POINTS)";
+      char fieldName[256];
+      int arrays = 0;
+      if (!walker->ReadString(fieldName) || !walker->Read(&arrays))
+      {
+        throw Unreadable(field + " does not start with a name and a number of arrays");
+      }
+      if (arrays < 0 || arrays > bound)
+      {
+        throw Unreadable(field + " declares " + std::to_string(arrays) + " arrays" +
+          (arrays < 0 ? std::string() :
+            ", more than a file of " + Bytes(static_cast<double>(fileBytes)) + " can hold"));
+      }
+      for (int i = 0; i < arrays; ++i)
+      {
+        char arrayName[256], type[256];
+        if (!walker->ReadString(arrayName))
+        {
+          throw Unreadable(field + " ends after " + std::to_string(i) + " of its " +
+            std::to_string(arrays) + " arrays");
+        }
+        if (std::strcmp(arrayName, "NULL_ARRAY") == 0)
+        {
+          continue;
+        }
+        const std::string array = field + ": its array " + quote(arrayName);
+        vtkIdType components = 0, tuples = 0;
+        if (!walker->Read(&components) || !walker->Read(&tuples) || !walker->ReadString(type))
+        {
+          throw Unreadable(
+            array + " is not followed by its numbers of components and tuples and its type");
+        }
+        const double values = static_cast<double>(components) * static_cast<double>(tuples);
+        if (components < 0 || tuples < 0)
+        {
+          throw Unreadable(array + " declares a negative count");
+        }
+        if (values > bound)
+        {
+          char count[64];
+          std::snprintf(count, sizeof(count), "%.0f", values);
+          throw Unreadable(array + " declares " + count + " values, more than a file of " +
+            Bytes(static_cast<double>(fileBytes)) + " can hold");
+        }
+        vtkAbstractArray* data = walker->ReadArray(type, tuples, components);
+        if (!data)
+        {
+          const std::string why = errors->Last(); // ReadArray's, just before it gave up
+          throw Unreadable(array + " of type " + quote(type) + " does not read" +
+            (why.empty() ? std::string() : " (" + why + ")"));
+        }
+        data->Delete();
+      }
+    }
+    else if (is("extent") && !dimensions)
+    {
+      int extent[6];
+      for (int i = 0; i < 6 && read; ++i)
+      {
+        read = walker->Read(extent + i);
+      }
+      dimensions = true;
+    }
+    else if (is("dimensions"))
+    {
+      int dims[3];
+      for (int i = 0; i < 3 && read; ++i)
+      {
+        read = walker->Read(dims + i);
+      }
+      dimensions = true;
+    }
+    else if (is("aspect_ratio") || is("spacing") || is("origin"))
+    {
+      double values[3];
+      for (int i = 0; i < 3 && read; ++i)
+      {
+        read = walker->Read(values + i);
+      }
+    }
+    else
+    {
+      return; // POINT_DATA, CELL_DATA, or a keyword VTK's reader refuses
+    }
+    if (!read)
+    {
+      return; // values VTK's reader refuses
+    }
+  }
+}
+
+void CheckLegacyHeader(const std::string& path)
+{
+  CheckLegacyCounts(path); // first: the walk below reads the FIELD arrays it bounds
+  CheckLegacyDatasetFields(path);
+}
+
 // VTK XML: a binary or appended array starts with a header of sizes (one word: the bytes;
 // compressed: blocks, block size, last block size, then each block's compressed size), and
 // vtkXMLDataParser allocates what those words say before it reads a byte (a header claiming
@@ -1298,7 +1457,7 @@ const std::vector<VolumeFormat>& Formats()
     { "MetaImage", { ".mhd", ".mha" }, OpenMetaImage, nullptr, CheckMetaImageHeader, false },
     { "NIfTI", { ".nii", ".nii.gz" }, OpenNIfTI, NIfTIRescale, CheckNIfTIHeader, false },
     { "NRRD", { ".nrrd", ".nhdr" }, OpenNrrd, nullptr, CheckNrrdHeader, false },
-    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, CheckLegacyCounts, false },
+    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, CheckLegacyHeader, false },
     { "DICOM series", {}, OpenDICOMSeries, DICOMRescale, nullptr, true },
   };
   return formats;

@@ -9,12 +9,17 @@
 #include "vtkHybridVolumeReader.h"
 #include "hybridSceneTestData.h"
 
+#include "vtkBitArray.h"
 #include "vtkDataArray.h"
+#include "vtkDoubleArray.h"
+#include "vtkFieldData.h"
 #include "vtkImageData.h"
 #include "vtkMatrix3x3.h"
 #include "vtkNIFTIImageWriter.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
+#include "vtkStringArray.h"
+#include "vtkStructuredPointsWriter.h"
 
 #include <cstdint>
 #include <cstring>
@@ -613,6 +618,100 @@ void TestFuzzerFindings(const std::string& dir)
   ExpectError(dir + "/field.vtk", cannot + "/field.vtk: its line \"big 1000000 1000000 float\" "
       "declares 1000000000000 values, more than a file of " + std::to_string(size) +
       " bytes can hold");
+
+  // vtkStructuredPointsReader crashed (a null pointer) on field data of the dataset (before
+  // POINT_DATA) that did not read. Found by the fuzzer (corpus/volume/crash-legacy-dataset-
+  // field-unreadable.vtk): "SPACING 0.5 1 2field" is the spacing 0.5 1 2 and then the keyword
+  // "field", whose array "2" has "POINT_DATA" where its number of tuples belongs.
+  const std::string legacy = "# vtk DataFile Version 5.1\nvtk output\nBINARY\n"
+                             "DATASET STRUCTURED_POINTS\nDIMENSIONS 3 2 2\n";
+  const std::string colors = "POINT_DATA 12\nCOLOR_SCALARS d 1\n" +
+    std::string("\x00\x14\x28\x3c\x50\x64\x78\x8c\xa0\xb4\xc8\xdc\x0a", 13);
+  const std::string field = ": its field data (\"field\" after DATASET STRUCTURED_POINTS)";
+  const std::string upperField = ": its field data (\"FIELD\" after DATASET STRUCTURED_POINTS)";
+  WriteText(dir + "/glued_field.vtk",
+    legacy + "SPACING 0.5 1 2field\nORIGIversionN 1 2 3\n" + colors);
+  ExpectError(dir + "/glued_field.vtk", cannot + "/glued_field.vtk" + field +
+      ": its array \"2\" is not followed by its numbers of components and tuples and its type");
+  // The same crash, each way a block fails to read: no number of arrays, an unknown type, a bit
+  // array cut short (binary and ASCII), a type that is missing at the end of the file.
+  const std::string spacing = "SPACING 0.5 1 2\nORIGIN 1 2 3\n";
+  WriteText(dir + "/field_header.vtk", legacy + spacing + "FIELD f x\n" + colors);
+  ExpectError(dir + "/field_header.vtk", cannot + "/field_header.vtk" + upperField +
+      " does not start with a name and a number of arrays");
+  WriteText(dir + "/field_type.vtk", legacy + spacing + "FIELD f 1\nnames 1 1 half\n" + colors);
+  ExpectError(dir + "/field_type.vtk", cannot + "/field_type.vtk" + upperField + ": its array "
+      "\"names\" of type \"half\" does not read (Unsupported data type: half)");
+  WriteText(dir + "/field_bits.vtk", legacy + spacing + "FIELD f 1\nmask 1 64 bit\n\xff");
+  ExpectError(dir + "/field_bits.vtk", cannot + "/field_bits.vtk" + upperField + ": its array "
+      "\"mask\" of type \"bit\" does not read (Error reading binary bit array!)");
+  std::string asciiBits = legacy + spacing + "Field f 1\nmask 1 3 bit\n1 0 x\n" + colors;
+  asciiBits.replace(asciiBits.find("BINARY"), 6, "ASCII");
+  WriteText(dir + "/field_ascii_bits.vtk", asciiBits);
+  ExpectError(dir + "/field_ascii_bits.vtk", cannot + "/field_ascii_bits.vtk: its field data "
+      "(\"Field\" after DATASET STRUCTURED_POINTS): its array \"mask\" of type \"bit\" does not "
+      "read (Error reading ascii bit array! tuple: 2, component: 0)");
+  WriteText(dir + "/field_end.vtk", legacy + spacing + "FIELD f 2\nNULL_ARRAY\nlast 1 1");
+  ExpectError(dir + "/field_end.vtk", cannot + "/field_end.vtk" + upperField + ": its array "
+      "\"last\" is not followed by its numbers of components and tuples and its type");
+  // Its counts, which the lines that CheckLegacyCounts reads do not show here, are bounded before
+  // VTK allocates them: 2 * 10^9 arrays (lower case), and 10^12 values over two lines.
+  WriteText(dir + "/field_arrays.vtk", legacy + spacing + "field f 2000000000\n" + colors);
+  const std::string arraysSize =
+    std::to_string(static_cast<long long>(fs::file_size(dir + "/field_arrays.vtk")));
+  ExpectError(dir + "/field_arrays.vtk", cannot + "/field_arrays.vtk" + field +
+      " declares 2000000000 arrays, more than a file of " + arraysSize + " bytes can hold");
+  WriteText(dir + "/field_values.vtk",
+    legacy + spacing + "FIELD f 1\nbig 1000000\n1000000 float\n" + colors);
+  const std::string valuesSize =
+    std::to_string(static_cast<long long>(fs::file_size(dir + "/field_values.vtk")));
+  ExpectError(dir + "/field_values.vtk", cannot + "/field_values.vtk" + upperField + ": its array "
+      "\"big\" declares 1000000000000 values, more than a file of " + valuesSize + " bytes can hold");
+  // The field data that VTK's writer puts there (after DATASET, ASCII and binary) read, as does
+  // the crash's file with its two words apart.
+  for (const bool binary : { false, true })
+  {
+    vtkSmartPointer<vtkImageData> sphere = MakeSphere();
+    vtkNew<vtkDoubleArray> time;
+    time->SetName("TIME");
+    time->InsertNextValue(1.5);
+    vtkNew<vtkStringArray> names;
+    names->SetName("names");
+    names->InsertNextValue("a sphere");
+    names->InsertNextValue("");
+    vtkNew<vtkBitArray> bits;
+    bits->SetName("bits");
+    bits->SetNumberOfComponents(3);
+    for (int i = 0; i < 12; ++i)
+    {
+      bits->InsertNextValue(i % 3 == 0);
+    }
+    sphere->GetFieldData()->AddArray(time);
+    sphere->GetFieldData()->AddArray(names);
+    sphere->GetFieldData()->AddArray(bits);
+    const std::string name = binary ? "field_binary.vtk" : "field_ascii.vtk";
+    vtkNew<vtkStructuredPointsWriter> w;
+    w->SetInputData(sphere);
+    w->SetFileName((dir + "/" + name).c_str());
+    w->SetFileType(binary ? VTK_BINARY : VTK_ASCII);
+    w->Write();
+    CHECK(ReadText(dir + "/" + name).find("\nFIELD FieldData 3\n") != std::string::npos);
+    const double origin[3] = { 1.0, 2.0, 3.0 };
+    ExpectSphere(dir, name, "legacy VTK structured points", origin);
+  }
+  WriteText(dir + "/field_apart.vtk", legacy + "SPACING 0.5 1 2 field\nORIGIversionN 1\n"
+      "TIME 1 1 double\n" + std::string("\x3f\xf8\0\0\0\0\0\0", 8) + "\nORIGIN 1 2 3\n" + colors);
+  {
+    vtkNew<vtkHybridVolumeReader> reader;
+    reader->SetFileName((dir + "/field_apart.vtk").c_str());
+    CHECK(reader->Read() == 1);
+    if (vtkImageData* image = reader->GetOutput())
+    {
+      CHECK(image->GetNumberOfPoints() == 12 && Near(image->GetOrigin()[2], 3.0));
+      vtkDataArray* time = image->GetFieldData()->GetArray("TIME");
+      CHECK(time && Near(time->GetComponent(0, 0), 1.5));
+    }
+  }
 }
 } // namespace
 
