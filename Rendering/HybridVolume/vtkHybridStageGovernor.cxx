@@ -47,6 +47,20 @@ int vtkHybridStageGovernor::AddKnob(const char* name, bool initial)
 }
 
 //------------------------------------------------------------------------------
+void vtkHybridStageGovernor::SetInitialChoice(int knob, bool initial)
+{
+  if (knob < 0 || knob >= this->GetNumberOfKnobs() || this->ProfileApplied)
+  {
+    return;
+  }
+  Knob& k = this->Knobs[knob];
+  if (k.Explorations == 0 && k.NeedsExploration)
+  {
+    k.Choice = initial;
+  }
+}
+
+//------------------------------------------------------------------------------
 std::vector<bool> vtkHybridStageGovernor::Decide(long long id, const std::vector<bool>& eligible)
 {
   const int n = this->GetNumberOfKnobs();

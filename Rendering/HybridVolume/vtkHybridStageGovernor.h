@@ -49,6 +49,11 @@ public:
 
   /// Add a knob; returns its index. `initial`: the arm it starts with before measurement.
   int AddKnob(const char* name, bool initial);
+  /**
+   * Change the arm knob `knob` starts with (when the better guess is known only later, e.g.
+   * from the GL renderer); ignored once the knob was explored or taken from a profile.
+   */
+  void SetInitialChoice(int knob, bool initial);
   int GetNumberOfKnobs() const { return static_cast<int>(this->Knobs.size()); }
 
   ///@{

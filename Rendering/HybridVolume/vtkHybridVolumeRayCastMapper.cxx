@@ -203,8 +203,13 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   if (this->RendererName.empty())
   {
     this->RendererName = this->Passes->GetRendererName(f.Window);
-    // Software rasterizers filter float textures faster than normalized 16-bit ones.
-    this->Volume->SetGPUFloat(vtkHybridRayCastPasses::IsSoftwareRenderer(this->RendererName));
+    // Software rasterizers filter float textures faster than normalized 16-bit ones, and there
+    // CPU compositing starts on: a coarse ray grid's frame cost less composited on the CPU in
+    // about 4 of 5 of the benchmark's scenes and settings (the governor measures the slab pass
+    // as the alternative).
+    const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(this->RendererName);
+    this->Volume->SetGPUFloat(software);
+    this->Governor->SetInitialChoice(this->CPUKnob, software);
   }
   if (this->GetNumberOfInputConnections(0) > 0)
   {

@@ -267,6 +267,18 @@ int main()
     }
   }
   {
+    // The initial arm can be changed until the knob is measured (the mapper's guess from the
+    // GL renderer), not after.
+    vtkNew<vtkHybridStageGovernor> g;
+    const int k = g->AddKnob("k", false);
+    g->SetInitialChoice(k, true);
+    long long id = 0;
+    Check(g->Decide(++id, { true })[0], "a changed initial arm is the first frame's");
+    Run(g, id, 40, { true }, [](long long, const std::vector<bool>& a) { return a[0] ? 10.0 : 5.0; });
+    g->SetInitialChoice(k, true);
+    Check(!g->GetChoice(k), "after a measurement the initial arm no longer applies");
+  }
+  {
     // A knob that does not apply is off and not explored; costs that never arrive do not
     // decide anything.
     vtkNew<vtkHybridStageGovernor> g;
