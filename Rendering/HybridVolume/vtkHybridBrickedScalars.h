@@ -24,7 +24,7 @@
 #include "vtkObject.h"
 
 #include <algorithm> // for std::min
-#include <cstdint>   // for uint8_t
+#include <cstdint>   // for uint8_t, uint16_t
 #include <vector>    // for std::vector
 
 class vtkHybridScalarVolume;
@@ -54,28 +54,12 @@ public:
   /// The normalized scalar at index-space point q, interpolated trilinearly.
   float Linear(const double q[3]) const
   {
-    switch (this->Bytes)
-    {
-      case 1:
-        return this->LinearOf(reinterpret_cast<const uint8_t*>(this->Voxels), q);
-      case 2:
-        return this->LinearOf(reinterpret_cast<const uint16_t*>(this->Voxels), q);
-      default:
-        return this->LinearOf(reinterpret_cast<const float*>(this->Voxels), q);
-    }
+    return this->WithVoxels([&](const auto* v) { return this->LinearOf(v, q); });
   }
   /// The normalized scalar of the voxel nearest to index-space point q.
   float Nearest(const double q[3]) const
   {
-    switch (this->Bytes)
-    {
-      case 1:
-        return this->NearestOf(reinterpret_cast<const uint8_t*>(this->Voxels), q);
-      case 2:
-        return this->NearestOf(reinterpret_cast<const uint16_t*>(this->Voxels), q);
-      default:
-        return this->NearestOf(reinterpret_cast<const float*>(this->Voxels), q);
-    }
+    return this->WithVoxels([&](const auto* v) { return this->NearestOf(v, q); });
   }
 
 protected:
@@ -93,6 +77,21 @@ protected:
       (static_cast<size_t>(b[2]) * this->Bricks[1] + b[1]) * this->Bricks[0] + b[0];
     return brick * BrickVoxels + (i[0] - BrickCells * b[0]) +
       Edge * ((i[1] - BrickCells * b[1]) + Edge * (i[2] - BrickCells * b[2]));
+  }
+
+  // f(the voxels as the type they are stored in).
+  template <typename F>
+  float WithVoxels(F&& f) const
+  {
+    switch (this->Bytes)
+    {
+      case 1:
+        return f(static_cast<const uint8_t*>(this->Voxels));
+      case 2:
+        return f(static_cast<const uint16_t*>(this->Voxels));
+      default:
+        return f(static_cast<const float*>(this->Voxels));
+    }
   }
 
   template <typename T>
