@@ -1447,18 +1447,21 @@ struct VolumeFormat
   vtkSmartPointer<vtkAlgorithm> (*Open)(const std::string&, vtkHybridVolumeReaderErrors*);
   void (*Rescale)(vtkAlgorithm*, double&, double&); // nullptr: the format has no rescaling
   void (*CheckHeader)(const std::string&); // Unreadable before the reader opens the file
+  // Unreadable before the reader reads the data, after the size limit (the bytes the extent
+  // declares, or the limit when it declares none).
+  void (*CheckData)(const std::string&, double);
   bool IsSeries; // DICOM: errors read "not a readable DICOM series (...)"; std::cerr is ignored
 };
 
 const std::vector<VolumeFormat>& Formats()
 {
   static const std::vector<VolumeFormat> formats = {
-    { "VTK XML image data", { ".vti" }, OpenXMLImage, nullptr, nullptr, false },
-    { "MetaImage", { ".mhd", ".mha" }, OpenMetaImage, nullptr, CheckMetaImageHeader, false },
-    { "NIfTI", { ".nii", ".nii.gz" }, OpenNIfTI, NIfTIRescale, CheckNIfTIHeader, false },
-    { "NRRD", { ".nrrd", ".nhdr" }, OpenNrrd, nullptr, CheckNrrdHeader, false },
-    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, CheckLegacyHeader, false },
-    { "DICOM series", {}, OpenDICOMSeries, DICOMRescale, nullptr, true },
+    { "VTK XML image data", { ".vti" }, OpenXMLImage, nullptr, nullptr, CheckXMLHeaders, false },
+    { "MetaImage", { ".mhd", ".mha" }, OpenMetaImage, nullptr, CheckMetaImageHeader, nullptr, false },
+    { "NIfTI", { ".nii", ".nii.gz" }, OpenNIfTI, NIfTIRescale, CheckNIfTIHeader, nullptr, false },
+    { "NRRD", { ".nrrd", ".nhdr" }, OpenNrrd, nullptr, CheckNrrdHeader, nullptr, false },
+    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, CheckLegacyHeader, nullptr, false },
+    { "DICOM series", {}, OpenDICOMSeries, DICOMRescale, nullptr, nullptr, true },
   };
   return formats;
 }
@@ -1523,10 +1526,10 @@ vtkSmartPointer<vtkImageData> ReadFormat(const VolumeFormat& format, const std::
   ThrowIfReaderFailed(format, errors, cerrText);
   const double declared = CheckDeclaredSize(
     reader, maximumBytes, maximumBytes == vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes());
-  if (std::string(format.Name) == "VTK XML image data")
+  if (format.CheckData)
   {
-    // The arrays' own headers, read before their data: at most what the extent declares.
-    CheckXMLHeaders(path, declared >= 0.0 ? declared : static_cast<double>(maximumBytes));
+    // XML: the arrays' own headers, at most what the extent declares.
+    format.CheckData(path, declared >= 0.0 ? declared : static_cast<double>(maximumBytes));
   }
   try
   {
