@@ -2,7 +2,9 @@
 
 #include "vtkAbstractArray.h"
 #include "vtkAlgorithm.h"
+#include "vtkByteSwap.h"
 #include "vtkCommand.h"
+#include "vtkDataArray.h"
 #include "vtkDataReader.h"
 #include "vtkDICOMImageReader.h"
 #include "vtkErrorCode.h"
@@ -19,6 +21,7 @@
 #include "vtkNrrdReader.h"
 #include "vtkObjectFactory.h"
 #include "vtkStreamingDemandDrivenPipeline.h"
+#include "vtkStructuredPoints.h"
 #include "vtkStructuredPointsReader.h"
 #include "vtkXMLImageDataReader.h"
 
@@ -845,219 +848,477 @@ void CheckNIfTIHeader(const std::string& path)
   }
 }
 
-// Legacy VTK: the counts of its data sections come after the header, between the data, and
-// vtkStructuredPointsReader allocates what they say (a FIELD array line "name 1000000 1000000
-// float" in a 300-byte file asks for 4 TB: found by the fuzzer). Every such count is checked
-// against the file's size: a value takes at least one byte (one bit in a bit array), so no
-// count may exceed 8 x the file's bytes.
-bool IsLegacyType(const std::string& word)
+// Legacy VTK: vtkStructuredPointsReader (VTK 9.1) allocates what the counts of a block say before
+// it reads the block's data, and those counts come after the header, between the data (a FIELD
+// array line "name 1000000 1000000 float" in a 300-byte file asks for 4 TB: found by the fuzzer).
+// VTK matches its keywords and types by their lower-cased start, so a count may hide in any
+// spelling (a FIELD array of type "int16" reads as int, "field f 2000000000" is 16 GB of array
+// pointers), and in a second SCALARS block (the information pass declares only the first one's
+// components, so the volume size limit does not see the second). It also crashes or leaks on
+// some blocks that do not read: the dataset's own field data (a word starting with "field"
+// before POINT_DATA) is then a null pointer it calls Delete() on (SEGV in ReadMeshSimple; found
+// by the fuzzer: "SPACING 0.5 1 2field" reads as the spacing 0.5 1 2 and the keyword "field",
+// whose array "2" has "POINT_DATA" where its tuples belong); it leaks a lookup table whose
+// colors do not read, and the array of a SCALARS, VECTORS, NORMALS, TENSORS,
+// TEXTURE_COORDINATES or GLOBAL_IDS block whose type is not numbers (string, variant). And it
+// reads a section that follows another (CELL_DATA after POINT_DATA, or the reverse) by a call
+// inside the other's: when the inner one stops at a block it cannot read, the outer one goes on
+// reading keywords from there.
+//
+// So the file is read first as VTK's reader reads it, with VTK's own parser (ReadString, Read,
+// ReadArray of a reader of its own): the keywords after DATASET STRUCTURED_POINTS, then the
+// attribute sections as vtkDataReader::ReadPointData and ReadCellData read them, each keyword by
+// its lower-cased start, each block by the words its helper reads, in that order, its arrays by
+// ReadArray. Every count VTK allocates from (components, values, arrays, colors, the length of
+// each binary string) is bounded by the file's size first: a value takes at least one byte (one
+// bit in a bit array), so a block may declare at most 8 x the file's bytes. A block that VTK
+// would not read is refused, with what it lacks: VTK would report an error, crash or leak on it.
+// Run after the information pass and the volume size limit (it allocates each array once).
+class LegacyWalk
 {
-  static const char* const types[] = { "bit", "unsigned_char", "char", "unsigned_short", "short",
-    "unsigned_int", "int", "unsigned_long", "long", "float", "double", "vtkIdType",
-    "vtktypeint64", "vtktypeuint64", "string", "utf8_string", "variant" };
-  return std::find_if(std::begin(types), std::end(types), [&](const char* t) {
-    return word == t;
-  }) != std::end(types);
-}
-
-void CheckLegacyCounts(const std::string& path)
-{
-  const long long fileBytes = vtkHybridSceneFiles::Size(path);
-  std::ifstream in(path, std::ios::binary);
-  const double bound = 8.0 * static_cast<double>(std::max(fileBytes, 0LL));
-  std::string line;
-  while (std::getline(in, line))
+public:
+  explicit LegacyWalk(const std::string& path)
+    : FileBytes(std::max(vtkHybridSceneFiles::Size(path), 0LL))
+    , Bound(8.0 * static_cast<double>(this->FileBytes))
   {
-    if (line.size() > 256 || line.empty())
+    this->Errors->Observe(this->Reader); // VTK's messages collected, not printed
+    this->Reader->SetFileName(path.c_str());
+  }
+  ~LegacyWalk() { this->Reader->CloseVTKFile(); } // OpenVTKFile sets the global locale
+
+  void Run(const std::string& path)
+  {
+    vtkDataReader* reader = this->Reader;
+    if (!reader->OpenVTKFile(path.c_str()) || !reader->ReadHeader(path.c_str()) ||
+      !this->Next() || !this->Is("dataset") || !this->Next() || !this->Is("structured_points"))
     {
-      continue; // data, not a section line
+      return; // VTK's reader says what is wrong
     }
-    const std::vector<std::string> w = Words(line);
-    double values = 0.0;
-    long long a = 0, b = 0;
-    if (w.size() == 2 && (w[0] == "POINT_DATA" || w[0] == "CELL_DATA") && IsInteger(w[1], a))
+    // The reader's output, for its numbers of points and cells, which POINT_DATA and CELL_DATA
+    // must repeat.
+    vtkNew<vtkStructuredPoints> geometry;
+    vtkIdType points = geometry->GetNumberOfPoints(), cells = 0;
+    bool dimensions = false;
+    while (this->Next())
     {
-      values = static_cast<double>(a);
-    }
-    else if (w.size() == 3 && w[0] == "LOOKUP_TABLE" && IsInteger(w[2], a))
-    {
-      values = 4.0 * static_cast<double>(a);
-    }
-    else if (w.size() == 4 && IsInteger(w[1], a) && IsInteger(w[2], b) && IsLegacyType(w[3]))
-    {
-      values = static_cast<double>(a) * static_cast<double>(b); // a FIELD array
-    }
-    else if (w.size() == 3 && w[0] == "FIELD" && IsInteger(w[2], a))
-    {
-      values = static_cast<double>(a);
-    }
-    if (values < 0.0)
-    {
-      throw Unreadable("its line \"" + line + "\" declares a negative count");
-    }
-    if (values > bound)
-    {
-      char count[64];
-      std::snprintf(count, sizeof(count), "%.0f", values);
-      throw Unreadable("its line \"" + line + "\" declares " + count +
-        " values, more than a file of " + Bytes(static_cast<double>(fileBytes)) + " can hold");
+      int read = 1;
+      if (this->Is("field"))
+      {
+        this->Field("its field data (" + Quoted(this->Given) + " after DATASET STRUCTURED_POINTS)");
+      }
+      else if (this->Is("extent") && !dimensions)
+      {
+        int extent[6];
+        for (int i = 0; i < 6 && read; ++i)
+        {
+          read = reader->Read(extent + i);
+        }
+        if (read)
+        {
+          geometry->SetExtent(extent);
+          points = geometry->GetNumberOfPoints();
+          cells = geometry->GetNumberOfCells();
+        }
+        dimensions = true;
+      }
+      else if (this->Is("dimensions"))
+      {
+        int dims[3];
+        for (int i = 0; i < 3 && read; ++i)
+        {
+          read = reader->Read(dims + i);
+        }
+        if (read)
+        {
+          // VTK's product of the three, wrapped as the machine wraps it.
+          points = static_cast<vtkIdType>(static_cast<vtkTypeUInt64>(dims[0]) *
+            static_cast<vtkTypeUInt64>(dims[1]) * static_cast<vtkTypeUInt64>(dims[2]));
+          geometry->SetDimensions(dims);
+          cells = geometry->GetNumberOfCells();
+        }
+        dimensions = true;
+      }
+      else if (this->Is("aspect_ratio") || this->Is("spacing") || this->Is("origin"))
+      {
+        double values[3];
+        for (int i = 0; i < 3 && read; ++i)
+        {
+          read = reader->Read(values + i);
+        }
+      }
+      else if (this->Is("point_data") || this->Is("cell_data"))
+      {
+        const bool pointData = this->Is("point_data");
+        vtkIdType count = 0;
+        if (reader->Read(&count) && count == (pointData ? points : cells))
+        {
+          this->Sections(pointData, count);
+        }
+        return; // else VTK's reader says that the count does not read or match
+      }
+      else
+      {
+        return; // a keyword VTK's reader refuses
+      }
+      if (!read)
+      {
+        return; // values VTK's reader refuses
+      }
     }
   }
-}
 
-// Legacy VTK: vtkStructuredPointsReader (VTK 9.1) reads the dataset's own field data (a word
-// starting with "field", in any case, where a keyword belongs after DATASET STRUCTURED_POINTS
-// and before POINT_DATA or CELL_DATA) with vtkDataReader::ReadFieldData, then calls Delete() on
-// what that returned without checking it. A block that does not read returns a null pointer,
-// and the reader crashes on it (SEGV in ReadMeshSimple): a header that is not a name and a
-// number of arrays, an unknown type, a bit array cut short, or an array whose counts are not
-// numbers (its type is then never read, and ReadArray gets whatever the buffer holds: stack
-// garbage, or the previous array's type). Found by the fuzzer: "SPACING 0.5 1 2field" reads as
-// the spacing 0.5 1 2, the number stopping at "field", which is then the keyword; its field
-// "ORIGIversionN" of 1 array has the array "2" of 3 components with "POINT_DATA" where its
-// tuples belong. The information pass skips such a block, so it is read here first: the
-// keywords walked with VTK's own parser, in the order and with the values its reader reads
-// them, each block as ReadFieldData reads it (the arrays by VTK's ReadArray, their counts
-// bounded as CheckLegacyCounts bounds those of whole lines, before it allocates them). A block
-// that does not read is refused; so are counts that are not numbers, whatever the buffer would
-// have made of them. The field data of POINT_DATA and CELL_DATA, which VTK checks, is left to it.
-void CheckLegacyDatasetFields(const std::string& path)
-{
-  vtkNew<vtkStructuredPointsReader> walker;
-  vtkNew<vtkHybridVolumeReaderErrors> errors; // VTK's messages collected, not printed
-  errors->Observe(walker);
-  walker->SetFileName(path.c_str());
-  struct Closer // OpenVTKFile sets the global locale, CloseVTKFile restores it
+private:
+  // VTK reads a section inside the one before (a recursion): sections beyond this many are
+  // refused. VTK's writer writes two (CELL_DATA, then POINT_DATA).
+  static constexpr int MaximumSections = 64;
+
+  vtkNew<vtkStructuredPointsReader> Reader;
+  vtkNew<vtkHybridVolumeReaderErrors> Errors;
+  const long long FileBytes;
+  const double Bound;    // at most this many values in a block
+  char Word[256];        // the last keyword read, lower-cased (VTK's: at most 255 characters)
+  std::string Given;     // that keyword as the file spells it
+  std::string LastBlock; // the last block a section read, for messages
+
+  static std::string Quoted(const std::string& text)
   {
-    vtkDataReader* Reader;
-    ~Closer() { this->Reader->CloseVTKFile(); }
-  } closer{ walker };
-  char word[256]; // as VTK's: ReadString reads at most 255 characters
-  std::string given; // the word as the file spells it
-  auto next = [&]() {
-    if (!walker->ReadString(word))
+    return vtkHybridSceneStrings::Quote(text.size() > 60 ? text.substr(0, 60) + "..." : text);
+  }
+
+  bool Next()
+  {
+    if (!this->Reader->ReadString(this->Word))
     {
       return false;
     }
-    given = word;
-    walker->LowerCase(word);
+    this->Given = this->Word;
+    this->Reader->LowerCase(this->Word);
     return true;
-  };
-  auto is = [&](const char* keyword) {
-    return std::strncmp(word, keyword, std::strlen(keyword)) == 0; // VTK's: a prefix
-  };
-  if (!walker->OpenVTKFile(path.c_str()) || !walker->ReadHeader(path.c_str()) || !next() ||
-    !is("dataset") || !next() || !is("structured_points"))
-  {
-    return; // VTK's reader says what is wrong
   }
-  const long long fileBytes = std::max(vtkHybridSceneFiles::Size(path), 0LL);
-  const double bound = 8.0 * static_cast<double>(fileBytes); // as in CheckLegacyCounts
-  auto quote = [](const std::string& text) {
-    return vtkHybridSceneStrings::Quote(text.size() > 60 ? text.substr(0, 60) + "..." : text);
-  };
-  bool dimensions = false;
-  while (next())
+
+  bool Is(const char* keyword) const
   {
-    int read = 1;
-    if (is("field"))
+    return std::strncmp(this->Word, keyword, std::strlen(keyword)) == 0; // VTK's: a prefix
+  }
+
+  bool Binary() const { return this->Reader->GetFileType() == VTK_BINARY; }
+
+  // Refuses a count of `count` `unit` of `each` values each that is negative or more than the
+  // file can hold.
+  void Require(const std::string& what, double count, const char* unit, double each = 1.0) const
+  {
+    if (count >= 0.0 && count * each <= this->Bound)
     {
-      const std::string field =
-        "its field data (" + quote(given) + " after DATASET STRUCTURED_POINTS)";
-      char fieldName[256];
-      int arrays = 0;
-      if (!walker->ReadString(fieldName) || !walker->Read(&arrays))
-      {
-        throw Unreadable(field + " does not start with a name and a number of arrays");
-      }
-      if (arrays < 0 || arrays > bound)
-      {
-        throw Unreadable(field + " declares " + std::to_string(arrays) + " arrays" +
-          (arrays < 0 ? std::string() :
-            ", more than a file of " + Bytes(static_cast<double>(fileBytes)) + " can hold"));
-      }
-      for (int i = 0; i < arrays; ++i)
-      {
-        char arrayName[256], type[256];
-        if (!walker->ReadString(arrayName))
-        {
-          throw Unreadable(field + " ends after " + std::to_string(i) + " of its " +
-            std::to_string(arrays) + " arrays");
-        }
-        if (std::strcmp(arrayName, "NULL_ARRAY") == 0)
-        {
-          continue;
-        }
-        const std::string array = field + ": its array " + quote(arrayName);
-        vtkIdType components = 0, tuples = 0;
-        if (!walker->Read(&components) || !walker->Read(&tuples) || !walker->ReadString(type))
-        {
-          throw Unreadable(
-            array + " is not followed by its numbers of components and tuples and its type");
-        }
-        const double values = static_cast<double>(components) * static_cast<double>(tuples);
-        if (components < 0 || tuples < 0)
-        {
-          throw Unreadable(array + " declares a negative count");
-        }
-        if (values > bound)
-        {
-          char count[64];
-          std::snprintf(count, sizeof(count), "%.0f", values);
-          throw Unreadable(array + " declares " + count + " values, more than a file of " +
-            Bytes(static_cast<double>(fileBytes)) + " can hold");
-        }
-        vtkAbstractArray* data = walker->ReadArray(type, tuples, components);
-        if (!data)
-        {
-          const std::string why = errors->Last(); // ReadArray's, just before it gave up
-          throw Unreadable(array + " of type " + quote(type) + " does not read" +
-            (why.empty() ? std::string() : " (" + why + ")"));
-        }
-        data->Delete();
-      }
+      return;
     }
-    else if (is("extent") && !dimensions)
+    char text[64];
+    std::snprintf(text, sizeof(text), "%.0f", count);
+    throw Unreadable(what + " declares " + text + " " + unit +
+      (count < 0.0 ? std::string()
+                   : ", more than a file of " + Bytes(static_cast<double>(this->FileBytes)) +
+            " can hold"));
+  }
+
+  // One array, read by VTK's ReadArray once its counts are bounded. `numbers`: the block keeps
+  // only numbers (a vtkDataArray; VTK leaks any other array there).
+  void Array(const std::string& what, const char* type, vtkIdType tuples, vtkIdType components,
+    bool numbers)
+  {
+    if (tuples < 0 || components < 0)
     {
-      int extent[6];
-      for (int i = 0; i < 6 && read; ++i)
-      {
-        read = walker->Read(extent + i);
-      }
-      dimensions = true;
+      throw Unreadable(what + " declares a negative count");
     }
-    else if (is("dimensions"))
+    this->Require(what, static_cast<double>(tuples) * static_cast<double>(components), "values");
+    this->Require(what, static_cast<double>(components), "components"); // of 0 tuples
+    const std::string lower = Lower(type);
+    if (this->Binary() &&
+      (lower.rfind("string", 0) == 0 || lower.rfind("utf8_string", 0) == 0))
     {
-      int dims[3];
-      for (int i = 0; i < 3 && read; ++i)
-      {
-        read = walker->Read(dims + i);
-      }
-      dimensions = true;
+      this->RequireStringLengths(what, lower[0] == 'u', tuples * components);
     }
-    else if (is("aspect_ratio") || is("spacing") || is("origin"))
+    vtkAbstractArray* data = this->Reader->ReadArray(type, tuples, components);
+    if (!data)
     {
-      double values[3];
-      for (int i = 0; i < 3 && read; ++i)
+      const std::string why = this->Errors->Last(); // ReadArray's, just before it gave up
+      throw Unreadable(what + " of type " + Quoted(type) + " does not read" +
+        (why.empty() ? std::string() : " (" + why + ")"));
+    }
+    const bool kept = !numbers || vtkDataArray::SafeDownCast(data);
+    data->Delete();
+    if (!kept)
+    {
+      throw Unreadable(what + " is of type " + Quoted(type) + ", not numbers");
+    }
+  }
+
+  // A binary string array: each string's length comes before it (1, 2, 4 or 8 bytes, the top two
+  // bits of the first byte say which, big endian, VTK's way: the 8 bytes of a utf8_string are
+  // swapped as 4), and ReadArray allocates that length before it reads the string. Each one must
+  // be within the file; the stream goes back to where ReadArray starts.
+  void RequireStringLengths(const std::string& what, bool utf8, vtkIdType values)
+  {
+    std::istream* in = this->Reader->GetIStream();
+    const std::istream::pos_type start = in->tellg();
+    char line[256];
+    in->getline(line, 256); // ReadArray's: the end of the header line
+    for (vtkIdType i = 0; i < values && *in && in->peek() != EOF; ++i)
+    {
+      const int header = static_cast<unsigned char>(in->peek()) >> 6;
+      vtkTypeUInt64 length = 0;
+      if (header == 3)
       {
-        read = walker->Read(values + i);
+        length = static_cast<unsigned char>(in->get()) & 0x3f;
       }
+      else if (header == 2)
+      {
+        vtkTypeUInt16 bytes = 0;
+        in->read(reinterpret_cast<char*>(&bytes), 2);
+        vtkByteSwap::Swap2BE(&bytes);
+        length = bytes & 0x3fff;
+      }
+      else if (header == 1)
+      {
+        vtkTypeUInt32 bytes = 0;
+        in->read(reinterpret_cast<char*>(&bytes), 4);
+        vtkByteSwap::Swap4BE(&bytes);
+        length = bytes & 0x3fffffff;
+      }
+      else
+      {
+        in->read(reinterpret_cast<char*>(&length), 8);
+        utf8 ? vtkByteSwap::Swap4BE(&length) : vtkByteSwap::Swap8BE(&length);
+      }
+      if (!*in)
+      {
+        // VTK would take the bytes its read did not fill as they are.
+        throw Unreadable(what + " ends inside the length of its string " + std::to_string(i));
+      }
+      const double left = static_cast<double>(this->FileBytes) - static_cast<double>(in->tellg());
+      if (static_cast<double>(length) > left)
+      {
+        char text[64];
+        std::snprintf(text, sizeof(text), "%.0f", static_cast<double>(length));
+        throw Unreadable(what + ": its string " + std::to_string(i) + " declares " + text +
+          " bytes, more than the rest of the file");
+      }
+      in->ignore(static_cast<std::streamsize>(length));
+    }
+    in->clear();
+    in->seekg(start);
+  }
+
+  // Field data, as vtkDataReader::ReadFieldData reads it.
+  void Field(const std::string& what)
+  {
+    vtkDataReader* reader = this->Reader;
+    char name[256];
+    int arrays = 0;
+    if (!reader->ReadString(name) || !reader->Read(&arrays))
+    {
+      throw Unreadable(what + " does not start with a name and a number of arrays");
+    }
+    this->Require(what, arrays, "arrays");
+    for (int i = 0; i < arrays; ++i)
+    {
+      char arrayName[256], type[256];
+      if (!reader->ReadString(arrayName))
+      {
+        throw Unreadable(what + " ends after " + std::to_string(i) + " of its " +
+          std::to_string(arrays) + " arrays");
+      }
+      if (std::strcmp(arrayName, "NULL_ARRAY") == 0)
+      {
+        continue;
+      }
+      const std::string array = what + ": its array " + Quoted(arrayName);
+      vtkIdType components = 0, tuples = 0;
+      if (!reader->Read(&components) || !reader->Read(&tuples) || !reader->ReadString(type))
+      {
+        throw Unreadable(
+          array + " is not followed by its numbers of components and tuples and its type");
+      }
+      this->Array(array, type, tuples, components, false);
+    }
+  }
+
+  // A lookup table, as vtkDataReader::ReadLutData reads it: 4 values a color. Returns its label.
+  std::string LookupTable(const std::string& block, const std::string& in)
+  {
+    vtkDataReader* reader = this->Reader;
+    char name[256];
+    int colors = 0;
+    if (!reader->ReadString(name) || !reader->Read(&colors))
+    {
+      throw Unreadable(block + in + " does not start with a name and a number of colors");
+    }
+    const std::string table = block + " " + Quoted(name) + in;
+    this->Require(table, colors, "colors", 4.0);
+    bool read = true;
+    if (this->Binary())
+    {
+      std::istream* stream = reader->GetIStream();
+      char line[256];
+      stream->getline(line, 256);
+      std::vector<char> rgba(4 * static_cast<size_t>(colors));
+      stream->read(rgba.data(), static_cast<std::streamsize>(rgba.size()));
+      read = !stream->eof();
     }
     else
     {
-      return; // POINT_DATA, CELL_DATA, or a keyword VTK's reader refuses
+      float value;
+      for (int i = 0; i < 4 * colors && read; ++i)
+      {
+        read = reader->Read(&value);
+      }
     }
     if (!read)
     {
-      return; // values VTK's reader refuses
+      throw Unreadable(table + " holds fewer than its " + std::to_string(colors) + " colors");
+    }
+    return block + " " + Quoted(name);
+  }
+
+  // The attribute sections, from the first one's first keyword: `count` points or cells. VTK
+  // reads the other section inside this one, from where this one stands, so a keyword of the
+  // other section switches to it.
+  void Sections(bool pointData, vtkIdType count)
+  {
+    vtkDataReader* reader = this->Reader;
+    for (int sections = 1;; ++sections)
+    {
+      const std::string section = pointData ? "POINT_DATA" : "CELL_DATA";
+      const std::string in = " in " + section;
+      if (count < 0)
+      {
+        throw Unreadable("its " + section + " declares " + std::to_string(count) +
+          (pointData ? " points" : " cells"));
+      }
+      if (sections > MaximumSections)
+      {
+        throw Unreadable("its POINT_DATA and CELL_DATA sections follow each other more than " +
+          std::to_string(MaximumSections) + " times");
+      }
+      this->LastBlock.clear();
+      bool switched = false;
+      while (!switched && this->Next())
+      {
+        const std::string block = "its " + Quoted(this->Given) + " block";
+        std::string label = block; // with the block's name once read
+        char name[256], type[256];
+        auto header = [&](const char* words) {
+          return Unreadable(block + in + " does not start with " + words);
+        };
+        if (this->Is("scalars"))
+        {
+          char key[256];
+          if (!reader->ReadString(name) || !reader->ReadString(type) || !reader->ReadString(key))
+          {
+            throw header("a name, a type and LOOKUP_TABLE with a name");
+          }
+          int components = 1;
+          if (std::strcmp(reader->LowerCase(key), "lookup_table") != 0)
+          {
+            components = std::atoi(key); // VTK's: "3x" is 3
+            if (components < 1 || !reader->ReadString(key))
+            {
+              throw header("a name, a type, a number of components and LOOKUP_TABLE with a name");
+            }
+          }
+          if (std::strcmp(reader->LowerCase(key), "lookup_table") != 0 ||
+            !reader->ReadString(key))
+          {
+            throw header("a name, a type and LOOKUP_TABLE with a name");
+          }
+          label = block + " " + Quoted(name);
+          this->Array(label + in, type, count, components, true);
+        }
+        else if (this->Is("vectors") || this->Is("normals") || this->Is("tensors") ||
+          this->Is("global_ids") || this->Is("pedigree_ids") ||
+          (pointData && this->Is("edge_flags")))
+        {
+          if (!reader->ReadString(name) || !reader->ReadString(type))
+          {
+            throw header("a name and a type");
+          }
+          int components = 1;
+          if (this->Is("vectors") || this->Is("normals"))
+          {
+            components = 3;
+          }
+          else if (this->Is("tensors"))
+          {
+            components = this->Is("tensors6") ? 6 : 9; // symmetric, or 3 x 3
+          }
+          label = block + " " + Quoted(name);
+          this->Array(label + in, type, count, components,
+            !this->Is("pedigree_ids") && !this->Is("edge_flags"));
+        }
+        else if (this->Is("texture_coordinates"))
+        {
+          int dimension = 0;
+          if (!reader->ReadString(name) || !reader->Read(&dimension) ||
+            !reader->ReadString(type))
+          {
+            throw header("a name, a dimension and a type");
+          }
+          label = block + " " + Quoted(name);
+          if (dimension < 1 || dimension > 3)
+          {
+            throw Unreadable(label + in + " has the dimension " + std::to_string(dimension) +
+              ", not 1, 2 or 3");
+          }
+          this->Array(label + in, type, count, dimension, true);
+        }
+        else if (this->Is("color_scalars"))
+        {
+          int components = 0;
+          if (!reader->ReadString(name) || !reader->Read(&components))
+          {
+            throw header("a name and a number of components");
+          }
+          // Bytes in a binary file, floats in an ASCII one (copied into bytes).
+          char bytes[] = "unsigned_char", floats[] = "float";
+          label = block + " " + Quoted(name);
+          this->Array(label + in, this->Binary() ? bytes : floats, count, components, true);
+        }
+        else if (this->Is("lookup_table"))
+        {
+          label = this->LookupTable(block, in);
+        }
+        else if (this->Is("field"))
+        {
+          label = "its field data (" + Quoted(this->Given) + in + ")";
+          this->Field(label);
+        }
+        else if (this->Is(pointData ? "cell_data" : "point_data"))
+        {
+          if (!reader->Read(&count))
+          {
+            throw Unreadable("its " + Quoted(this->Given) + in + " is not followed by a number of " +
+              (pointData ? "cells" : "points"));
+          }
+          pointData = !pointData;
+          switched = true;
+        }
+        else
+        {
+          throw Unreadable("its " + section + " holds " + Quoted(this->Given) +
+            (this->LastBlock.empty() ? std::string() : " after " + this->LastBlock) +
+            ", where an attribute belongs");
+        }
+        this->LastBlock = label;
+      }
+      if (!switched)
+      {
+        return; // the end of the file
+      }
     }
   }
-}
+};
 
-void CheckLegacyHeader(const std::string& path)
+void CheckLegacyData(const std::string& path, double)
 {
-  CheckLegacyCounts(path); // first: the walk below reads the FIELD arrays it bounds
-  CheckLegacyDatasetFields(path);
+  LegacyWalk(path).Run(path);
 }
 
 // VTK XML: a binary or appended array starts with a header of sizes (one word: the bytes;
@@ -1460,7 +1721,7 @@ const std::vector<VolumeFormat>& Formats()
     { "MetaImage", { ".mhd", ".mha" }, OpenMetaImage, nullptr, CheckMetaImageHeader, nullptr, false },
     { "NIfTI", { ".nii", ".nii.gz" }, OpenNIfTI, NIfTIRescale, CheckNIfTIHeader, nullptr, false },
     { "NRRD", { ".nrrd", ".nhdr" }, OpenNrrd, nullptr, CheckNrrdHeader, nullptr, false },
-    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, CheckLegacyHeader, nullptr, false },
+    { "legacy VTK structured points", { ".vtk" }, OpenStructuredPoints, nullptr, nullptr, CheckLegacyData, false },
     { "DICOM series", {}, OpenDICOMSeries, DICOMRescale, nullptr, nullptr, true },
   };
   return formats;
@@ -1528,7 +1789,7 @@ vtkSmartPointer<vtkImageData> ReadFormat(const VolumeFormat& format, const std::
     reader, maximumBytes, maximumBytes == vtkHybridVolumeReader::GetDefaultMaximumVolumeBytes());
   if (format.CheckData)
   {
-    // XML: the arrays' own headers, at most what the extent declares.
+    // XML: the arrays' own headers, at most what the extent declares; legacy: the blocks' counts.
     format.CheckData(path, declared >= 0.0 ? declared : static_cast<double>(maximumBytes));
   }
   try

@@ -10,16 +10,22 @@
 #include "hybridSceneTestData.h"
 
 #include "vtkBitArray.h"
+#include "vtkCellData.h"
 #include "vtkDataArray.h"
 #include "vtkDoubleArray.h"
 #include "vtkFieldData.h"
+#include "vtkFloatArray.h"
+#include "vtkIdTypeArray.h"
 #include "vtkImageData.h"
+#include "vtkIntArray.h"
+#include "vtkLookupTable.h"
 #include "vtkMatrix3x3.h"
 #include "vtkNIFTIImageWriter.h"
 #include "vtkNew.h"
 #include "vtkPointData.h"
 #include "vtkStringArray.h"
 #include "vtkStructuredPointsWriter.h"
+#include "vtkUnsignedCharArray.h"
 
 #include <cstdint>
 #include <cstring>
@@ -615,9 +621,9 @@ void TestFuzzerFindings(const std::string& dir)
                                 "SCALARS d float 1\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n"
                                 "FIELD f 1\nbig 1000000 1000000 float\n0\n");
   const long long size = static_cast<long long>(fs::file_size(dir + "/field.vtk"));
-  ExpectError(dir + "/field.vtk", cannot + "/field.vtk: its line \"big 1000000 1000000 float\" "
-      "declares 1000000000000 values, more than a file of " + std::to_string(size) +
-      " bytes can hold");
+  ExpectError(dir + "/field.vtk", cannot + "/field.vtk: its field data (\"FIELD\" in POINT_DATA): "
+      "its array \"big\" declares 1000000000000 values, more than a file of " +
+      std::to_string(size) + " bytes can hold");
 
   // vtkStructuredPointsReader crashed (a null pointer) on field data of the dataset (before
   // POINT_DATA) that did not read. Found by the fuzzer (corpus/volume/crash-legacy-dataset-
@@ -711,6 +717,156 @@ void TestFuzzerFindings(const std::string& dir)
       vtkDataArray* time = image->GetFieldData()->GetArray("TIME");
       CHECK(time && Near(time->GetComponent(0, 0), 1.5));
     }
+  }
+
+  // The attribute sections (POINT_DATA, CELL_DATA) are read first the same way, block by block as
+  // VTK's ReadPointData and ReadCellData read them, and every count VTK allocates from is bounded,
+  // however it is spelled. Found by reading VTK (corpus/volume/*-legacy-*.vtk): a FIELD
+  // array's type read by its start ("int16" is int: 4 TB), a FIELD header in lower case (2 * 10^9
+  // array pointers), a second SCALARS block (10^8 components: the information pass declares only
+  // the first block's, so the volume size limit does not apply).
+  const std::string points = "# vtk DataFile Version 3.0\nx\nASCII\nDATASET STRUCTURED_POINTS\n"
+                             "DIMENSIONS 2 2 2\nSPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 8\n"
+                             "SCALARS d float 1\nLOOKUP_TABLE default\n1 2 3 4 5 6 7 8\n";
+  auto expectTooMany = [&](const std::string& name, const std::string& text,
+                         const std::string& what) {
+    WriteText(dir + "/" + name, text);
+    ExpectError(dir + "/" + name, cannot + "/" + name + ": " + what + ", more than a file of " +
+        std::to_string(static_cast<long long>(fs::file_size(dir + "/" + name))) +
+        " bytes can hold");
+  };
+  expectTooMany("pd_int16.vtk", points + "FIELD f 1\nbig 1000000 1000000 int16\n0\n",
+    "its field data (\"FIELD\" in POINT_DATA): its array \"big\" declares 1000000000000 values");
+  expectTooMany("pd_lower_field.vtk", points + "field f 2000000000\n0\n",
+    "its field data (\"field\" in POINT_DATA) declares 2000000000 arrays");
+  expectTooMany("pd_two_scalars.vtk",
+    points + "SCALARS e float 100000000\nLOOKUP_TABLE default\n0\n",
+    "its \"SCALARS\" block \"e\" in POINT_DATA declares 800000000 values");
+  // The other counts: a lookup table's colors, a CELL_DATA inside POINT_DATA (VTK takes its count
+  // as it stands), color scalars' components, vectors' tuples of 3, a field array's components.
+  expectTooMany("pd_lut.vtk", points + "lookup_table t 1000000000\n",
+    "its \"lookup_table\" block \"t\" in POINT_DATA declares 1000000000 colors");
+  expectTooMany("pd_cells.vtk",
+    points + "cell_data 100000000\nScalars c float\nLOOKUP_TABLE default\n0\n",
+    "its \"Scalars\" block \"c\" in CELL_DATA declares 100000000 values");
+  expectTooMany("pd_colors.vtk", points + "COLOR_SCALARS c 100000000\n0\n",
+    "its \"COLOR_SCALARS\" block \"c\" in POINT_DATA declares 800000000 values");
+  expectTooMany("pd_vectors.vtk",
+    points + "CELL_DATA 1\nPOINT_DATA 1000\nvectors v float\n0\n",
+    "its \"vectors\" block \"v\" in POINT_DATA declares 3000 values");
+  expectTooMany("pd_components.vtk", points + "FIELD f 1\nnone 1000000000 0 float\n",
+    "its field data (\"FIELD\" in POINT_DATA): its array \"none\" declares 1000000000 components");
+  // A binary string's length, which ReadArray allocates before it reads the string (2^61 bytes).
+  const std::string binaryPoints = "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET "
+    "STRUCTURED_POINTS\nDIMENSIONS 2 2 2\nSPACING 1 1 1\nORIGIN 0 0 0\nPOINT_DATA 8\n"
+    "SCALARS d unsigned_char\nLOOKUP_TABLE default\n" + std::string("\0\1\2\3\4\5\6\7\n", 9);
+  WriteText(dir + "/pd_string.vtk", binaryPoints + "FIELD f 1\nnames 1 1 string\n" +
+      std::string("\x20\0\0\0\0\0\0\0abc\n", 12));
+  ExpectError(dir + "/pd_string.vtk", cannot + "/pd_string.vtk: its field data (\"FIELD\" in "
+      "POINT_DATA): its array \"names\": its string 0 declares 2305843009213693952 bytes, more "
+      "than the rest of the file");
+  // Blocks that VTK does not read are refused: it leaks a lookup table whose colors do not read,
+  // and the string array of a SCALARS block; and when a CELL_DATA inside POINT_DATA stops at a
+  // block it cannot read, ReadPointData goes on reading keywords from there (here a SCALARS block
+  // of 1000 components).
+  WriteText(dir + "/pd_lut_short.vtk", points + "LOOKUP_TABLE t 2\n0 0 0 1 1 1 1\n");
+  ExpectError(dir + "/pd_lut_short.vtk", cannot + "/pd_lut_short.vtk: its \"LOOKUP_TABLE\" block "
+      "\"t\" in POINT_DATA holds fewer than its 2 colors");
+  WriteText(dir + "/pd_string_scalars.vtk", points + "SCALARS s string\nLOOKUP_TABLE default\n"
+      "a\nb\nc\nd\ne\nf\ng\nh\n");
+  ExpectError(dir + "/pd_string_scalars.vtk", cannot + "/pd_string_scalars.vtk: its \"SCALARS\" "
+      "block \"s\" in POINT_DATA is of type \"string\", not numbers");
+  WriteText(dir + "/pd_cells_stop.vtk", points + "CELL_DATA 1\nSCALARS c float\nLOOKUP_TABLE "
+      "default\n0\nbad\nSCALARS e float 1000\nLOOKUP_TABLE default\n0\n");
+  ExpectError(dir + "/pd_cells_stop.vtk", cannot + "/pd_cells_stop.vtk: its CELL_DATA holds "
+      "\"bad\" after its \"SCALARS\" block \"c\", where an attribute belongs");
+  // VTK reads each section inside the one before: 60,000 of them (a 750 KB file) overflow its
+  // stack.
+  std::string sections = points;
+  for (int i = 0; i < 40; ++i)
+  {
+    sections += "CELL_DATA 1\nPOINT_DATA 8\n";
+  }
+  WriteText(dir + "/pd_sections.vtk", sections);
+  ExpectError(dir + "/pd_sections.vtk", cannot + "/pd_sections.vtk: its POINT_DATA and CELL_DATA "
+      "sections follow each other more than 64 times");
+
+  // Every attribute block VTK's writer writes reads (ASCII and binary): cell data first (color
+  // scalars, field data), then point data (scalars with a lookup table, vectors, normals, texture
+  // coordinates, tensors, global and pedigree ids, field data).
+  for (const bool binary : { false, true })
+  {
+    vtkSmartPointer<vtkImageData> sphere = MakeSphere();
+    const vtkIdType count = sphere->GetNumberOfPoints();
+    vtkNew<vtkLookupTable> table;
+    table->SetNumberOfTableValues(4);
+    table->Build();
+    sphere->GetPointData()->GetScalars()->SetLookupTable(table);
+    auto add = [&](vtkDataArray* array, const char* name, int components, int attribute) {
+      array->SetName(name);
+      array->SetNumberOfComponents(components);
+      array->SetNumberOfTuples(count);
+      for (vtkIdType i = 0; i < count * components; ++i)
+      {
+        array->SetVariantValue(i, static_cast<double>(i % 7));
+      }
+      if (attribute >= 0)
+      {
+        sphere->GetPointData()->SetAttribute(array, attribute);
+      }
+      else
+      {
+        sphere->GetPointData()->AddArray(array);
+      }
+    };
+    vtkNew<vtkFloatArray> vectors, normals, coordinates, tensors;
+    vtkNew<vtkIdTypeArray> ids;
+    vtkNew<vtkIntArray> extra;
+    add(vectors, "velocity", 3, vtkDataSetAttributes::VECTORS);
+    add(normals, "normals", 3, vtkDataSetAttributes::NORMALS);
+    add(coordinates, "uv", 2, vtkDataSetAttributes::TCOORDS);
+    add(tensors, "stress", 9, vtkDataSetAttributes::TENSORS);
+    add(ids, "ids", 1, vtkDataSetAttributes::GLOBALIDS);
+    add(extra, "extra", 2, -1);
+    vtkNew<vtkStringArray> pedigree;
+    pedigree->SetName("pedigree");
+    for (vtkIdType i = 0; i < count; ++i)
+    {
+      pedigree->InsertNextValue(i % 3 ? "point" : "");
+    }
+    sphere->GetPointData()->SetPedigreeIds(pedigree);
+    vtkNew<vtkUnsignedCharArray> colors;
+    colors->SetName("colors");
+    colors->SetNumberOfComponents(4);
+    colors->SetNumberOfTuples(sphere->GetNumberOfCells());
+    colors->FillValue(200);
+    sphere->GetCellData()->SetScalars(colors);
+    vtkNew<vtkDoubleArray> weights;
+    weights->SetName("weights");
+    weights->SetNumberOfTuples(sphere->GetNumberOfCells());
+    weights->FillValue(0.25);
+    sphere->GetCellData()->AddArray(weights);
+    const std::string name = binary ? "attributes_binary.vtk" : "attributes_ascii.vtk";
+    vtkNew<vtkStructuredPointsWriter> w;
+    w->SetInputData(sphere);
+    w->SetFileName((dir + "/" + name).c_str());
+    w->SetFileType(binary ? VTK_BINARY : VTK_ASCII);
+    w->Write();
+    const std::string text = ReadText(dir + "/" + name);
+    for (const char* block : { "CELL_DATA 3375\nCOLOR_SCALARS colors 4\n", "FIELD FieldData 1\n",
+           "POINT_DATA 4096\nSCALARS density float\nLOOKUP_TABLE lookup_table\n",
+           "LOOKUP_TABLE lookup_table 4\n", "VECTORS velocity float\n", "NORMALS normals float\n",
+           "TEXTURE_COORDINATES uv 2 float\n", "TENSORS stress float\n", "GLOBAL_IDS ids vtkIdType\n",
+           "PEDIGREE_IDS pedigree string\n", "extra 2 4096 int\n" })
+    {
+      if (text.find(block) == std::string::npos)
+      {
+        std::cerr << name << ": the writer wrote no \"" << block << "\"\n";
+        ++Failures;
+      }
+    }
+    const double origin[3] = { 1.0, 2.0, 3.0 };
+    ExpectSphere(dir, name, "legacy VTK structured points", origin);
   }
 }
 } // namespace
