@@ -915,7 +915,7 @@ bool vtkHybridRayCastPasses::WriteResolvedTile(
     return false;
   }
   this->SlabTexture->Bind();
-  win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1); // VTK's value; RGBA float rows need no more
   glTexSubImage2D(GL_TEXTURE_2D, 0, tile.X0, tile.Y0, tile.Width, tile.Height, GL_RGBA, GL_FLOAT,
     rgba.data());
   return this->CheckGLErrors("CPU colour upload");
