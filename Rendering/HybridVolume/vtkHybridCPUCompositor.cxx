@@ -18,10 +18,11 @@ vtkHybridCPUCompositor::~vtkHybridCPUCompositor() = default;
 
 namespace
 {
-// 1 - exp(-x) without cancellation for small x (the shaders' hybridAlpha).
+// 1 - exp(-x) without cancellation for small x (what the shaders' hybridAlpha does with a series,
+// GLSL having no expm1).
 double Alpha(double x)
 {
-  return x < 1.0e-3 ? x * (1.0 - 0.5 * x * (1.0 - x / 3.0)) : -std::expm1(-x);
+  return -std::expm1(-x);
 }
 }
 

@@ -102,6 +102,22 @@ double StatisticNumber(vtkHybridVolumeRayCastMapper* m, const std::string& key)
   return at == std::string::npos ? -1.0 : std::atof(j.c_str() + at + key.size() + 4);
 }
 
+// Renders up to `tries` frames with `m` until one's statistics are `wanted` (the governor may
+// explore other stages in some frames); that frame's image, or an empty one.
+std::vector<float> RenderUntil(Scene& scene, vtkHybridVolumeRayCastMapper* m, int tries,
+  const std::function<bool(const std::string&)>& wanted)
+{
+  for (int k = 0; k < tries; ++k)
+  {
+    std::vector<float> img = scene.Render(m);
+    if (wanted(m->GetFrameStatisticsJSON()))
+    {
+      return img;
+    }
+  }
+  return std::vector<float>();
+}
+
 struct Case
 {
   Scene S;
@@ -1319,17 +1335,9 @@ int ImageSampleDistance()
   // interpolates (one linear-filtered fetch) or filters those: the same images.
   m->AdaptiveStagesOn();
   auto resolvedFrame = [&]() {
-    std::vector<float> img;
-    for (int k = 0; k < 12; ++k)
-    {
-      img = c.S.Render(m);
-      const std::string j = m->GetFrameStatisticsJSON();
-      if (j.find("\"resolved_state\"") != std::string::npos)
-      {
-        return img;
-      }
-    }
-    return std::vector<float>();
+    return RenderUntil(c.S, m, 12, [](const std::string& j) {
+      return j.find("\"resolved_state\"") != std::string::npos;
+    });
   };
   m->SetImageSampleDistance(1.0);
   c.S.Window->SetSize(32, 32);
@@ -1417,16 +1425,9 @@ int CPUCompositing()
   // A frame that ran the wanted pass (the governor may explore a split for a few frames) and,
   // with trim 0 or 1, trimmed its spans or not.
   auto frameWith = [&](const char* pass, int trim = -1) {
-    std::vector<float> img;
-    for (int k = 0; k < 24; ++k)
-    {
-      img = c.S.Render(m);
-      if (RanPass(m->GetFrameStatisticsJSON(), pass) && (trim < 0 || trimmed() == (trim == 1)))
-      {
-        return img;
-      }
-    }
-    return std::vector<float>();
+    return RenderUntil(c.S, m, 24, [&](const std::string& j) {
+      return RanPass(j, pass) && (trim < 0 || trimmed() == (trim == 1));
+    });
   };
   auto stageReason = [&]() {
     const std::string j = m->GetFrameStatisticsJSON();
