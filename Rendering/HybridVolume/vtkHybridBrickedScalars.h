@@ -54,12 +54,73 @@ public:
   /// The normalized scalar at index-space point q, interpolated trilinearly.
   float Linear(const double q[3]) const
   {
-    return this->WithVoxels([&](const auto* v) { return this->LinearOf(v, q); });
+    const float qf[3] = { static_cast<float>(q[0]), static_cast<float>(q[1]),
+      static_cast<float>(q[2]) };
+    return this->WithVoxels([&](const auto* v) { return this->LinearOf(v, qf); });
   }
   /// The normalized scalar of the voxel nearest to index-space point q.
   float Nearest(const double q[3]) const
   {
-    return this->WithVoxels([&](const auto* v) { return this->NearestOf(v, q); });
+    const float qf[3] = { static_cast<float>(q[0]), static_cast<float>(q[1]),
+      static_cast<float>(q[2]) };
+    return this->WithVoxels([&](const auto* v) { return this->NearestOf(v, qf); });
+  }
+
+  /**
+   * f(the voxels as the type they are stored in: const uint8_t*, const uint16_t* or const
+   * float*), for loops that sample many points: they call LinearOf or NearestOf with that
+   * pointer and pay the type's dispatch once, not per sample. Returns f's float.
+   */
+  template <typename F>
+  float WithVoxels(F&& f) const
+  {
+    switch (this->Bytes)
+    {
+      case 1:
+        return f(static_cast<const uint8_t*>(this->Voxels));
+      case 2:
+        return f(static_cast<const uint16_t*>(this->Voxels));
+      default:
+        return f(static_cast<const float*>(this->Voxels));
+    }
+  }
+
+  /// Linear() with the voxels of WithVoxels.
+  template <typename T>
+  float LinearOf(const T* v, const float q[3]) const
+  {
+    int i[3], b[3];
+    float t[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const float c = std::min(std::max(q[a], 0.0f), this->Last[a]);
+      i[a] = std::min(static_cast<int>(c), this->LastCell[a]);
+      t[a] = c - static_cast<float>(i[a]);
+      b[a] = i[a] / BrickCells;
+    }
+    const T* p = v + this->Offset(i, b);
+    const float a00 = p[0] + t[0] * (float(p[1]) - float(p[0]));
+    const float a10 = p[Edge] + t[0] * (float(p[Edge + 1]) - float(p[Edge]));
+    const float a01 = p[Edge * Edge] + t[0] * (float(p[Edge * Edge + 1]) - float(p[Edge * Edge]));
+    const float a11 = p[Edge * Edge + Edge] +
+      t[0] * (float(p[Edge * Edge + Edge + 1]) - float(p[Edge * Edge + Edge]));
+    const float b0 = a00 + t[1] * (a10 - a00);
+    const float b1 = a01 + t[1] * (a11 - a01);
+    return (b0 + t[2] * (b1 - b0)) * this->Scale;
+  }
+
+  /// Nearest() with the voxels of WithVoxels.
+  template <typename T>
+  float NearestOf(const T* v, const float q[3]) const
+  {
+    int i[3], b[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const float c = std::min(std::max(q[a], 0.0f), this->Last[a]);
+      i[a] = static_cast<int>(c + 0.5f);
+      b[a] = std::min(i[a] / BrickCells, this->Bricks[a] - 1);
+    }
+    return static_cast<float>(v[this->Offset(i, b)]) * this->Scale;
   }
 
 protected:
@@ -77,57 +138,6 @@ protected:
       (static_cast<size_t>(b[2]) * this->Bricks[1] + b[1]) * this->Bricks[0] + b[0];
     return brick * BrickVoxels + (i[0] - BrickCells * b[0]) +
       Edge * ((i[1] - BrickCells * b[1]) + Edge * (i[2] - BrickCells * b[2]));
-  }
-
-  // f(the voxels as the type they are stored in).
-  template <typename F>
-  float WithVoxels(F&& f) const
-  {
-    switch (this->Bytes)
-    {
-      case 1:
-        return f(static_cast<const uint8_t*>(this->Voxels));
-      case 2:
-        return f(static_cast<const uint16_t*>(this->Voxels));
-      default:
-        return f(static_cast<const float*>(this->Voxels));
-    }
-  }
-
-  template <typename T>
-  float LinearOf(const T* v, const double q[3]) const
-  {
-    int i[3], b[3];
-    float t[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const float c = std::min(std::max(static_cast<float>(q[a]), 0.0f), this->Last[a]);
-      i[a] = std::min(static_cast<int>(c), this->LastCell[a]);
-      t[a] = c - static_cast<float>(i[a]);
-      b[a] = i[a] / BrickCells;
-    }
-    const T* p = v + this->Offset(i, b);
-    const float a00 = p[0] + t[0] * (float(p[1]) - float(p[0]));
-    const float a10 = p[Edge] + t[0] * (float(p[Edge + 1]) - float(p[Edge]));
-    const float a01 = p[Edge * Edge] + t[0] * (float(p[Edge * Edge + 1]) - float(p[Edge * Edge]));
-    const float a11 = p[Edge * Edge + Edge] +
-      t[0] * (float(p[Edge * Edge + Edge + 1]) - float(p[Edge * Edge + Edge]));
-    const float b0 = a00 + t[1] * (a10 - a00);
-    const float b1 = a01 + t[1] * (a11 - a01);
-    return (b0 + t[2] * (b1 - b0)) * this->Scale;
-  }
-
-  template <typename T>
-  float NearestOf(const T* v, const double q[3]) const
-  {
-    int i[3], b[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const float c = std::min(std::max(static_cast<float>(q[a]), 0.0f), this->Last[a]);
-      i[a] = static_cast<int>(c + 0.5f);
-      b[a] = std::min(i[a] / BrickCells, this->Bricks[a] - 1);
-    }
-    return static_cast<float>(v[this->Offset(i, b)]) * this->Scale;
   }
 
   std::vector<uint8_t> Storage; // bricks, each BrickVoxels voxels of Bytes bytes

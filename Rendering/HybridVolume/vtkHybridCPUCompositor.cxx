@@ -18,11 +18,75 @@ vtkHybridCPUCompositor::~vtkHybridCPUCompositor() = default;
 
 namespace
 {
-// 1 - exp(-x) without cancellation for small x (what the shaders' hybridAlpha does with a series,
-// GLSL having no expm1).
-double Alpha(double x)
+// What a ray accumulates: premultiplied colour and optical depth (sums in double).
+struct RaySums
 {
-  return -std::expm1(-x);
+  double R = 0.0, G = 0.0, B = 0.0, Tau = 0.0;
+};
+
+// One ray's segments (vtkHybridRayGenerator::PixelSegments) composited front to back into
+// `sums`; returns the samples taken. Instantiated per voxel type, interpolation and cropping,
+// so that the per-sample loop has no dispatch: sample k of a segment at start + k step (in
+// float, as the shader's texture coordinates), the nearest table entry, alpha = 1 - exp(-x)
+// without cancellation (expm1), stop at the termination depth.
+template <typename T, bool Linear, bool Crop>
+double MarchRay(const vtkHybridBrickedScalars* sampler, const T* voxels,
+  const vtkHybridTransferFunctionTable* table, const vtkHybridRayGenerator* gen,
+  const std::vector<float>& segments, double maxSteps, double termination, RaySums& sums)
+{
+  double samples = 0.0, transmittance = 1.0, left = maxSteps;
+  for (size_t sg = 0; sg + 7 < segments.size() && left > 0.0 && sums.Tau < termination; sg += 8)
+  {
+    const float* seg = &segments[sg];
+    const int n = static_cast<int>(std::min(static_cast<double>(seg[3]), left));
+    left -= n;
+    const double ds = seg[7];
+    for (int k = 0; k < n; ++k)
+    {
+      ++samples;
+      const float fk = static_cast<float>(k);
+      const float q[3] = { seg[0] + fk * seg[4], seg[1] + fk * seg[5], seg[2] + fk * seg[6] };
+      if (Crop && !gen->InsideCropping(q))
+      {
+        continue;
+      }
+      const float s = Linear ? sampler->LinearOf(voxels, q) : sampler->NearestOf(voxels, q);
+      const float* tf = table->EntryAt(s);
+      const double xs = tf[3] * ds;
+      if (xs > 0.0)
+      {
+        const double alpha = -std::expm1(-xs);
+        const double w = transmittance * alpha;
+        sums.R += w * tf[0];
+        sums.G += w * tf[1];
+        sums.B += w * tf[2];
+        transmittance *= 1.0 - alpha;
+        sums.Tau += xs;
+        if (sums.Tau >= termination)
+        {
+          return samples;
+        }
+      }
+    }
+  }
+  return samples;
+}
+
+// MarchRay for the interpolation and cropping of this frame.
+template <typename T>
+double MarchRayOf(bool linear, bool crop, const vtkHybridBrickedScalars* sampler, const T* voxels,
+  const vtkHybridTransferFunctionTable* table, const vtkHybridRayGenerator* gen,
+  const std::vector<float>& segments, double maxSteps, double termination, RaySums& sums)
+{
+  if (linear)
+  {
+    return crop
+      ? MarchRay<T, true, true>(sampler, voxels, table, gen, segments, maxSteps, termination, sums)
+      : MarchRay<T, true, false>(sampler, voxels, table, gen, segments, maxSteps, termination, sums);
+  }
+  return crop
+    ? MarchRay<T, false, true>(sampler, voxels, table, gen, segments, maxSteps, termination, sums)
+    : MarchRay<T, false, false>(sampler, voxels, table, gen, segments, maxSteps, termination, sums);
 }
 }
 
@@ -44,6 +108,7 @@ double vtkHybridCPUCompositor::Composite(const vtkHybridRayTile& tile, std::vect
   const vtkHybridTransferFunctionTable* table = this->Table;
   const vtkHybridRayGenerator* gen = this->Generator;
   const bool linear = this->LinearInterpolation;
+  const bool crop = gen->GetCroppingEnabled();
   const double termination = this->TerminationDepth;
   const double maxSteps = this->MaximumSteps;
   std::atomic<double> total(0.0);
@@ -63,51 +128,19 @@ double vtkHybridCPUCompositor::Composite(const vtkHybridRayTile& tile, std::vect
         }
         segments.clear();
         gen->PixelSegments(tile, tile.X0 + x, py, segments);
-        double r = 0.0, g = 0.0, bl = 0.0, tau = 0.0, transmittance = 1.0;
-        double left = maxSteps;
-        for (size_t sg = 0; sg + 7 < segments.size() && left > 0.0 && tau < termination; sg += 8)
-        {
-          const float* seg = &segments[sg];
-          const int n = static_cast<int>(std::min(static_cast<double>(seg[3]), left));
-          left -= n;
-          const double ds = seg[7];
-          for (int k = 0; k < n; ++k)
-          {
-            ++samples;
-            const double q[3] = { seg[0] + static_cast<double>(k) * seg[4],
-              seg[1] + static_cast<double>(k) * seg[5], seg[2] + static_cast<double>(k) * seg[6] };
-            const float qf[3] = { static_cast<float>(q[0]), static_cast<float>(q[1]),
-              static_cast<float>(q[2]) };
-            if (!gen->InsideCropping(qf))
-            {
-              continue;
-            }
-            const float s = linear ? sampler->Linear(q) : sampler->Nearest(q);
-            const float* tf = table->EntryAt(s);
-            const double xs = tf[3] * ds;
-            if (xs > 0.0)
-            {
-              const double alpha = Alpha(xs);
-              const double w = transmittance * alpha;
-              r += w * tf[0];
-              g += w * tf[1];
-              bl += w * tf[2];
-              transmittance *= 1.0 - alpha;
-              tau += xs;
-              if (tau >= termination)
-              {
-                break;
-              }
-            }
-          }
-        }
-        if (tau > 0.0)
+        RaySums sums;
+        sampler->WithVoxels([&](const auto* voxels) {
+          samples += MarchRayOf(
+            linear, crop, sampler, voxels, table, gen, segments, maxSteps, termination, sums);
+          return 0.0f;
+        });
+        if (sums.Tau > 0.0)
         {
           float* out = &rgba[4 * (static_cast<size_t>(y) * tile.Width + x)];
-          out[0] = static_cast<float>(r);
-          out[1] = static_cast<float>(g);
-          out[2] = static_cast<float>(bl);
-          out[3] = static_cast<float>(Alpha(tau));
+          out[0] = static_cast<float>(sums.R);
+          out[1] = static_cast<float>(sums.G);
+          out[2] = static_cast<float>(sums.B);
+          out[3] = static_cast<float>(-std::expm1(-sums.Tau));
         }
       }
     }

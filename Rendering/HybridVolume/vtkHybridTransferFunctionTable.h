@@ -83,8 +83,8 @@ public:
   /// picks it.
   const float* EntryAt(float sn) const
   {
-    const int i = std::min(static_cast<int>(std::floor(this->TexelCoordinate(sn) + 0.5f)),
-      this->Size - 1);
+    // (TexelCoordinate is clamped to [0, Size - 1]: truncation is floor there.)
+    const int i = std::min(static_cast<int>(this->TexelCoordinate(sn) + 0.5f), this->Size - 1);
     return &this->Table[4 * static_cast<size_t>(i)];
   }
 
