@@ -206,10 +206,14 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     // Software rasterizers filter float textures faster than normalized 16-bit ones, and there
     // CPU compositing starts on: a coarse ray grid's frame cost less composited on the CPU in
     // about 4 of 5 of the benchmark's scenes and settings (the governor measures the slab pass
-    // as the alternative).
+    // as the alternative). Span trimming starts off there: its DDA per span cost llvmpipe more
+    // than the steps it saved in most of the benchmark's scenes (brainsmall opaque at 1 / 4 / 8
+    // voxels 13.7 / 7.2 / 6.9 ms trimmed, 11.6 / 4.4 / 3.4 ms not; the CT 53 / 23 against 43 /
+    // 20; only the frog's labels gained, 5-10 % at 1-2 voxels), and the governor measures it.
     const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(this->RendererName);
     this->Volume->SetGPUFloat(software);
     this->Governor->SetInitialChoice(this->CPUKnob, software);
+    this->Governor->SetInitialChoice(this->TrimmingKnob, !software);
   }
   if (this->GetNumberOfInputConnections(0) > 0)
   {

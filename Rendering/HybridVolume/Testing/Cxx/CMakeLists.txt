@@ -3,7 +3,7 @@
 # likewise.
 set(_hybrid_cases composite nearest mip minip average additive shading gradient-opacity
   scalar-types parallel inside cropping clipping geometry transforms multi-resize extremes
-  bad-input balance windows pending-gl-error limits shader-source preintegration reconstruction-filter image-sample-distance cpu-compositing prediction-nonmonotonic
+  bad-input balance windows pending-gl-error limits shader-source preintegration reconstruction-filter image-sample-distance cpu-compositing initial-choices prediction-nonmonotonic
   nearest-boundaries)
 foreach (_case IN LISTS _hybrid_cases)
   hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-${_case}

@@ -1535,6 +1535,37 @@ int CPUCompositing()
   return 0;
 }
 
+// The stage governor's starting arms follow the GL renderer (each is measured later): on a
+// software rasterizer span trimming starts off and CPU compositing on, on a GPU the reverse.
+int InitialChoices()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.9, 64))
+    return 125;
+  vtkHybridVolumeRayCastMapper* m = c.Hybrid;
+  m->SetVerifyPrediction(false);
+  m->AdaptiveStagesOn();
+  c.S.Render(m);
+  const char* gl = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(gl ? gl : "");
+  std::cout << "GL renderer " << (gl ? gl : "(none)") << (software ? ": software\n" : "\n");
+  auto ran = [&](const char* stage) {
+    const std::string j = m->GetFrameStatisticsJSON();
+    const std::string key = std::string("\"") + stage + "\": {\"eligible\": true, \"ran\": ";
+    const size_t at = j.find(key);
+    return at == std::string::npos ? -1 : j.compare(at + key.size(), 4, "true") == 0 ? 1 : 0;
+  };
+  const int trim = ran("span_trimming");
+  Check(trim >= 0, "a ray per pixel: span trimming applies");
+  Check(trim == (software ? 0 : 1), "span trimming starts off on a software rasterizer, on elsewhere");
+  m->SetImageSampleDistance(2.0);
+  c.S.Render(m);
+  const int cpu = ran("cpu_compositing");
+  Check(cpu >= 0, "a ray every 2 pixels: CPU compositing applies");
+  Check(cpu == (software ? 1 : 0), "CPU compositing starts on on a software rasterizer, off elsewhere");
+  return 0;
+}
+
 int main(int argc, char* argv[])
 {
   const std::string which = argc > 1 ? argv[1] : "composite";
@@ -1550,6 +1581,7 @@ int main(int argc, char* argv[])
   else if (which == "reconstruction-filter") rc = ReconstructionFilter();
   else if (which == "image-sample-distance") rc = ImageSampleDistance();
   else if (which == "cpu-compositing") rc = CPUCompositing();
+  else if (which == "initial-choices") rc = InitialChoices();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
   else if (which == "minip") rc = Blend(vtkVolumeMapper::MINIMUM_INTENSITY_BLEND, "minip");
   // Average IP depends on the sample count (VTK averages opacity-weighted samples); the hybrid
