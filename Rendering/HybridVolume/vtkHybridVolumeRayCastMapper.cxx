@@ -84,6 +84,7 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool CanTrim = false;
   bool CanSplit = false, Split = true;
   bool CanCPU = false, CPU = false; // the CPU composites this frame's rays (CPUCompositing)
+  bool NoOverlap = false; // the overlap stages (split at N, tiling) are left out (see ChooseStages)
   bool NeedsComposite = false; // the filter or a coarser ray grid: the composite pass has work
   int SlabSteps = 128; // N of this frame
   bool Holes = false;
@@ -211,6 +212,7 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     // voxels 13.7 / 7.2 / 6.9 ms trimmed, 11.6 / 4.4 / 3.4 ms not; the CT 53 / 23 against 43 /
     // 20; only the frog's labels gained, 5-10 % at 1-2 voxels), and the governor measures it.
     const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(this->RendererName);
+    this->SoftwareRenderer = software;
     this->Volume->SetGPUFloat(software);
     this->Governor->SetInitialChoice(this->CPUKnob, software);
     this->Governor->SetInitialChoice(this->TrimmingKnob, !software);
@@ -594,7 +596,16 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   // Splitting the rays at N (the slab, then hole filling) is what lets the CPU predict while
   // the GPU works; in one pass every ray is done in the slab.
   f.CanSplit = true;
-  const bool split = !this->AdaptiveStages || this->Governor->GetChoice(this->SplitKnob);
+  // The split and tiling are there to overlap the CPU's work (ray determination of the next
+  // tile, hole prediction) with the GPU's. Where the GL renderer runs on the CPU's own cores
+  // there is nothing to overlap with: the governor measured both to cost more than they save
+  // in every scene and setting of the benchmark on llvmpipe (a tiled frame there 1.5-2x the
+  // frame in one tile), so with AdaptiveStages it leaves them out instead of spending frames
+  // on exploring them (they stay off; AdaptiveStages off or the settings of a forced
+  // configuration still run them).
+  f.NoOverlap = this->AdaptiveStages && this->SoftwareRenderer;
+  const bool split =
+    !this->AdaptiveStages || (!f.NoOverlap && this->Governor->GetChoice(this->SplitKnob));
   f.CanPredict = this->HolePrediction && composite && !f.Features.GradientOpacity && canSaturate &&
     split;
   const int rw = f.Rect[2] - f.Rect[0], rh = f.Rect[3] - f.Rect[1];
@@ -628,9 +639,9 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   f.CanTrim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1;
   std::vector<bool> eligible(this->Governor->GetNumberOfKnobs(), false);
   eligible[this->PredictionKnob] = f.CanPredict;
-  eligible[this->TilingKnob] = f.CanTile;
+  eligible[this->TilingKnob] = f.CanTile && !f.NoOverlap;
   eligible[this->TrimmingKnob] = f.CanTrim;
-  eligible[this->SplitKnob] = f.CanSplit;
+  eligible[this->SplitKnob] = f.CanSplit && !f.NoOverlap;
   eligible[this->CPUKnob] = f.CanCPU && this->CPUCompositing == CPU_COMPOSITING_AUTOMATIC;
   std::vector<bool> arms = eligible;
   if (this->AdaptiveStages)
@@ -1000,7 +1011,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   vtkHybridFrameStatistics& st = f.St;
   const bool adaptive = this->AdaptiveStages;
   auto stage = [&](const char* name, int knob, bool eligible, bool ran, double cost,
-                 bool forced = false) {
+                 bool forced = false, bool leftOut = false) {
     vtkHybridFrameStatistics::Stage s;
     s.Name = name;
     s.Eligible = eligible;
@@ -1011,6 +1022,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
     s.Explorations = this->Governor->GetNumberOfExplorations(knob);
     s.Reason = !eligible ? "does_not_apply"
       : !adaptive || forced ? (ran ? "always_on" : "off")
+      : leftOut          ? "software_rasterizer"
       : s.Exploring      ? "measuring"
       : ran              ? "pays_off"
                          : "costs_more_than_it_saves";
@@ -1018,9 +1030,9 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   };
   stage("hole_prediction", this->PredictionKnob, f.CanPredict, f.Predict,
     f.Predict ? st.HolePredictionMs : 0.0);
-  stage("tiling", this->TilingKnob, f.CanTile, f.Tile, -1.0);
+  stage("tiling", this->TilingKnob, f.CanTile, f.Tile, -1.0, false, f.NoOverlap);
   stage("span_trimming", this->TrimmingKnob, f.CanTrim, f.Features.Trim, -1.0);
-  stage("slab_split", this->SplitKnob, f.CanSplit, f.Split, -1.0);
+  stage("slab_split", this->SplitKnob, f.CanSplit, f.Split, -1.0, false, f.NoOverlap);
   stage("cpu_compositing", this->CPUKnob, f.CanCPU, f.CPU, f.CPU ? st.CPUCompositingMs : 0.0,
     this->CPUCompositing == CPU_COMPOSITING_ALWAYS);
   for (const vtkHybridShaderFeatures& g : this->Passes->GetSlabFeaturesUsed())

@@ -79,7 +79,7 @@ public:
   /**
    * Edge of the square image tiles, in pixels. Default 64. With AdaptiveStages on, the mapper
    * may render the volume's screen rectangle as one tile instead, when tiling measurably does
-   * not pay (no CPU/GPU overlap to win, as on a software rasterizer).
+   * not pay; on a software rasterizer (no CPU/GPU overlap to win) it always does.
    */
   vtkSetClampMacro(TileSize, int, 8, 4096);
   vtkGetMacro(TileSize, int);
@@ -90,8 +90,11 @@ public:
    * Decide per frame, from measured frame costs, whether the rays are split at SlabSteps (a
    * slab pass, then hole filling) or done in one pass, and whether hole prediction, tiling and
    * span trimming run (see vtkHybridStageGovernor): each is kept only while it makes frames
-   * cheaper. Off: the rays are split at SlabSteps, and each stage runs whenever it applies
-   * (HolePrediction, TileSize). Default on.
+   * cheaper. Where the GL renderer is a software rasterizer (Mesa's llvmpipe), on the CPU's
+   * own cores, the split (and with it hole prediction) and tiling, which exist to overlap CPU
+   * and GPU work, are left out without being explored (statistics reason
+   * "software_rasterizer"). Off: the rays are split at SlabSteps, and each stage runs whenever
+   * it applies (HolePrediction, TileSize). Default on.
    */
   vtkSetMacro(AdaptiveStages, bool);
   vtkGetMacro(AdaptiveStages, bool);
@@ -454,6 +457,7 @@ protected:
   long long FrameCount = 0;
   std::string SceneKey; // what, when it changes, makes the governor explore again
   std::string RendererName; // the GL renderer (set at the first frame)
+  bool SoftwareRenderer = false; // RendererName runs on the CPU's own cores (llvmpipe, ...)
   std::string LastLimitWarning;
 
   // AutoBalance state: the hill climb steps on the measured cost of frames rendered with the

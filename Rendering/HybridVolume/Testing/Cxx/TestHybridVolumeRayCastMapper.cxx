@@ -1334,9 +1334,16 @@ int ImageSampleDistance()
   // has its tiles write their final colours into the state, and the composite pass
   // interpolates (one linear-filtered fetch) or filters those: the same images.
   m->AdaptiveStagesOn();
-  auto resolvedFrame = [&]() {
-    return RenderUntil(c.S, m, 12, [](const std::string& j) {
-      return j.find("\"resolved_state\"") != std::string::npos;
+  // Whether a frame trimmed its spans (the governor explores that; trimmed spans take other
+  // sample positions, and with jitter other samples).
+  auto trimmedIn = [](const std::string& j) {
+    return j.find("\"span_trimming\": {\"eligible\": true, \"ran\": true") != std::string::npos;
+  };
+  // A resolved one-pass frame; with trim 0 or 1, one that trimmed its spans or not.
+  auto resolvedFrame = [&](int trim = -1) {
+    return RenderUntil(c.S, m, 24, [&](const std::string& j) {
+      return j.find("\"resolved_state\"") != std::string::npos &&
+        (trim < 0 || trimmedIn(j) == (trim == 1));
     });
   };
   m->SetImageSampleDistance(1.0);
@@ -1355,9 +1362,10 @@ int ImageSampleDistance()
   m->SetImageSampleDistance(1.0);
   m->UseJitteringOn(); // the filter jitters; the unfiltered reference must take the same samples
   const std::vector<float> unfiltered = c.S.Render(m);
+  const int unfilteredTrim = trimmedIn(m->GetFrameStatisticsJSON()) ? 1 : 0;
   m->SetReconstructionFilterToFixed();
   m->SetReconstructionFilterWeight(0.25);
-  const std::vector<float> filtered = resolvedFrame();
+  const std::vector<float> filtered = resolvedFrame(unfilteredTrim);
   Check(!filtered.empty() && MaxAbs(filtered, Filtered(unfiltered, 64, 64, 0.25)) < 2.5 / 255.0,
     "one pass, filtered: the filter of the unfiltered image");
   m->UseJitteringOff();
@@ -1536,7 +1544,8 @@ int CPUCompositing()
 }
 
 // The stage governor's starting arms follow the GL renderer (each is measured later): on a
-// software rasterizer span trimming starts off and CPU compositing on, on a GPU the reverse.
+// software rasterizer span trimming starts off and CPU compositing on, on a GPU the reverse;
+// on a software rasterizer the stages that overlap CPU and GPU work are left out.
 int InitialChoices()
 {
   Case c;
@@ -1563,6 +1572,39 @@ int InitialChoices()
   const int cpu = ran("cpu_compositing");
   Check(cpu >= 0, "a ray every 2 pixels: CPU compositing applies");
   Check(cpu == (software ? 1 : 0), "CPU compositing starts on on a software rasterizer, off elsewhere");
+  // The overlap stages (the split at N, with it hole prediction, and tiling) are left out on a
+  // software rasterizer, never explored; elsewhere the governor measures them.
+  m->SetImageSampleDistance(1.0);
+  m->SetTileSize(16);
+  auto reason = [&](const char* stage) {
+    const std::string j = m->GetFrameStatisticsJSON();
+    const size_t at = j.find(std::string("\"") + stage + "\": {");
+    const size_t r = j.find("\"reason\": \"", at);
+    return at == std::string::npos || r == std::string::npos
+      ? std::string()
+      : j.substr(r + 11, j.find('"', r + 11) - r - 11);
+  };
+  bool leftOut = true, neverRan = true;
+  for (int k = 0; k < 30; ++k)
+  {
+    c.S.Render(m);
+    for (const char* stage : { "tiling", "slab_split" })
+    {
+      leftOut = leftOut && reason(stage) == "software_rasterizer";
+      neverRan = neverRan && ran(stage) == 0;
+    }
+    neverRan = neverRan && !RanPass(m->GetFrameStatisticsJSON(), "hole_filling") &&
+      !RanPass(m->GetFrameStatisticsJSON(), "hole_prediction");
+  }
+  if (software)
+  {
+    Check(leftOut && neverRan, "software rasterizer: split, prediction and tiling left out");
+  }
+  else
+  {
+    Check(reason("tiling") != "software_rasterizer" && reason("slab_split") != "software_rasterizer",
+      "GPU: split and tiling measured");
+  }
   return 0;
 }
 
