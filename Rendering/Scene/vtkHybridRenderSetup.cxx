@@ -77,7 +77,29 @@ vtkVolumeMapper* vtkHybridRenderSetup::NewMapper(const char* name, vtkHybridScen
   vtkVolumeMapper* mapper = vtkHybridRenderSetup::NewMapper(
     name, scene->GetSampleDistance(), scene->GetSlabSteps(), scene->GetJitter());
   scene->ConfigureMapper(mapper);
+  vtkHybridRenderSetup::ConfigureImageSampling(mapper, scene->GetImageSampleDistance());
   return mapper;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRenderSetup::ConfigureImageSampling(
+  vtkVolumeMapper* mapper, double imageSampleDistance)
+{
+  const double d = imageSampleDistance >= 1.0 ? imageSampleDistance : 1.0; // also NaN
+  if (auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(mapper))
+  {
+    hybrid->SetImageSampleDistance(d);
+  }
+  else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
+  {
+    gpu->SetImageSampleDistance(static_cast<float>(d));
+  }
+  else if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(mapper))
+  {
+    cpu->SetImageSampleDistance(static_cast<float>(d));
+    cpu->SetMinimumImageSampleDistance(static_cast<float>(d));
+    cpu->SetMaximumImageSampleDistance(static_cast<float>(d));
+  }
 }
 
 //------------------------------------------------------------------------------

@@ -86,6 +86,14 @@ public:
     vtkVolumeMapper* mapper, double sampleDistance, int slabSteps, bool jitter);
 
   /**
+   * Rays every `imageSampleDistance` pixels (fewer rays than pixels, interpolated), fixed:
+   * ImageSampleDistance of the hybrid mapper and vtkGPUVolumeRayCastMapper, and of
+   * vtkFixedPointVolumeRayCastMapper with its minimum and maximum (so that it does not adapt
+   * it). Values below 1 are taken as 1. Other mappers are left as they are.
+   */
+  static void ConfigureImageSampling(vtkVolumeMapper* mapper, double imageSampleDistance);
+
+  /**
    * A new reference integrator for the scene seen by `camera` (the scene's camera when nullptr:
    * vtkHybridScene::ConfigureCamera): input, volume property, volume matrix, image size,
    * background, blend mode and sample distance of the scene. nullptr when the scene holds no

@@ -505,6 +505,7 @@ void vtkHybridScene::Clear()
   this->SampleDistance = defaults.SampleDistance;
   this->SlabSteps = defaults.SlabSteps;
   this->Jitter = defaults.Jitter;
+  this->ImageSampleDistance = defaults.ImageSampleDistance;
   std::fill(this->CameraPosition, this->CameraPosition + 3, 0.0);
   this->CameraPosition[1] = -1.0;
   std::fill(this->CameraFocalPoint, this->CameraFocalPoint + 3, 0.0);
@@ -608,6 +609,7 @@ int vtkHybridScene::Load(const std::string& text, const std::string& baseDir)
     this->SampleDistance = spec.SampleDistance;
     this->SlabSteps = spec.SlabSteps;
     this->Jitter = spec.Jitter;
+    this->ImageSampleDistance = spec.ImageSampleDistance;
 
     // 4. The camera, its defaults resolved against the volume's world bounds.
     double bounds[6];
@@ -787,6 +789,7 @@ void vtkHybridScene::ConfigureMapper(vtkVolumeMapper* mapper)
   {
     vtkHybridRenderSetup::ConfigureSampling(
       mapper, this->SampleDistance, this->SlabSteps, this->Jitter);
+    vtkHybridRenderSetup::ConfigureImageSampling(mapper, this->ImageSampleDistance);
   }
 }
 
@@ -866,6 +869,7 @@ void vtkHybridScene::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "SlabSteps: " << this->SlabSteps << "\n";
   os << indent << "Jitter: " << (this->Jitter ? "true" : "false") << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
   os << indent;
   vector3("CameraPosition", this->CameraPosition);
   os << indent;

@@ -196,11 +196,13 @@ public:
   ///@{
   /**
    * Sampling: sample distance in world units (default 0.5), the hybrid mapper's slab steps N
-   * (default 16), jittering of the ray start (default false).
+   * (default 16), jittering of the ray start (default false), the image sample distance
+   * (pixels between rays, every mapper's ImageSampleDistance; default 1, a ray per pixel).
    */
   double GetSampleDistance() { return this->SampleDistance; }
   int GetSlabSteps() { return this->SlabSteps; }
   bool GetJitter() { return this->Jitter; }
+  double GetImageSampleDistance() { return this->ImageSampleDistance; }
   ///@}
 
   ///@{
@@ -237,9 +239,10 @@ public:
    * Input data and blend mode of any vtkVolumeMapper. For vtkGPUVolumeRayCastMapper and
    * vtkFixedPointVolumeRayCastMapper also the scene's sampling
    * (vtkHybridRenderSetup::ConfigureSampling: AutoAdjustSampleDistances off, SampleDistance,
-   * ImageSampleDistance 1, ...; UseJittering = jitter on the GPU mapper). Other mappers (the
-   * hybrid mapper) get input and blend mode only: their sampling (N, AutoBalance, ...) is the
-   * program's choice; vtkHybridRenderSetup::NewMapper(name, scene) sets it from the scene.
+   * ...; UseJittering = jitter on the GPU mapper; then ConfigureImageSampling with the scene's
+   * image sample distance). Other mappers (the hybrid mapper) get input and blend mode only:
+   * their sampling (N, AutoBalance, ...) is the program's choice;
+   * vtkHybridRenderSetup::NewMapper(name, scene) sets it from the scene.
    */
   void ConfigureMapper(vtkVolumeMapper* mapper);
 
@@ -276,6 +279,7 @@ protected:
   double SampleDistance;
   int SlabSteps;
   bool Jitter;
+  double ImageSampleDistance;
   double CameraPosition[3];
   double CameraFocalPoint[3];
   double CameraViewUp[3];

@@ -69,6 +69,7 @@ struct vtkHybridSceneDescription
   double SampleDistance = 0.5;
   int SlabSteps = 16;
   bool Jitter = false;
+  double ImageSampleDistance = 1.0; // pixels between rays, in [1, 32]
 
   // "volume_matrix", row-major; HasMatrix false: absent or null (identity).
   bool HasMatrix = false;

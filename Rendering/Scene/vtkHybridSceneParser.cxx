@@ -573,7 +573,8 @@ void ParseImage(const Json& image, vtkHybridSceneDescription& spec)
 void ParseSampling(const Json& sampling, vtkHybridSceneDescription& spec)
 {
   RequireObject(sampling, "sampling");
-  CheckKeys(sampling, "sampling", { "sample_distance", "slab_steps", "jitter" });
+  CheckKeys(
+    sampling, "sampling", { "sample_distance", "slab_steps", "jitter", "image_sample_distance" });
   if (const Json* v = Find(sampling, "sample_distance"))
   {
     spec.SampleDistance = GetNumber(*v, "sampling.sample_distance", "a number > 0", Positive);
@@ -585,6 +586,12 @@ void ParseSampling(const Json& sampling, vtkHybridSceneDescription& spec)
   if (const Json* v = Find(sampling, "jitter"))
   {
     spec.Jitter = GetBool(*v, "sampling.jitter");
+  }
+  if (const Json* v = Find(sampling, "image_sample_distance"))
+  {
+    // (VTK's mappers clamp theirs to [0.1, 100]; fewer rays than one every 32 pixels is no image.)
+    spec.ImageSampleDistance = GetNumber(*v, "sampling.image_sample_distance",
+      "a number in [1, 32]", [](double x) { return x >= 1.0 && x <= 32.0; });
   }
 }
 

@@ -369,6 +369,7 @@ class Display:
         self.Mapper = _scene.vtkHybridRenderSetup.NewMapper(mapper, sample_distance, slab_steps, False)
         if self.Mapper is None:
             raise HybridVRError("mapper %r is not available in this build" % mapper)
+        self._image_sample_distance = 1.0
         self.Mapper.SetInputData(volume.Image)
         self.Property = _default_property(volume)
         self.Actor = vtkVolume()
@@ -406,6 +407,17 @@ class Display:
     def SetSampleDistance(self, distance):
         _scene.vtkHybridRenderSetup.ConfigureSampling(
             self.Mapper, _positive("sample_distance", distance), self._slab_steps(), False)
+        _scene.vtkHybridRenderSetup.ConfigureImageSampling(self.Mapper, self._image_sample_distance)
+
+    def SetImageSampleDistance(self, pixels):
+        """A ray every `pixels` pixels (1 to 32; 1: a ray per pixel), the image interpolated
+        between them: every mapper's ImageSampleDistance, fixed (VTK's fixed-point mapper does not
+        adapt it). Fewer rays make a faster, blurrier frame."""
+        value = _finite("image_sample_distance", pixels)
+        if not 1.0 <= value <= 32.0:
+            raise ValueError("image_sample_distance must be in [1, 32], got %r" % (pixels,))
+        self._image_sample_distance = value
+        _scene.vtkHybridRenderSetup.ConfigureImageSampling(self.Mapper, value)
 
     def _slab_steps(self):
         return self.Mapper.GetSlabSteps() if hasattr(self.Mapper, "GetSlabSteps") else 32

@@ -796,6 +796,7 @@ Json Statistics(const Options& options, vtkHybridScene* scene, const WindowInfo&
   stats["sample_distance"] = scene->GetSampleDistance();
   stats["sample_distance_used"] = SampleDistanceUsed(scene, frame);
   stats["slab_steps"] = stats.contains("slab_steps") ? stats["slab_steps"] : Json(scene->GetSlabSteps());
+  stats["image_sample_distance"] = scene->GetImageSampleDistance();
   stats["camera"] = frame.CameraUsed;
   stats["hybridvr_version"] = HYBRIDVR_VERSION;
   stats["vtk_version"] = vtkVersion::GetVTKVersion();

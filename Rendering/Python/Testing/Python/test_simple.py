@@ -184,6 +184,17 @@ def test_show_and_bad_transfer_functions(files, view):
         with pytest.raises(ValueError, match=message):
             hs.Show(volume, **kwargs)
         assert hs.GetDisplay(volume) is display  # the volume is still shown as it was
+    # Fewer rays than pixels, kept when the sample distance changes; bad values change nothing.
+    display.SetImageSampleDistance(2.5)
+    assert display.Mapper.GetImageSampleDistance() == 2.5
+    display.SetSampleDistance(1.5)
+    assert display.Mapper.GetImageSampleDistance() == 2.5
+    for bad, message in [(0.5, r"in \[1, 32\]"), (33, r"in \[1, 32\]"), ("x", "a number"),
+                         (float("nan"), "finite")]:
+        with pytest.raises(ValueError, match=message):
+            display.SetImageSampleDistance(bad)
+        assert display.Mapper.GetImageSampleDistance() == 2.5
+    display.SetImageSampleDistance(1)
     for name in hs.Presets():
         hs.ApplyPreset(name)
     hs.SetTransferFunction(opacity=[[0, 0], [1000, 0.5]], color=[[0, 1, 0, 0], [1000, 1, 1, 0]])

@@ -15,6 +15,7 @@
 #include "vtkRenderWindow.h"
 #include "vtkVolumeProperty.h"
 
+#include <cmath>
 #include <string>
 
 namespace
@@ -87,6 +88,15 @@ void TestSampling()
   CHECK(vtkHybridRenderSetup::NewMapper("fast", 0.5, 16, false) == nullptr);
   CHECK(vtkHybridRenderSetup::NewMapper(nullptr, 0.5, 16, false) == nullptr);
   vtkHybridRenderSetup::ConfigureSampling(nullptr, 0.5, 16, false); // nothing to configure
+  vtkHybridRenderSetup::ConfigureImageSampling(nullptr, 2.0);
+  // Below 1 (or not a number) is a ray per pixel.
+  if (gpu)
+  {
+    vtkHybridRenderSetup::ConfigureImageSampling(gpu, 0.25);
+    CHECK(gpu->GetImageSampleDistance() == 1.0f);
+    vtkHybridRenderSetup::ConfigureImageSampling(gpu, std::nan(""));
+    CHECK(gpu->GetImageSampleDistance() == 1.0f);
+  }
 }
 
 // From a scene: the scene's sampling, input and blend mode, on every mapper; the reference
@@ -96,7 +106,8 @@ void TestFromScene(const std::string& dir)
   vtkNew<vtkHybridScene> scene;
   const std::string json = R"({"volume": {"file": "sphere.vti"}, "blend_mode": "mip",
     "image": {"width": 40, "height": 30, "background": [0.1, 0.2, 0.3]},
-    "sampling": {"sample_distance": 0.375, "slab_steps": 5, "jitter": true}})";
+    "sampling": {"sample_distance": 0.375, "slab_steps": 5, "jitter": true,
+                 "image_sample_distance": 3}})";
   if (!scene->LoadString(json.c_str(), dir.c_str()))
   {
     std::cerr << "scene: " << scene->GetErrorMessage() << "\n";
@@ -117,14 +128,18 @@ void TestFromScene(const std::string& dir)
     if (auto* hybrid = vtkHybridVolumeRayCastMapper::SafeDownCast(mapper))
     {
       CHECK(hybrid->GetSampleDistance() == 0.375 && hybrid->GetSlabSteps() == 5 && hybrid->GetUseJittering());
+      CHECK(hybrid->GetImageSampleDistance() == 3.0);
     }
     else if (auto* gpu = vtkGPUVolumeRayCastMapper::SafeDownCast(mapper))
     {
       CHECK(gpu->GetSampleDistance() == 0.375f && gpu->GetUseJittering() == 1);
+      CHECK(gpu->GetImageSampleDistance() == 3.0f);
     }
     else if (auto* cpu = vtkFixedPointVolumeRayCastMapper::SafeDownCast(mapper))
     {
       CHECK(cpu->GetSampleDistance() == 0.375f);
+      CHECK(cpu->GetImageSampleDistance() == 3.0f && cpu->GetMinimumImageSampleDistance() == 3.0f &&
+        cpu->GetMaximumImageSampleDistance() == 3.0f);
     }
     else
     {

@@ -94,6 +94,7 @@ void TestDefaults(const std::string& dir)
   CHECK(scene->GetSampleDistance() == 0.5);
   CHECK(scene->GetSlabSteps() == 16);
   CHECK(!scene->GetJitter());
+  CHECK(scene->GetImageSampleDistance() == 1.0);
   CHECK(scene->GetVolumeMatrix() == nullptr);
   CHECK(scene->GetBlendMode() == vtkVolumeMapper::COMPOSITE_BLEND);
   CHECK(std::string(scene->GetBlendModeName()) == "composite");
@@ -172,7 +173,7 @@ void TestEveryKey(const std::string& dir)
     "camera": {"position": [0, -50, 0], "focal_point": [1, 2, 3], "view_up": [0, 0, 2],
                "view_angle": 45, "parallel_projection": true, "parallel_scale": 7},
     "image": {"width": 64, "height": 32, "background": [0.1, 0.2, 0.3]},
-    "sampling": {"sample_distance": 0.25, "slab_steps": 8, "jitter": true},
+    "sampling": {"sample_distance": 0.25, "slab_steps": 8, "jitter": true, "image_sample_distance": 2.5},
     "volume_matrix": [[2, 0, 0, 1], [0, 1, 0, 2], [0, 0, 1, 3], [0, 0, 0, 1]]
   })";
   vtkNew<vtkHybridScene> scene;
@@ -202,6 +203,7 @@ void TestEveryKey(const std::string& dir)
   CHECK(scene->GetImageWidth() == 64 && scene->GetImageHeight() == 32);
   CHECK(Near(scene->GetBackground()[1], 0.2));
   CHECK(Near(scene->GetSampleDistance(), 0.25) && scene->GetSlabSteps() == 8 && scene->GetJitter());
+  CHECK(scene->GetImageSampleDistance() == 2.5);
   vtkMatrix4x4* m = scene->GetVolumeMatrix();
   CHECK(m && Near(m->GetElement(0, 0), 2.0) && Near(m->GetElement(0, 3), 1.0) &&
     Near(m->GetElement(2, 3), 3.0));
@@ -380,6 +382,11 @@ void TestErrors(const std::string& dir)
     "\"sampling.slab_steps\" must be an integer in [1, inf), got 0");
   ExpectError(Scene("sphere.vti", R"("sampling": {"jitter": "yes"})"), dir,
     "\"sampling.jitter\" must be true or false, got \"yes\"");
+  for (const char* bad : { "0.5", "33", "\"2\"", "null" })
+  {
+    ExpectError(Scene("sphere.vti", std::string(R"("sampling": {"image_sample_distance": )") + bad + "}"),
+      dir, "\"sampling.image_sample_distance\" must be a number in [1, 32], got " + std::string(bad));
+  }
   ExpectError(Scene("sphere.vti", R"("transfer_function": {"unit_distance": 0})"), dir,
     "\"transfer_function.unit_distance\" must be a number > 0, got 0");
   ExpectError(Scene("sphere.vti", R"("transfer_function": {"interpolation": "cubic"})"), dir,
