@@ -599,7 +599,7 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
   // The split and tiling are there to overlap the CPU's work (ray determination of the next
   // tile, hole prediction) with the GPU's. Where the GL renderer runs on the CPU's own cores
   // there is nothing to overlap with: the governor measured both to cost more than they save
-  // in every scene and setting of the benchmark on llvmpipe (a tiled frame there 1.5-2x the
+  // in every scene and setting of the benchmark on llvmpipe (a tiled frame there 2-3x the
   // frame in one tile), so with AdaptiveStages it leaves them out instead of spending frames
   // on exploring them (they stay off; AdaptiveStages off or the settings of a forced
   // configuration still run them).
