@@ -51,6 +51,24 @@ bool RanPass(const std::string& json, const std::string& pass)
   return b != std::string::npos && json.substr(b, e - b).find("\"" + pass + "\"") != std::string::npos;
 }
 
+// Whether optional stage `stage` (the statistics' "stages") ran: 1 or 0, -1 when it did not
+// apply (or is not listed).
+int StageRan(const std::string& json, const std::string& stage)
+{
+  const std::string key = "\"" + stage + "\": {\"eligible\": true, \"ran\": ";
+  const size_t at = json.find(key);
+  return at == std::string::npos ? -1 : json.compare(at + key.size(), 4, "true") == 0 ? 1 : 0;
+}
+
+// The statistics' reason for optional stage `stage` ("" when it is not listed).
+std::string StageReason(const std::string& json, const std::string& stage)
+{
+  const size_t at = json.find("\"" + stage + "\": {");
+  const size_t r = at == std::string::npos ? at : json.find("\"reason\": \"", at);
+  return r == std::string::npos ? std::string()
+                                : json.substr(r + 11, json.find('"', r + 11) - r - 11);
+}
+
 // VerifyPrediction counts, in composite mode, the rays predicted saturated that the slab did
 // not saturate: there must be none, and the count must have been made (-1 means "not counted",
 // which must not pass for "none").
@@ -1334,16 +1352,13 @@ int ImageSampleDistance()
   // has its tiles write their final colours into the state, and the composite pass
   // interpolates (one linear-filtered fetch) or filters those: the same images.
   m->AdaptiveStagesOn();
-  // Whether a frame trimmed its spans (the governor explores that; trimmed spans take other
-  // sample positions, and with jitter other samples).
-  auto trimmedIn = [](const std::string& j) {
-    return j.find("\"span_trimming\": {\"eligible\": true, \"ran\": true") != std::string::npos;
-  };
-  // A resolved one-pass frame; with trim 0 or 1, one that trimmed its spans or not.
+  // A resolved one-pass frame; with trim 0 or 1, one that trimmed its spans or not (the
+  // governor explores that; trimmed spans take other sample positions, and with jitter other
+  // samples).
   auto resolvedFrame = [&](int trim = -1) {
     return RenderUntil(c.S, m, 24, [&](const std::string& j) {
       return j.find("\"resolved_state\"") != std::string::npos &&
-        (trim < 0 || trimmedIn(j) == (trim == 1));
+        (trim < 0 || (StageRan(j, "span_trimming") == 1) == (trim == 1));
     });
   };
   m->SetImageSampleDistance(1.0);
@@ -1362,7 +1377,7 @@ int ImageSampleDistance()
   m->SetImageSampleDistance(1.0);
   m->UseJitteringOn(); // the filter jitters; the unfiltered reference must take the same samples
   const std::vector<float> unfiltered = c.S.Render(m);
-  const int unfilteredTrim = trimmedIn(m->GetFrameStatisticsJSON()) ? 1 : 0;
+  const int unfilteredTrim = StageRan(m->GetFrameStatisticsJSON(), "span_trimming") == 1 ? 1 : 0;
   m->SetReconstructionFilterToFixed();
   m->SetReconstructionFilterWeight(0.25);
   const std::vector<float> filtered = resolvedFrame(unfilteredTrim);
@@ -1426,10 +1441,7 @@ int CPUCompositing()
   m->SetImageSampleDistance(2.0);
   // Whether the frame trimmed its spans (the governor explores that too; trimmed spans take
   // other sample positions).
-  auto trimmed = [&]() {
-    const std::string j = m->GetFrameStatisticsJSON();
-    return j.find("\"span_trimming\": {\"eligible\": true, \"ran\": true") != std::string::npos;
-  };
+  auto trimmed = [&]() { return StageRan(m->GetFrameStatisticsJSON(), "span_trimming") == 1; };
   // A frame that ran the wanted pass (the governor may explore a split for a few frames) and,
   // with trim 0 or 1, trimmed its spans or not.
   auto frameWith = [&](const char* pass, int trim = -1) {
@@ -1437,14 +1449,7 @@ int CPUCompositing()
       return RanPass(j, pass) && (trim < 0 || trimmed() == (trim == 1));
     });
   };
-  auto stageReason = [&]() {
-    const std::string j = m->GetFrameStatisticsJSON();
-    const size_t at = j.find("\"cpu_compositing\": {");
-    const size_t r = j.find("\"reason\": \"", at);
-    return at == std::string::npos || r == std::string::npos
-      ? std::string()
-      : j.substr(r + 11, j.find('"', r + 11) - r - 11);
-  };
+  auto stageReason = [&]() { return StageReason(m->GetFrameStatisticsJSON(), "cpu_compositing"); };
   auto compare = [&](const std::string& what) {
     m->SetCPUCompositingToOff();
     const std::vector<float> gpu = frameWith("slab");
@@ -1558,12 +1563,7 @@ int InitialChoices()
   const char* gl = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
   const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(gl ? gl : "");
   std::cout << "GL renderer " << (gl ? gl : "(none)") << (software ? ": software\n" : "\n");
-  auto ran = [&](const char* stage) {
-    const std::string j = m->GetFrameStatisticsJSON();
-    const std::string key = std::string("\"") + stage + "\": {\"eligible\": true, \"ran\": ";
-    const size_t at = j.find(key);
-    return at == std::string::npos ? -1 : j.compare(at + key.size(), 4, "true") == 0 ? 1 : 0;
-  };
+  auto ran = [&](const char* stage) { return StageRan(m->GetFrameStatisticsJSON(), stage); };
   const int trim = ran("span_trimming");
   Check(trim >= 0, "a ray per pixel: span trimming applies");
   Check(trim == (software ? 0 : 1), "span trimming starts off on a software rasterizer, on elsewhere");
@@ -1576,14 +1576,7 @@ int InitialChoices()
   // software rasterizer, never explored; elsewhere the governor measures them.
   m->SetImageSampleDistance(1.0);
   m->SetTileSize(16);
-  auto reason = [&](const char* stage) {
-    const std::string j = m->GetFrameStatisticsJSON();
-    const size_t at = j.find(std::string("\"") + stage + "\": {");
-    const size_t r = j.find("\"reason\": \"", at);
-    return at == std::string::npos || r == std::string::npos
-      ? std::string()
-      : j.substr(r + 11, j.find('"', r + 11) - r - 11);
-  };
+  auto reason = [&](const char* stage) { return StageReason(m->GetFrameStatisticsJSON(), stage); };
   bool leftOut = true, neverRan = true;
   for (int k = 0; k < 30; ++k)
   {
