@@ -24,11 +24,28 @@ struct RaySums
   double R = 0.0, G = 0.0, B = 0.0, Tau = 0.0;
 };
 
+// 1 - exp(-x) for x > 0 without cancellation and without a call of expm1 per sample (a
+// quarter of the compositor's time in a profile): below 1/4 its Taylor series to x^7 (the
+// next term is below 2e-9 of the value), above it 1 - exp(-x) (the difference keeps 15
+// digits there).
+inline double Alpha(double x)
+{
+  if (x < 0.25)
+  {
+    return x *
+      (1.0 -
+        x *
+          (1.0 / 2 -
+            x * (1.0 / 6 - x * (1.0 / 24 - x * (1.0 / 120 - x * (1.0 / 720 - x * (1.0 / 5040)))))));
+  }
+  return 1.0 - std::exp(-x);
+}
+
 // One ray's segments (vtkHybridRayGenerator::PixelSegments) composited front to back into
 // `sums`; returns the samples taken. Instantiated per voxel type, interpolation and cropping,
 // so that the per-sample loop has no dispatch: sample k of a segment at start + k step (in
 // float, as the shader's texture coordinates), the nearest table entry, alpha = 1 - exp(-x)
-// without cancellation (expm1), stop at the termination depth.
+// without cancellation (Alpha), stop at the termination depth.
 template <typename T, bool Linear, bool Crop>
 double MarchRay(const vtkHybridBrickedScalars* sampler, const T* voxels,
   const vtkHybridTransferFunctionTable* table, const vtkHybridRayGenerator* gen,
@@ -55,7 +72,7 @@ double MarchRay(const vtkHybridBrickedScalars* sampler, const T* voxels,
       const double xs = tf[3] * ds;
       if (xs > 0.0)
       {
-        const double alpha = -std::expm1(-xs);
+        const double alpha = Alpha(xs);
         const double w = transmittance * alpha;
         sums.R += w * tf[0];
         sums.G += w * tf[1];
