@@ -181,7 +181,7 @@ void vtkHybridStageGovernor::Report(long long id, double milliseconds)
   }
   for (const FrameRecord& r : this->Recent)
   {
-    if (r.Id != id)
+    if (r.Id != id || r.Discarded)
     {
       continue;
     }
@@ -255,7 +255,7 @@ void vtkHybridStageGovernor::Discard(long long id)
       const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
       this->QuietUntil = std::max(this->QuietUntil, last + 1 + this->SettlingFrames);
     }
-    r.Id = -1; // its cost, when it comes, is nobody's
+    r.Discarded = true; // its cost, when it comes, is nobody's
     return;
   }
 }

@@ -142,6 +142,7 @@ protected:
     int Explored = -1; // knob being explored, -1: none
     bool Arm = false;  // that knob's arm in this frame
     long long Exploration = -1; // which exploration (ExplorationSerial) it belonged to
+    bool Discarded = false;     // Discard()ed: its cost is ignored
   };
   void FinishExploration();
   void Learn(const Knob& k);

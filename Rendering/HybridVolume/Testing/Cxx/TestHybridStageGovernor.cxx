@@ -267,6 +267,26 @@ int main()
     }
   }
   {
+    // A discarded frame is still the latest frame: a change right after it settles for
+    // SettlingFrames from there, not from the start.
+    vtkNew<vtkHybridStageGovernor> g;
+    g->AddKnob("k", false);
+    long long id = 0;
+    for (int f = 0; f < 5; ++f)
+    {
+      g->Decide(++id, { true });
+    }
+    g->Discard(id);
+    g->Invalidate();
+    bool explored = false;
+    for (int f = 0; f < g->GetSettlingFrames(); ++f)
+    {
+      g->Decide(++id, { true });
+      explored = explored || g->IsExploring(0);
+    }
+    Check(!explored, "no exploration while settling after a change that followed a discarded frame");
+  }
+  {
     // The initial arm can be changed until the knob is measured (the mapper's guess from the
     // GL renderer), not after.
     vtkNew<vtkHybridStageGovernor> g;
