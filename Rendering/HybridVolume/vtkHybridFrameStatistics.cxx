@@ -52,7 +52,9 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"tile_size\": " << this->TileSize
     << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles << ", \"packets\": " << this->Packets
     << ", \"refused_packets\": " << this->RefusedPackets
-    << ", \"longest_ray\": " << Number(this->LongestRay) << ", \"slab_steps\": " << this->SlabSteps
+    << ", \"longest_ray\": " << Number(this->LongestRay)
+    << ", \"shaders_compiled\": " << this->ShadersCompiled
+    << ", \"slab_steps\": " << this->SlabSteps
     << ", \"slab_steps_used\": " << this->SlabStepsUsed
     << ", \"sample_distance\": " << Number(this->SampleDistance)
     << ", \"reconstruction_filter_weight\": " << Number(this->ReconstructionFilterWeight)

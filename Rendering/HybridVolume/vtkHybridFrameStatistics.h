@@ -56,6 +56,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   long long Packets = 0;        ///< ray packets with non-empty space (one traversal each)
   long long RefusedPackets = 0; ///< packets too wide for one traversal (not skipped)
   double LongestRay = 0; ///< most steps of any ray
+  int ShadersCompiled = 0; ///< fragment shaders new to the context compiled in this frame
   int SlabSteps = 0;     ///< the mapper's SlabSteps (N)
   int SlabStepsUsed = 0; ///< this frame's N (MaximumSamplesPerRay: one pass, no split)
   double SampleDistance = 0.0;

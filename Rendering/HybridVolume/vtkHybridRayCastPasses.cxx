@@ -493,6 +493,7 @@ vtkOpenGLQuadHelper* vtkHybridRayCastPasses::ReadySlabProgram(
     return nullptr;
   }
   this->Sources[SLAB] = fs;
+  this->NoteProgram(fs);
   this->SlabPrograms.emplace_back(f, std::move(quad));
   return this->SlabPrograms.back().second.get();
 }
@@ -933,6 +934,15 @@ bool vtkHybridRayCastPasses::IsSlabFinished(int slot)
 }
 
 //------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::NoteProgram(const std::string& fragmentSource)
+{
+  if (this->BuiltSources.insert(std::hash<std::string>()(fragmentSource)).second)
+  {
+    ++this->ProgramsBuilt;
+  }
+}
+
+//------------------------------------------------------------------------------
 vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
   vtkOpenGLRenderWindow* win, bool pixels, int unroll, bool compensated)
 {
@@ -953,6 +963,7 @@ vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
     {
       this->HoleQuad.reset(new vtkOpenGLQuadHelper(win, nullptr, fs.c_str(), ""));
       this->HoleFeatures = f;
+      this->NoteProgram(fs);
     }
     p = this->HoleQuad->Program;
     if (p)
@@ -964,6 +975,7 @@ vtkShaderProgram* vtkHybridRayCastPasses::ReadyHoleProgram(
   {
     const std::string vs = vtkHybridShaderComposer::HoleVertexShader();
     p = win->GetShaderCache()->ReadyShaderProgram(vs.c_str(), fs.c_str(), "");
+    this->NoteProgram(fs);
   }
   if (!p)
   {
@@ -1099,6 +1111,7 @@ bool vtkHybridRayCastPasses::Composite(vtkOpenGLRenderWindow* win, const int vie
     }
     this->CompositeFeatures[which] = f;
     this->CompositeSources[which] = fs;
+    this->NoteProgram(fs);
   }
   this->CompositeUsed = which;
   // The filter and the bilinear upsampling reach one ray beyond the rays' rectangle; in
@@ -1270,6 +1283,7 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   }
   vtkOpenGLRenderWindow* context = vtkOpenGLRenderWindow::SafeDownCast(win);
   this->SlabPrograms.clear();
+  this->BuiltSources.clear(); // a new context compiles them again
   this->HoleQuad.reset();
   for (auto& quad : this->CompositeQuad)
   {
@@ -1321,6 +1335,7 @@ void vtkHybridRayCastPasses::AbandonGraphicsResources()
   this->PointArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
   this->PointArrayProgram = nullptr;
   this->SlabPrograms.clear();
+  this->BuiltSources.clear(); // a new context compiles them again
   this->HoleQuad.reset();
   for (auto& quad : this->CompositeQuad)
   {

@@ -29,6 +29,7 @@
 
 #include <memory> // for std::unique_ptr
 #include <string> // for std::string
+#include <unordered_set> // for std::unordered_set
 #include <utility> // for std::pair
 #include <vector> // for std::vector
 
@@ -242,6 +243,13 @@ public:
   /// The fragment shader source of `pass` as last compiled ("" before).
   const std::string& GetShaderSource(int pass) const;
 
+  /**
+   * How many fragment shaders with a source not used before in this context the passes have
+   * had compiled (slab, hole filling, composite). A frame that raised it paid a compile (on
+   * llvmpipe several milliseconds, at the first draw): its cost says nothing about its stages.
+   */
+  int GetNumberOfProgramsBuilt() const { return this->ProgramsBuilt; }
+
   void ReleaseGraphicsResources(vtkWindow* win);
   const std::string& GetError() const { return this->Error; }
   /// Maximum 3D texture size of the context (0 before the first upload).
@@ -302,6 +310,10 @@ protected:
   int CompositeUsed = -1; // the last frame's composite program (its source for GetShaderSource)
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
   std::string Sources[2]; // of the slab and hole programs last composed
+  // Hashes of the fragment sources compiled in this context (GetNumberOfProgramsBuilt).
+  std::unordered_set<size_t> BuiltSources;
+  int ProgramsBuilt = 0;
+  void NoteProgram(const std::string& fragmentSource);
 
   vtkHybridShaderFeatures Features;
   vtkHybridShaderFeatures HoleFeatures;

@@ -90,8 +90,10 @@ struct vtkHybridVolumeRayCastMapper::Frame
   bool Holes = false;
   bool Resolved = false;     // one-pass tiles write final colours for the composite pass
   double VoxelSize = 1.0;    // the smallest world spacing of the voxels
+  double Diagonal = 0.0;     // the volume's bounding box diagonal (world)
   double FilterWeight = 0.0; // the composite's reconstruction filter (0: none)
   bool GPUStarted = false;
+  int ProgramsBuilt = 0; // the passes' count of compiled shaders when the frame began
   bool Done = false; // nothing (more) to draw: the frame is complete
   Clock::time_point Start;
   vtkHybridFrameStatistics St;
@@ -164,6 +166,7 @@ bool vtkHybridVolumeRayCastMapper::RenderFrame(vtkRenderer* ren, vtkVolume* vol)
   f.Volume = vol;
   f.St.FrameId = ++this->FrameCount;
   f.St.SlabSteps = this->SlabSteps;
+  f.ProgramsBuilt = this->Passes->GetNumberOfProgramsBuilt();
   bool ok = this->ValidateInputs(f) && (f.Done || this->ComputeGeometry(f));
   if (ok && !f.Done)
   {
@@ -269,12 +272,6 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   f.RayHeight = isd > 1.0 ? static_cast<int>(std::ceil(f.Height / isd - 1e-9)) : f.Height;
   f.St.RayWidth = f.RayWidth;
   f.St.RayHeight = f.RayHeight;
-  // What this machine's other mappers learned applies to frames of about as many rays: the
-  // stages' worth changes with the ray count (the CPU compositor's most of all), so the
-  // profile is the renderer and the ray count's power of 4.
-  const double rays = std::max(1.0, static_cast<double>(f.RayWidth) * f.RayHeight);
-  this->Governor->SetProfile(this->RendererName + ", rays 4^" +
-    std::to_string(static_cast<int>(std::floor(std::log(rays) / std::log(4.0) + 1e-9))));
   vtkHybridShaderFeatures& features = f.Features;
   const bool composite = f.Blend == COMPOSITE_BLEND;
   features.BlendMode = f.Blend;
@@ -360,6 +357,7 @@ void vtkHybridVolumeRayCastMapper::LimitSamples(Frame& f)
   const double* b = f.Volume->GetBounds();
   const double diag = std::sqrt((b[1] - b[0]) * (b[1] - b[0]) + (b[3] - b[2]) * (b[3] - b[2]) +
     (b[5] - b[4]) * (b[5] - b[4]));
+  f.Diagonal = diag;
   if (!std::isfinite(diag) || !(diag > 0.0))
   {
     return;
@@ -619,6 +617,16 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
     !this->VerifyPrediction && !f.Features.Shading && !f.Features.GradientOpacity &&
     !f.Features.PreIntegration && !split;
 
+  // What this machine's other mappers learned applies to frames of about as many rays and
+  // samples per ray: the stages' worth changes with both (the CPU compositor's most of all:
+  // on the CT at a ray every 2 pixels it cost less than the slab pass at 1 voxel and more at
+  // 4), so the profile is the renderer, the ray count's power of 4 and the power of 2 of the
+  // steps along the volume's diagonal.
+  const double rays = std::max(1.0, static_cast<double>(f.RayWidth) * f.RayHeight);
+  const double steps = std::max(1.0, f.Diagonal / f.St.SampleDistance);
+  this->Governor->SetProfile(this->RendererName + ", rays 4^" +
+    std::to_string(static_cast<int>(std::floor(std::log(rays) / std::log(4.0) + 1e-9))) +
+    ", steps 2^" + std::to_string(static_cast<int>(std::floor(std::log2(std::min(steps, 1e9))))));
   // A scene change that can change what the stages are worth (not the camera).
   std::ostringstream key;
   key << this->Table->GetMTime() << " " << this->Volume->GetBuildTime() << " " << this->GetMTime()
@@ -1008,6 +1016,15 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   {
     this->Passes->EndErrorScope(f.Window);
   }
+  f.St.ShadersCompiled = this->Passes->GetNumberOfProgramsBuilt() - f.ProgramsBuilt;
+  if (f.St.ShadersCompiled > 0)
+  {
+    // A shader compiled in this frame (a stage's arm used for the first time): on llvmpipe
+    // that alone cost the frame 4-8 ms, no measure of the arm (an exploration of CPU
+    // compositing on the CT lost to the slab pass's compile every time, 13-15 ms against 9,
+    // while the slab pass's frames cost 5.5 ms).
+    this->Governor->Discard(f.St.FrameId);
+  }
   vtkHybridFrameStatistics& st = f.St;
   const bool adaptive = this->AdaptiveStages;
   auto stage = [&](const char* name, int knob, bool eligible, bool ran, double cost,
@@ -1024,6 +1041,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
       : !adaptive || forced ? (ran ? "always_on" : "off")
       : leftOut          ? "software_rasterizer"
       : s.Exploring      ? "measuring"
+      : std::isnan(s.GainMs) ? "not_measured" // the first guess, or another mapper's choice
       : ran              ? "pays_off"
                          : "costs_more_than_it_saves";
     st.Stages.push_back(s);

@@ -1564,9 +1564,23 @@ int InitialChoices()
   const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(gl ? gl : "");
   std::cout << "GL renderer " << (gl ? gl : "(none)") << (software ? ": software\n" : "\n");
   auto ran = [&](const char* stage) { return StageRan(m->GetFrameStatisticsJSON(), stage); };
+  auto reason = [&](const char* stage) { return StageReason(m->GetFrameStatisticsJSON(), stage); };
   const int trim = ran("span_trimming");
   Check(trim >= 0, "a ray per pixel: span trimming applies");
   Check(trim == (software ? 0 : 1), "span trimming starts off on a software rasterizer, on elsewhere");
+  Check(reason("span_trimming") == "not_measured", "before any measurement the reason says so");
+  // The first frame compiles its shaders (the governor ignores its cost); the same frame again
+  // compiles none.
+  Check(StatisticNumber(m, "shaders_compiled") >= 1, "the first frame compiled its shaders");
+  c.S.Render(m);
+  Check(StatisticNumber(m, "shaders_compiled") == 0, "the same frame again compiles none");
+  // Back to a variant compiled before (the passes drop programs of other features, the
+  // context keeps them): nothing new is compiled.
+  m->SetImageSampleDistance(2.0);
+  c.S.Render(m);
+  m->SetImageSampleDistance(1.0);
+  c.S.Render(m);
+  Check(StatisticNumber(m, "shaders_compiled") == 0, "a variant compiled before is not counted again");
   m->SetImageSampleDistance(2.0);
   c.S.Render(m);
   const int cpu = ran("cpu_compositing");
@@ -1576,7 +1590,6 @@ int InitialChoices()
   // software rasterizer, never explored; elsewhere the governor measures them.
   m->SetImageSampleDistance(1.0);
   m->SetTileSize(16);
-  auto reason = [&](const char* stage) { return StageReason(m->GetFrameStatisticsJSON(), stage); };
   bool leftOut = true, neverRan = true;
   for (int k = 0; k < 30; ++k)
   {
