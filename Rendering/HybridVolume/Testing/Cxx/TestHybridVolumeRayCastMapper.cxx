@@ -1574,11 +1574,12 @@ int InitialChoices()
   Check(StatisticNumber(m, "shaders_compiled") >= 1, "the first frame compiled its shaders");
   c.S.Render(m);
   Check(StatisticNumber(m, "shaders_compiled") == 0, "the same frame again compiles none");
-  // Back to a variant compiled before (the passes drop programs of other features, the
+  // Back to a variant compiled before (the passes drop slab programs of other features, the
   // context keeps them): nothing new is compiled.
-  m->SetImageSampleDistance(2.0);
+  c.S.Property->ShadeOn();
   c.S.Render(m);
-  m->SetImageSampleDistance(1.0);
+  Check(StatisticNumber(m, "shaders_compiled") >= 1, "shading: a new variant");
+  c.S.Property->ShadeOff();
   c.S.Render(m);
   Check(StatisticNumber(m, "shaders_compiled") == 0, "a variant compiled before is not counted again");
   m->SetImageSampleDistance(2.0);
