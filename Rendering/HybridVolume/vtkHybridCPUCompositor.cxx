@@ -129,35 +129,47 @@ double vtkHybridCPUCompositor::Composite(const vtkHybridRayTile& tile, std::vect
   const double termination = this->TerminationDepth;
   const double maxSteps = this->MaximumSteps;
   std::atomic<double> total(0.0);
-  vtkSMPTools::For(0, tile.Height, [&](vtkIdType b, vtkIdType e) {
+  // Rays in blocks of Block x Block (a thread a row of blocks at a time): rays of a block
+  // sample voxels near each other's at every depth, so a block's rays share cache lines in
+  // both directions, where row after row the ray above was a whole row of rays ago.
+  constexpr int Block = 8;
+  const int blockRows = (tile.Height + Block - 1) / Block;
+  vtkSMPTools::For(0, blockRows, [&](vtkIdType b, vtkIdType e) {
     std::vector<float> segments;
     double samples = 0.0;
-    for (vtkIdType y = b; y < e; ++y)
+    for (vtkIdType by = b; by < e; ++by)
     {
-      const int py = tile.Y0 + static_cast<int>(y);
-      const int j = static_cast<int>(y) / tile.PacketSize;
-      for (int x = 0; x < tile.Width; ++x)
+      const int y0 = static_cast<int>(by) * Block, y1 = std::min(y0 + Block, tile.Height);
+      for (int x0 = 0; x0 < tile.Width; x0 += Block)
       {
-        const int i = x / tile.PacketSize;
-        if (tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i) + 1] <= 0)
+        const int x1 = std::min(x0 + Block, tile.Width);
+        for (int y = y0; y < y1; ++y)
         {
-          continue; // the packet meets nothing
-        }
-        segments.clear();
-        gen->PixelSegments(tile, tile.X0 + x, py, segments);
-        RaySums sums;
-        sampler->WithVoxels([&](const auto* voxels) {
-          samples += MarchRayOf(
-            linear, crop, sampler, voxels, table, gen, segments, maxSteps, termination, sums);
-          return 0.0f;
-        });
-        if (sums.Tau > 0.0)
-        {
-          float* out = &rgba[4 * (static_cast<size_t>(y) * tile.Width + x)];
-          out[0] = static_cast<float>(sums.R);
-          out[1] = static_cast<float>(sums.G);
-          out[2] = static_cast<float>(sums.B);
-          out[3] = static_cast<float>(-std::expm1(-sums.Tau));
+          const int j = y / tile.PacketSize;
+          for (int x = x0; x < x1; ++x)
+          {
+            const int i = x / tile.PacketSize;
+            if (tile.Index[vtkHybridRayTile::IndexComponents * (static_cast<size_t>(j) * tile.PacketsX + i) + 1] <= 0)
+            {
+              continue; // the packet meets nothing
+            }
+            segments.clear();
+            gen->PixelSegments(tile, tile.X0 + x, tile.Y0 + y, segments);
+            RaySums sums;
+            sampler->WithVoxels([&](const auto* voxels) {
+              samples += MarchRayOf(
+                linear, crop, sampler, voxels, table, gen, segments, maxSteps, termination, sums);
+              return 0.0f;
+            });
+            if (sums.Tau > 0.0)
+            {
+              float* out = &rgba[4 * (static_cast<size_t>(y) * tile.Width + x)];
+              out[0] = static_cast<float>(sums.R);
+              out[1] = static_cast<float>(sums.G);
+              out[2] = static_cast<float>(sums.B);
+              out[3] = static_cast<float>(-std::expm1(-sums.Tau));
+            }
+          }
         }
       }
     }
