@@ -13,8 +13,8 @@
  * centres, or the nearest voxel, the edge repeated beyond the volume; from its own bricked copy,
  * vtkHybridBrickedScalars, built at the first use after the scalars change), looks each sample up
  * in the transfer-function table as the GPU's nearest fetch does, and composites with the
- * slab's arithmetic (alpha = 1 - exp(-sigma ds), stop at the termination depth; the sums in
- * double). The result is what a resolved slab pass writes into the ray state: premultiplied
+ * slab's arithmetic (alpha = 1 - exp(-sigma ds), without cancellation, stop at the termination
+ * depth; the sums in double). Rays go in 8x8 blocks, so that neighbours share cache lines. The result is what a resolved slab pass writes into the ray state: premultiplied
  * colour and opacity 1 - exp(-tau), zero where no ray was cast; the mapper uploads it and the
  * composite pass draws it.
  *
