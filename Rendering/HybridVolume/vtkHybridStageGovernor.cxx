@@ -303,6 +303,18 @@ void vtkHybridStageGovernor::FinishExploration()
       k.Choice = !k.Choice;
       k.Backoff = 1;
     }
+    else if (other < current * (1.0 - this->Margin))
+    {
+      // The other arm wins by the medians but loses a pair: one disturbed frame, either way.
+      // Not a decision (nothing learned), and not one to keep for ExploitationFrames: measure
+      // again once settled (on the frog, span trimming saved 3.7 ms a frame by the medians, lost
+      // one pair, and a new mapper kept it off for 150 frames at 20 % more a frame).
+      k.NeedsExploration = true;
+      this->Exploring = -1;
+      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
+      this->QuietUntil = last + 1 + this->SettlingFrames;
+      return;
+    }
     else if (other > current * 1.25)
     {
       // A clear loss for the other arm: look again less often (up to 8 times the period).

@@ -127,8 +127,9 @@ int main()
   }
   {
     // The alternative is cheaper by the medians (8.5 against 10 ms) but loses one of its pairs
-    // (a frame disturbed by 25 %, too little to count as noise): that is not a clear win and the
-    // arm stays; a win in every pair switches.
+    // (a frame disturbed by 25 %, too little to count as noise): that is not a clear win, the
+    // arm stays and is measured again once settled, and the undisturbed repeat switches; a win
+    // in every pair switches at once.
     for (const bool disturbed : { true, false })
     {
       vtkNew<vtkHybridStageGovernor> g;
@@ -145,6 +146,13 @@ int main()
       Check(g->GetNumberOfExplorations(0) == 1 && g->GetChoice(0) == !disturbed,
         disturbed ? "a median win that loses a pair does not switch"
                   : "a win in every pair switches");
+      Run(g, id, 12, { true }, [&](long long, const std::vector<bool>& a) {
+        return a[0] ? 8.5 : 10.0;
+      });
+      Check(g->GetChoice(0) && g->GetNumberOfExplorations(0) == (disturbed ? 2 : 1),
+        disturbed ? "... it is measured again soon, and the undisturbed repeat switches"
+                  : "... and keeps the winner (explorations " +
+            std::to_string(g->GetNumberOfExplorations(0)) + ")");
     }
   }
   {
