@@ -252,8 +252,7 @@ void vtkHybridStageGovernor::Discard(long long id)
       // The exploration's frames are no longer alike: measure again, later.
       this->Knobs[r.Explored].NeedsExploration = true;
       this->Exploring = -1;
-      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-      this->QuietUntil = std::max(this->QuietUntil, last + 1 + this->SettlingFrames);
+      this->QuietUntil = std::max(this->QuietUntil, this->LatestFrame() + 1 + this->SettlingFrames);
     }
     r.Discarded = true; // its cost, when it comes, is nobody's
     return;
@@ -277,10 +276,7 @@ void vtkHybridStageGovernor::FinishExploration()
     const double noise = std::max(spread(this->Costs[0]), spread(this->Costs[1]));
     if (noise > 2.0 * std::fabs(on - off) && noise > 0.5 * std::min(on, off))
     {
-      k.NeedsExploration = true;
-      this->Exploring = -1;
-      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-      this->QuietUntil = last + 1 + this->SettlingFrames;
+      this->ExploreAgainLater(k);
       return;
     }
     ++k.Explorations;
@@ -309,10 +305,7 @@ void vtkHybridStageGovernor::FinishExploration()
       // Not a decision (nothing learned), and not one to keep for ExploitationFrames: measure
       // again once settled (on the frog, span trimming saved 3.7 ms a frame by the medians, lost
       // one pair, and a new mapper kept it off for 150 frames at 20 % more a frame).
-      k.NeedsExploration = true;
-      this->Exploring = -1;
-      const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-      this->QuietUntil = last + 1 + this->SettlingFrames;
+      this->ExploreAgainLater(k);
       return;
     }
     else if (other > current * 1.25)
@@ -327,10 +320,24 @@ void vtkHybridStageGovernor::FinishExploration()
     k.NeedsExploration = true; // no measurements (no timer): try again later
   }
   // The exploration counts as recent use of the knob's arm: exploit for a while.
-  long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-  k.ExploitUntil = last + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
+  k.ExploitUntil =
+    this->LatestFrame() + static_cast<long long>(this->ExploitationFrames) * k.Backoff;
   k.NeedsExploration = false; // without measurements: retry after ExploitationFrames
   this->Exploring = -1;
+}
+
+//------------------------------------------------------------------------------
+long long vtkHybridStageGovernor::LatestFrame() const
+{
+  return this->Recent.empty() ? 0 : this->Recent.back().Id;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridStageGovernor::ExploreAgainLater(Knob& k)
+{
+  k.NeedsExploration = true;
+  this->Exploring = -1;
+  this->QuietUntil = this->LatestFrame() + 1 + this->SettlingFrames;
 }
 
 //------------------------------------------------------------------------------
@@ -362,8 +369,7 @@ void vtkHybridStageGovernor::Invalidate()
     k.NeedsExploration = true;
     k.Backoff = 1;
   }
-  const long long last = this->Recent.empty() ? 0 : this->Recent.back().Id;
-  this->QuietUntil = last + 1 + this->SettlingFrames;
+  this->QuietUntil = this->LatestFrame() + 1 + this->SettlingFrames;
   this->Exploring = -1;
   this->Baseline.clear(); // the frames of the old scene say nothing about the new one
 }

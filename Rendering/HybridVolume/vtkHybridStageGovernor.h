@@ -145,6 +145,9 @@ protected:
     bool Discarded = false;     // Discard()ed: its cost is ignored
   };
   void FinishExploration();
+  long long LatestFrame() const; // the id of the latest decided frame (0 before any)
+  // This exploration decided nothing: explore the knob again SettlingFrames after the latest.
+  void ExploreAgainLater(Knob& k);
   void Learn(const Knob& k);
 
   std::vector<Knob> Knobs;
