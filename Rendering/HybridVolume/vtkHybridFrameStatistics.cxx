@@ -51,7 +51,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"skipped_samples\": " << Number(this->SkippedSamples) << ", \"tiles\": " << this->Tiles
     << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"tile_size\": " << this->TileSize
     << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles << ", \"packets\": " << this->Packets
-    << ", \"refused_packets\": " << this->RefusedPackets
+    << ", \"refused_packets\": " << this->RefusedPackets << ", \"spans\": " << this->Spans
     << ", \"longest_ray\": " << Number(this->LongestRay)
     << ", \"shaders_compiled\": " << this->ShadersCompiled
     << ", \"slab_steps\": " << this->SlabSteps

@@ -24,11 +24,12 @@
 
 vtkStandardNewMacro(vtkHybridRayCastPasses);
 
-// The GL objects of one tile of a frame: its packet index (integer texture), its spans (a
-// buffer texture) and the fence after its slab pass.
+// The GL objects of one tile of a frame: its packet index (a float texture of whole numbers),
+// its spans (a buffer texture) and the fence after its slab pass.
 struct vtkHybridRayCastPasses::TileSlot
 {
   vtkNew<vtkTextureObject> Index;
+  std::vector<float> IndexFloats; // the tile's packet index as uploaded
   vtkNew<vtkOpenGLBufferObject> SegmentBuffer;
   vtkNew<vtkTextureObject> Segments;
   GLsync Fence = nullptr;
@@ -660,21 +661,48 @@ bool vtkHybridRayCastPasses::UploadTile(
     glDeleteSync(s.Fence); // last frame's: done (the frame that used it has been composited)
     s.Fence = nullptr;
   }
-  // Packet index: an integer texture of one texel a packet.
+  // A tile's spans fit the buffer texture and are numbered exactly by the index's floats.
+  const vtkIdType texels = std::max<vtkIdType>(tile.GetNumberOfSpans(), 1);
+  if (this->MaxTextureBufferSize > 0 && texels > this->MaxTextureBufferSize)
+  {
+    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSpans()) +
+      " ray spans, more than GL_MAX_TEXTURE_BUFFER_SIZE (" +
+      std::to_string(this->MaxTextureBufferSize) + " texels) holds: lower the TileSize";
+    return false;
+  }
+  if (texels > (vtkIdType(1) << 24))
+  {
+    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSpans()) +
+      " ray spans, more than the packet index numbers exactly (2^24): lower the TileSize";
+    return false;
+  }
+  // Packet index: one RGBA texel a packet, its whole numbers as floats. A float texture, not an
+  // integer one: software rasterizers fetch RGBA32F texels on their vectorized path and
+  // RGBA32I ones texel by texel (Mesa's llvmpipe: the one fetch cost a tenth of a frame at a
+  // few samples a ray). Every number is exact as a float: span indices and counts stay below
+  // 2^24 (checked above) and the reference lambda is in units of 2^-24 of [0, 1]; a step bound
+  // is only compared with the slab's steps (at most 2^20), so it is capped at 2^24.
+  s.IndexFloats.resize(tile.Index.size());
+  for (size_t i = 0; i < tile.Index.size(); ++i)
+  {
+    const int32_t v = tile.Index[i];
+    s.IndexFloats[i] = static_cast<float>(
+      i % vtkHybridRayTile::IndexComponents == 2 ? std::min(v, int32_t(1) << 24) : v);
+  }
   vtkTextureObject* index = s.Index;
   if (s.Width != tile.PacketsX || s.Height != tile.PacketsY || !index->GetHandle())
   {
     index->ReleaseGraphicsResources(win);
     index->SetContext(win);
-    index->SetInternalFormat(GL_RGBA32I);
-    index->SetFormat(GL_RGBA_INTEGER);
-    index->SetDataType(GL_INT);
+    index->SetInternalFormat(GL_RGBA32F);
+    index->SetFormat(GL_RGBA);
+    index->SetDataType(GL_FLOAT);
     index->SetMinificationFilter(vtkTextureObject::Nearest);
     index->SetMagnificationFilter(vtkTextureObject::Nearest);
     index->SetWrapS(vtkTextureObject::ClampToEdge);
     index->SetWrapT(vtkTextureObject::ClampToEdge);
     if (!index->Create2DFromRaw(tile.PacketsX, tile.PacketsY, vtkHybridRayTile::IndexComponents,
-          VTK_INT, const_cast<int32_t*>(tile.Index.data())))
+          VTK_FLOAT, s.IndexFloats.data()))
     {
       this->Error = "could not create a tile's packet index texture";
       return false;
@@ -686,19 +714,11 @@ bool vtkHybridRayCastPasses::UploadTile(
   {
     index->Bind();
     win->GetState()->vtkglPixelStorei(GL_UNPACK_ALIGNMENT, 1); // VTK's value; any row
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.PacketsX, tile.PacketsY, GL_RGBA_INTEGER, GL_INT,
-      tile.Index.data());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, tile.PacketsX, tile.PacketsY, GL_RGBA, GL_FLOAT,
+      s.IndexFloats.data());
   }
   s.PacketSize = tile.PacketSize;
   // Spans: a buffer texture of (lambda0, lambda1) floats.
-  const vtkIdType texels = std::max<vtkIdType>(tile.GetNumberOfSpans(), 1);
-  if (this->MaxTextureBufferSize > 0 && texels > this->MaxTextureBufferSize)
-  {
-    this->Error = "a tile has " + std::to_string(tile.GetNumberOfSpans()) +
-      " ray spans, more than GL_MAX_TEXTURE_BUFFER_SIZE (" +
-      std::to_string(this->MaxTextureBufferSize) + " texels) holds: lower the TileSize";
-    return false;
-  }
   static const std::vector<float> none(2, 0.0f);
   if (!s.SegmentBuffer->Upload(tile.Spans.empty() ? none : tile.Spans,
         vtkOpenGLBufferObject::TextureBuffer))

@@ -785,6 +785,7 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
     f.St.Rays += tile.Rays;
     f.St.Packets += tile.Packets;
     f.St.RefusedPackets += tile.RefusedPackets;
+    f.St.Spans += tile.GetNumberOfSpans();
     f.St.SlabSamples += f.CPU ? 0.0 : tile.SlabSamples;
     f.St.SkippedSamples += std::max(0.0, tile.BoxSamples - tile.PlannedSamples);
     f.St.LongestRay = std::max(f.St.LongestRay, tile.LongestRay);

@@ -8,8 +8,9 @@ uniform vec2 viewSize;
 uniform float sampleDistance;     // world units
 uniform vec3 boxMin;              // the volume's box in index space (a sliver wider: see the mapper)
 uniform vec3 boxMax;
-uniform isampler2D packetTex;     // per packet of the tile: first span, spans, step bound, and
-                                  // the packet's reference lambda (in units of 2^-24)
+uniform sampler2D packetTex;      // per packet of the tile: first span, spans, step bound, and
+                                  // the packet's reference lambda (in units of 2^-24), whole
+                                  // numbers below 2^24 stored as floats
 uniform samplerBuffer spanTex;    // (lambda0, lambda1) a span, minus the reference
 uniform int packetSize;
 uniform ivec2 tileOrigin;         // the tile's lower-left pixel in the viewport
@@ -52,7 +53,7 @@ float hybridPixelHash(ivec2 p)
 
 bool hybridRay(ivec2 pix, out HybridRay r)
 {
-  r.packet = texelFetch(packetTex, (pix - tileOrigin) / packetSize, 0);
+  r.packet = ivec4(texelFetch(packetTex, (pix - tileOrigin) / packetSize, 0));
   if (r.packet.y <= 0)
   {
     return false;

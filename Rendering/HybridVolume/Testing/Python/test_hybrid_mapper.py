@@ -71,6 +71,8 @@ def test_drop_in_replacement_and_statistics():
                 "shader_features", "passes"):
         assert key in stats
     assert stats["rays"] > 0 and stats["gpu_samples"] > 0
+    # Every packet that meets non-empty space has a span of it.
+    assert stats["spans"] >= stats["packets"] > 0
     assert "slab" in stats["passes"]
     assert "shading" not in stats["shader_features"]
     assert hybrid.GetNumberOfRays() == stats["rays"]
