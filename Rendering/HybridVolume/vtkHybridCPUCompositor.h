@@ -14,9 +14,10 @@
  * vtkHybridBrickedScalars, built at the first use after the scalars change), looks each sample up
  * in the transfer-function table as the GPU's nearest fetch does, and composites with the
  * slab's arithmetic (alpha = 1 - exp(-sigma ds), without cancellation, stop at the termination
- * depth; the sums in double). Rays go in 8x8 blocks, so that neighbours share cache lines. The result is what a resolved slab pass writes into the ray state: premultiplied
- * colour and opacity 1 - exp(-tau), zero where no ray was cast; the mapper uploads it and the
- * composite pass draws it.
+ * depth; the sums in double). Rays go in 8x8 blocks, so that neighbours share cache lines. The
+ * result is what a resolved slab pass writes into the ray state: premultiplied colour and
+ * opacity 1 - exp(-tau), zero where no ray was cast; the mapper uploads it and the composite
+ * pass draws it.
  *
  * Only the plain composite blend is done here (no shading, gradient opacity, pre-integration
  * or split at N); the mapper uses it only for such frames, and only while its stage governor

@@ -100,9 +100,10 @@ def hybrid_configs(quick, size):
                     ({"isd": 8.0, "cpu": "always"}, [4.0, 6.0, 8.0])]
     else:
         # Below the peers' finest (0.5) too, and between their coarse ones: a user can set any
-        # sample distance, and the fastest hybrid setting at a peer's error lies in between
-        # (0.375: where the error at 0.5 sits within 8-bit rounding of a peer's, on the analytic
-        # sphere's floor, one probe above by 2e-4 of it, the next finer step must not be 0.25).
+        # sample distance, and the fastest hybrid setting at a peer's error lies in between.
+        # 0.375: on the analytic sphere both mappers' errors at 0.5 sit on the 8-bit rounding
+        # floor, the hybrid's one probe 2e-4 of itself above a peer's, and the next finer
+        # setting must not cost 4x the samples (0.25).
         sweep = [0.25, 0.375, 0.5, 0.75, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 16.0]
         # One pass, one tile, no prediction, fixed (what the governor ends with on a software
         # rasterizer, without its explorations); pre-integration; the paper's split at N; the
