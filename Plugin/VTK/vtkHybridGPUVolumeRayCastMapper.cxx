@@ -168,10 +168,14 @@ void vtkHybridGPUVolumeRayCastMapper::ConfigureHybrid(vtkVolume* vol)
   hybrid->SetAutoAdjustSampleDistances(false);
   hybrid->SetSampleDistance(this->ComputeSampleDistance(input, vol));
   // As vtkOpenGLGPUVolumeRayCastMapper: ImageSampleDistance when the sample distances are not
-  // adjusted automatically (the automatic reduction from the render time does not apply: a ray
-  // every pixel).
+  // adjusted automatically, else a ray grid that follows the render time allotted to the volume
+  // (between the minimum and the maximum image sample distance; a still render gets the
+  // minimum).
   hybrid->SetImageSampleDistance(
     this->AutoAdjustSampleDistances ? 1.0 : static_cast<double>(this->ImageSampleDistance));
+  hybrid->SetAutoAdjustImageSampleDistances(this->AutoAdjustSampleDistances != 0);
+  hybrid->SetMinimumImageSampleDistance(this->MinimumImageSampleDistance);
+  hybrid->SetMaximumImageSampleDistance(this->MaximumImageSampleDistance);
 }
 
 //------------------------------------------------------------------------------
@@ -283,7 +287,13 @@ std::string vtkHybridGPUVolumeRayCastMapper::GetFrameStatisticsJSON() const
                    vtkHybridVolumeRayCastMapper::RECONSTRUCTION_FILTER_FIXED
                ? "fixed"
                : "automatic")
-        << "\", \"reconstruction_filter_weight\": " << h->GetReconstructionFilterWeight() << "}";
+        << "\", \"reconstruction_filter_weight\": " << h->GetReconstructionFilterWeight()
+        << ", \"cpu_compositing\": \""
+        << (h->GetCPUCompositing() == vtkHybridVolumeRayCastMapper::CPU_COMPOSITING_OFF ? "off"
+               : h->GetCPUCompositing() == vtkHybridVolumeRayCastMapper::CPU_COMPOSITING_ALWAYS
+               ? "always"
+               : "automatic")
+        << "\"}";
   if (this->LastFrameWasHybrid)
   {
     // The hybrid mapper's object, with those added at the end.

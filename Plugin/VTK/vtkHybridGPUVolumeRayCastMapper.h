@@ -23,8 +23,11 @@
  * with LockSampleDistanceToInputSpacing vtkVolumeMapper's spacing-adjusted distance; else
  * SampleDistance. ImageSampleDistance applies as in vtkOpenGLGPUVolumeRayCastMapper when
  * AutoAdjustSampleDistances is off (a ray every ImageSampleDistance pixels, values below 1 taken
- * as 1); with it on, the interactive reduction from the allocated render time does not apply
- * (a ray every pixel).
+ * as 1); with it on, the rays thin out to fit the render time VTK allots to the volume, between
+ * MinimumImageSampleDistance and MaximumImageSampleDistance (the hybrid mapper's
+ * AutoAdjustImageSampleDistances): while an interactor turns the volume at the render
+ * window's DesiredUpdateRate a frame may cast a ray every few pixels, and a still render (a
+ * second or more allotted) casts them at the minimum distance, a ray every pixel by default.
  *
  * The hybrid mapper's own settings (SlabSteps, TileSize, AutoBalance, HolePrediction, ...)
  * and its frame statistics are reached through GetHybridMapper().
@@ -86,7 +89,8 @@ public:
    * The last frame as one JSON object: the hybrid mapper's statistics when it rendered, else
    * {"mapper": "vtk-gpu", "fallback": "<reason>"}; both with "input_extent", the extent of the
    * image data rendered (a piece's, in a distributed run), and "settings", the hybrid mapper's
-   * SlabSteps, TileSize, AutoBalance, HolePrediction and SampleDistance at the end of the frame.
+   * SlabSteps, TileSize, AutoBalance, HolePrediction, SampleDistance, ImageSampleDistance,
+   * ReconstructionFilter, its weight and CPUCompositing at the end of the frame.
    * "{}" before the first frame.
    */
   std::string GetFrameStatisticsJSON() const;

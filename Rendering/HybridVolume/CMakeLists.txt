@@ -10,6 +10,7 @@ set(nowrap_classes
   vtkHybridPreIntegrationTable
   vtkHybridRayCastPasses
   vtkHybridRayGenerator
+  vtkHybridRayGridGovernor
   vtkHybridScalarVolume
   vtkHybridStageGovernor
   vtkHybridTileScheduler

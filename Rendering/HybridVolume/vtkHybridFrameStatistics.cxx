@@ -60,6 +60,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"reconstruction_filter_weight\": " << Number(this->ReconstructionFilterWeight)
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
     << ", \"ray_width\": " << this->RayWidth << ", \"ray_height\": " << this->RayHeight
+    << ", \"image_sample_distance\": " << Number(this->ImageSampleDistance)
     << ", \"volume_texture\": \"" << this->VolumeTexture << "\""
     << ", \"shader_features\": " << List(this->ShaderFeatures)
     << ", \"passes\": " << List(this->Passes)

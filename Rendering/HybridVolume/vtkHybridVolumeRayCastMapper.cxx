@@ -9,6 +9,7 @@
 #include "vtkHybridPreIntegrationTable.h"
 #include "vtkHybridRayCastPasses.h"
 #include "vtkHybridRayGenerator.h"
+#include "vtkHybridRayGridGovernor.h"
 #include "vtkHybridRayTile.h"
 #include "vtkHybridScalarVolume.h"
 #include "vtkHybridShaderComposer.h"
@@ -267,7 +268,14 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   f.St.Height = f.Height;
   // Rays on a grid of ceil(size / d) points (a size that is a multiple of d gets exactly
   // size / d, whatever the rounding of the division).
-  const double isd = this->ImageSampleDistance;
+  double isd = this->ImageSampleDistance;
+  if (this->AutoAdjustImageSampleDistances)
+  {
+    this->RayGrid->SetDistanceRange(
+      this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
+    isd = this->RayGrid->Choose(f.St.FrameId, f.Volume->GetAllocatedRenderTime());
+  }
+  f.St.ImageSampleDistance = isd;
   f.RayWidth = isd > 1.0 ? static_cast<int>(std::ceil(f.Width / isd - 1e-9)) : f.Width;
   f.RayHeight = isd > 1.0 ? static_cast<int>(std::ceil(f.Height / isd - 1e-9)) : f.Height;
   f.St.RayWidth = f.RayWidth;
@@ -757,6 +765,7 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
     {
       // Its first frame also copies the scalars: that cost is no measure of the stage.
       this->Governor->Discard(f.St.FrameId);
+      this->RayGrid->Discard(f.St.FrameId);
     }
   }
   this->Scheduler->SetCPUCompositor(f.CPU ? this->CPUCompositor.Get() : nullptr);
@@ -1025,6 +1034,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
     // compositing on the CT lost to the slab pass's compile every time, 13-15 ms against 9,
     // while the slab pass's frames cost 5.5 ms).
     this->Governor->Discard(f.St.FrameId);
+    this->RayGrid->Discard(f.St.FrameId);
   }
   vtkHybridFrameStatistics& st = f.St;
   const bool adaptive = this->AdaptiveStages;
@@ -1084,6 +1094,7 @@ void vtkHybridVolumeRayCastMapper::ReportFrameCosts(vtkOpenGLRenderWindow* win)
   for (const vtkHybridFrameTimer::Measurement& m : this->Passes->PollFrameTimes(win))
   {
     this->Governor->Report(m.Frame, m.Milliseconds);
+    this->RayGrid->Report(m.Frame, m.Milliseconds);
     this->Statistics.GPUFrameMs = m.Milliseconds;
     this->Statistics.MeasuredFrame = m.Frame;
     if (this->AutoBalance)
@@ -1243,6 +1254,10 @@ void vtkHybridVolumeRayCastMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "ReconstructionFilterWeight: " << this->ReconstructionFilterWeight << "\n";
   os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "AutoAdjustImageSampleDistances: " << this->AutoAdjustImageSampleDistances
+     << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
   os << indent << "OpacityThreshold: " << this->OpacityThreshold << "\n";
   os << indent << "MacroCellSize: " << this->MacroCellSize << "\n";
   os << indent << "UseJittering: " << this->UseJittering << "\n";

@@ -51,6 +51,7 @@ class vtkHybridPreIntegrationTable;
 class vtkHybridRayCastPasses;
 class vtkHybridRayGenerator;
 class vtkHybridScalarVolume;
+class vtkHybridRayGridGovernor;
 class vtkHybridStageGovernor;
 class vtkHybridTileScheduler;
 class vtkHybridTransferFunctionTable;
@@ -186,6 +187,34 @@ public:
    */
   vtkSetClampMacro(ImageSampleDistance, double, 1.0, 32.0);
   vtkGetMacro(ImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Vary the image sample distance from frame to frame so that a frame fits the render time
+   * VTK allots to the volume (vtkProp::GetAllocatedRenderTime), as vtkGPUVolumeRayCastMapper
+   * does with its AutoAdjustSampleDistances: while an interactor style turns the volume (the
+   * render window's DesiredUpdateRate, 15 frames a second by default) the rays thin out to
+   * what the frame rate allows, between MinimumImageSampleDistance and
+   * MaximumImageSampleDistance; a frame allotted a second or more (a still render) gets the
+   * minimum. ImageSampleDistance is ignored while this is on. The distances and the rule are
+   * vtkHybridRayGridGovernor's; the frame statistics say which distance a frame used
+   * ("image_sample_distance"). Default off.
+   */
+  vtkSetMacro(AutoAdjustImageSampleDistances, bool);
+  vtkGetMacro(AutoAdjustImageSampleDistances, bool);
+  vtkBooleanMacro(AutoAdjustImageSampleDistances, bool);
+  ///@}
+
+  ///@{
+  /**
+   * The finest and the coarsest image sample distance of AutoAdjustImageSampleDistances,
+   * clamped to [1, 32]. Defaults 1 and 10 (vtkGPUVolumeRayCastMapper's).
+   */
+  vtkSetClampMacro(MinimumImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(MinimumImageSampleDistance, double);
+  vtkSetClampMacro(MaximumImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(MaximumImageSampleDistance, double);
   ///@}
 
   ///@{
@@ -418,6 +447,9 @@ protected:
   int ReconstructionFilter = RECONSTRUCTION_FILTER_OFF;
   double ReconstructionFilterWeight = 0.25;
   double ImageSampleDistance = 1.0;
+  bool AutoAdjustImageSampleDistances = false;
+  double MinimumImageSampleDistance = 1.0;
+  double MaximumImageSampleDistance = 10.0;
   double MaximumSamplesPerRay = 16777216.0;
   double MaximumSamplesPerFrame = 4294967296.0;
   bool AutoBalance = false;
@@ -443,6 +475,7 @@ protected:
   vtkNew<vtkHybridPreIntegrationTable> PreIntegrationTable;
   vtkNew<vtkHybridTileScheduler> Scheduler;
   vtkNew<vtkHybridStageGovernor> Governor;
+  vtkNew<vtkHybridRayGridGovernor> RayGrid; // AutoAdjustImageSampleDistances
   int PredictionKnob = -1;
   int TilingKnob = -1;
   int TrimmingKnob = -1;

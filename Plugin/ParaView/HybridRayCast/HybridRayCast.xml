@@ -94,6 +94,22 @@
           The weight w of the Fixed reconstruction filter (1/3: a 3x3 box).
         </Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="CPUCompositing"
+                         command="SetCPUCompositing"
+                         number_of_elements="1"
+                         default_values="1"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off" />
+          <Entry value="1" text="Automatic" />
+          <Entry value="2" text="Always" />
+        </EnumerationDomain>
+        <Documentation>
+          Composite the rays on the CPU instead of the GPU's slab pass, for frames whose rays
+          are fewer than the pixels (a coarse ray grid while the view is turned) and take one
+          pass. Automatic: while it measurably costs less; Always: wherever it applies.
+        </Documentation>
+      </IntVectorProperty>
       <StringVectorProperty name="HybridFrameStatistics"
                             command="GetFrameStatisticsJSON"
                             information_only="1"
@@ -130,6 +146,7 @@
             <Property name="AdaptiveStages" panel_visibility="advanced" />
             <Property name="ReconstructionFilter" panel_visibility="advanced" />
             <Property name="ReconstructionFilterWeight" panel_visibility="advanced" />
+            <Property name="CPUCompositing" panel_visibility="advanced" />
             <Property name="HybridFrameStatistics" panel_visibility="never" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator"

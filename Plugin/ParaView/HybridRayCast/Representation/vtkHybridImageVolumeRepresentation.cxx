@@ -92,6 +92,16 @@ double vtkHybridImageVolumeRepresentation::GetReconstructionFilterWeight()
   return this->HybridVolumeMapper->GetHybridMapper()->GetReconstructionFilterWeight();
 }
 
+void vtkHybridImageVolumeRepresentation::SetCPUCompositing(int mode)
+{
+  this->HybridVolumeMapper->GetHybridMapper()->SetCPUCompositing(mode);
+}
+
+int vtkHybridImageVolumeRepresentation::GetCPUCompositing()
+{
+  return this->HybridVolumeMapper->GetHybridMapper()->GetCPUCompositing();
+}
+
 //------------------------------------------------------------------------------
 const char* vtkHybridImageVolumeRepresentation::GetFrameStatisticsJSON()
 {

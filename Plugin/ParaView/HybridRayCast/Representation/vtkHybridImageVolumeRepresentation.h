@@ -61,6 +61,9 @@ public:
   /// The weight of the fixed reconstruction filter, in [0, 1/3] (default 0.25).
   void SetReconstructionFilterWeight(double weight);
   double GetReconstructionFilterWeight();
+  /// vtkHybridVolumeRayCastMapper::CPUCompositingModes (default automatic).
+  void SetCPUCompositing(int mode);
+  int GetCPUCompositing();
   ///@}
 
   /**

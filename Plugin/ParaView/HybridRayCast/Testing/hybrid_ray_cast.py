@@ -114,6 +114,13 @@ statistics_filter = frame_statistics()
 display.ReconstructionFilter = "Off"
 display.ReconstructionFilterWeight = 0.25
 
+# And CPUCompositing (it only applies to coarse ray grids: at a still render's ray per pixel the
+# slab pass draws, whatever its setting).
+display.CPUCompositing = "Always"
+Render(view)
+statistics_cpu = frame_statistics()
+display.CPUCompositing = "Automatic"
+
 display.SetRepresentationType("Volume")
 Render(view)
 SaveScreenshot(os.path.join(args.out, "volume.png"), view, ImageResolution=list(args.size))
@@ -137,5 +144,6 @@ with open(os.path.join(args.out, "run.json"), "w") as out:
         "statistics": statistics,
         "statistics_settings": statistics_settings,
         "statistics_filter": statistics_filter,
+        "statistics_cpu": statistics_cpu,
         "statistics_shaded": statistics_shaded,
     }, out, indent=1)

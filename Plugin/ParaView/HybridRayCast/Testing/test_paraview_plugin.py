@@ -45,7 +45,8 @@ def test_statistics_reach_python(serial):
                                  "hole_prediction": True, "sample_distance": 1,
                                  "image_sample_distance": 1,
                                  "reconstruction_filter": "off",
-                                 "reconstruction_filter_weight": 0.25}
+                                 "reconstruction_filter_weight": 0.25,
+                                 "cpu_compositing": "automatic"}
     assert stats["input_extent"] == result["extent"]
 
 
@@ -72,6 +73,15 @@ def test_reconstruction_filter_reaches_the_mapper(serial):
     # The default frames before it: no filter.
     assert result["statistics"]["settings"]["reconstruction_filter"] == "off"
     assert result["statistics"]["reconstruction_filter_weight"] == 0
+
+
+def test_cpu_compositing_reaches_the_mapper(serial):
+    _, result, _ = serial
+    stats = result["statistics_cpu"]
+    assert stats["mapper"] == "hybrid", stats
+    assert stats["settings"]["cpu_compositing"] == "always"
+    # A ray per pixel (a still render): the slab pass drew all the same.
+    assert "slab" in stats["passes"] and "cpu_compositing" not in stats["passes"]
 
 
 def test_only_the_hybrid_mapper_drew_hybrid_frames(serial):

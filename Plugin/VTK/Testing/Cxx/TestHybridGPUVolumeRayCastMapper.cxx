@@ -312,7 +312,7 @@ int TestForwarding()
           vtkHybridVolumeRayCastMapper::SafeDownCast(m)->SetImageSampleDistance(2.0);
       },
       (3.0 / 6.0) * (0.01 + 0.99 * std::pow(39.0 * 39.0 * 39.0, 0.333) / 100.0) },
-    { "image sample distance 2 with automatic sample distances: a ray every pixel",
+    { "image sample distance 2 with automatic sample distances, a still render: a ray every pixel",
       [](vtkVolumeMapper* m) {
         if (auto* g = vtkGPUVolumeRayCastMapper::SafeDownCast(m))
           g->AutoAdjustSampleDistancesOn();
@@ -334,6 +334,32 @@ int TestForwarding()
         std::to_string(d) + ", sample distance " +
         std::to_string(glue->GetHybridMapper()->GetSampleDistance()) + ")");
   }
+
+  // Automatic sample distances while an interactor turns the volume: the render window's
+  // DesiredUpdateRate allots the volume a microsecond, which no frame fits, so once the first
+  // frames' costs are measured the rays are MaximumImageSampleDistance (5 here) pixels apart:
+  // the image of the hybrid mapper's own at image sample distance 5.
+  glue->SetMaximumImageSampleDistance(5.0f);
+  s.Window->SetDesiredUpdateRate(1e6);
+  std::vector<float> a;
+  for (int i = 0; i < 8; ++i)
+  {
+    a = s.Render(glue);
+    if (glue->GetFrameStatisticsJSON().find("\"ray_width\": 16,") != std::string::npos)
+      break;
+  }
+  direct->SetImageSampleDistance(5.0);
+  direct->SetSampleDistance(1.0);
+  const std::vector<float> b = s.Render(direct);
+  Check(glue->GetLastFrameWasHybrid() &&
+      glue->GetFrameStatisticsJSON().find("\"ray_width\": 16,") != std::string::npos && Drawn(a) &&
+      MaxAbs(a, b) == 0.0,
+    "interaction (a microsecond allotted): rays 5 pixels apart (16 across 80), the hybrid "
+    "mapper's image at image sample distance 5 (max |d| " + std::to_string(MaxAbs(a, b)) + ")");
+  s.Window->SetDesiredUpdateRate(0.0001);
+  a = s.Render(glue);
+  Check(glue->GetFrameStatisticsJSON().find("\"ray_width\": 80,") != std::string::npos,
+    "the interaction ends (VTK's still rate): a ray every pixel again");
   return 0;
 }
 

@@ -3,7 +3,8 @@
 # likewise.
 set(_hybrid_cases composite nearest mip minip average additive shading gradient-opacity
   scalar-types parallel inside cropping clipping geometry transforms multi-resize extremes
-  bad-input balance windows pending-gl-error limits shader-source preintegration reconstruction-filter image-sample-distance cpu-compositing initial-choices prediction-nonmonotonic
+  bad-input balance windows pending-gl-error limits shader-source preintegration reconstruction-filter image-sample-distance
+  auto-image-sample-distance cpu-compositing initial-choices prediction-nonmonotonic
   nearest-boundaries)
 foreach (_case IN LISTS _hybrid_cases)
   hybridvr_add_cxx_test(NAME TestHybridVolumeRayCastMapper-${_case}
@@ -30,7 +31,8 @@ foreach (_mode IN ITEMS composite shaded mip)
 endforeach ()
 
 # Unit tests of the frame's helpers (no OpenGL).
-foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridPreIntegrationTable TestHybridRayGenerator
+foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridRayGridGovernor TestHybridPreIntegrationTable
+    TestHybridRayGenerator
     TestHybridBrickedScalars
     TestHybridScalarVolume)
   hybridvr_add_cxx_test(NAME ${_unit}

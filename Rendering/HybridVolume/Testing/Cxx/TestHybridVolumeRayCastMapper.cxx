@@ -1245,6 +1245,62 @@ int ReconstructionFilter()
   return 0;
 }
 
+// AutoAdjustImageSampleDistances: the ray grid follows the render time VTK allots to the
+// volume (the render window's DesiredUpdateRate): a ray per pixel for a still render, fewer
+// rays while an interactor would be turning the volume, a ray per pixel again after it.
+int AutoImageSampleDistance()
+{
+  Case c;
+  if (!c.Init(Blob(), 0.0, 1.3, 0.9, 64))
+    return 125;
+  vtkHybridVolumeRayCastMapper* m = c.Hybrid;
+  m->SetVerifyPrediction(false);
+  auto number = [&](const char* key) { return StatisticNumber(m, key); };
+  Check(!m->GetAutoAdjustImageSampleDistances() && m->GetMinimumImageSampleDistance() == 1.0 &&
+      m->GetMaximumImageSampleDistance() == 10.0,
+    "off by default, distances 1 to 10");
+  m->SetMaximumImageSampleDistance(100.0);
+  Check(m->GetMaximumImageSampleDistance() == 32.0, "the maximum is clamped to 32");
+  m->SetMaximumImageSampleDistance(4.0);
+  m->AutoAdjustImageSampleDistancesOn();
+  c.S.Window->SetDesiredUpdateRate(0.0001); // VTK's still rate: 10^4 s allotted
+  std::vector<float> img;
+  for (int i = 0; i < 4; ++i)
+  {
+    img = c.S.Render(m);
+  }
+  Check(number("ray_width") == 64 && number("image_sample_distance") == 1.0 && Coverage(img) > 0.05,
+    "still render: a ray per pixel, not blank");
+  // 10^6 frames a second: a microsecond allotted, which no frame fits. Once the first frame's
+  // cost has come back (timer queries, a frame or two late), the grid is the coarsest.
+  c.S.Window->SetDesiredUpdateRate(1e6);
+  bool coarse = false;
+  for (int i = 0; i < 8 && !coarse; ++i)
+  {
+    img = c.S.Render(m);
+    coarse = number("image_sample_distance") == 4.0;
+  }
+  Check(coarse && number("ray_width") == 16 && number("ray_height") == 16,
+    "a microsecond allotted: the coarsest grid, 16x16 rays (" +
+      std::to_string(number("ray_width")) + ")");
+  Check(AllFinite(img) && Coverage(img) > 0.05 && m->GetLastError().empty(),
+    "the coarse frame is rendered, not blank");
+  Check(m->GetImageSampleDistance() == 1.0, "ImageSampleDistance itself is untouched");
+  c.S.Window->SetDesiredUpdateRate(0.0001);
+  img = c.S.Render(m);
+  Check(number("ray_width") == 64 && number("image_sample_distance") == 1.0,
+    "the interaction ends: the next frame has a ray per pixel again");
+  m->AutoAdjustImageSampleDistancesOff();
+  c.S.Window->SetDesiredUpdateRate(1e6);
+  for (int i = 0; i < 4; ++i)
+  {
+    img = c.S.Render(m);
+  }
+  Check(number("ray_width") == 64 && number("image_sample_distance") == 1.0,
+    "off: ImageSampleDistance (1), whatever the allotted time");
+  return 0;
+}
+
 // ImageSampleDistance: rays on a coarser grid than the pixels, each pixel the bilinear
 // interpolation of the four rays around its centre. A W x H frame at d = 2 casts exactly the
 // rays of a W/2 x H/2 frame of the same camera (the same NDC ray centres), so its image is the
@@ -1629,6 +1685,7 @@ int main(int argc, char* argv[])
   else if (which == "preintegration") rc = PreIntegration();
   else if (which == "reconstruction-filter") rc = ReconstructionFilter();
   else if (which == "image-sample-distance") rc = ImageSampleDistance();
+  else if (which == "auto-image-sample-distance") rc = AutoImageSampleDistance();
   else if (which == "cpu-compositing") rc = CPUCompositing();
   else if (which == "initial-choices") rc = InitialChoices();
   else if (which == "mip") rc = Blend(vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND, "mip");
