@@ -113,6 +113,9 @@ int main(int argc, char* argv[])
     volume->SetProperty(scene->GetVolumeProperty());
   }
   mapper->AutoBalanceOn(); // N follows the measured frame cost while the user turns the volume
+  // While the trackball turns the volume (the interactor asks for 15 frames a second), the rays
+  // thin out to what that allows; a still frame casts a ray per pixel again.
+  mapper->AutoAdjustImageSampleDistancesOn();
 
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(0.1, 0.1, 0.15);

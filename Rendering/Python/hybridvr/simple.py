@@ -1189,6 +1189,13 @@ def Interact(view=None, frames=None):
     interactor = vtkRenderWindowInteractor()
     interactor.SetRenderWindow(screen)
     interactor.SetInteractorStyle(vtkInteractorStyleTrackballCamera())
+    # While the trackball turns the view (the interactor asks for 15 frames a second) the hybrid
+    # mappers thin their rays out to what that allows; still frames cast a ray per pixel.
+    adjusted = [d.Mapper for d in view.Displays
+                if hasattr(d.Mapper, "SetAutoAdjustImageSampleDistances")
+                and not d.Mapper.GetAutoAdjustImageSampleDistances()]
+    for mapper in adjusted:
+        mapper.SetAutoAdjustImageSampleDistances(True)
     try:
         interactor.Initialize()
         if frames is None:
@@ -1200,6 +1207,8 @@ def Interact(view=None, frames=None):
                 view.Renderer.ResetCameraClippingRange()
                 screen.Render()
     finally:
+        for mapper in adjusted:
+            mapper.SetAutoAdjustImageSampleDistances(False)
         for display in view.Displays:
             display.Mapper.ReleaseGraphicsResources(screen)
         screen.RemoveRenderer(view.Renderer)
