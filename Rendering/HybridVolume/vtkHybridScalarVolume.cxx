@@ -58,7 +58,9 @@ bool vtkHybridScalarVolume::Update(vtkImageData* image, const char* arrayName)
     this->LastArray == (arrayName ? arrayName : "") && !this->Data.empty())
   {
     if (this->GPUFloat != this->GPUFloatBuilt ||
-      (this->Input8Bit && this->GPUNearest != this->GPUNearestBuilt))
+      (this->Input8Bit &&
+        (this->GPUNearest != this->GPUNearestBuilt ||
+          this->LabelBytesVoxels != this->LabelBytesVoxelsBuilt)))
     {
       // Only the GPU's format changed: convert again for it (the texture follows BuildTime).
       this->BuildGPUData(scalars);
@@ -191,8 +193,29 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   this->GPUData8.clear();
   this->GPUFloatBuilt = this->GPUFloat;
   this->GPUNearestBuilt = this->GPUNearest;
+  this->LabelBytesVoxelsBuilt = this->LabelBytesVoxels;
   this->Input8Bit = levels == 255.0;
   const bool bytes = this->Input8Bit && this->GPUNearest;
+  // A large label volume on a software rasterizer (see LabelBytesVoxels): 63 levels or fewer
+  // (the range of 8-bit scalars holds whole numbers), each byte (s - lo) * k.
+  const bool labelBytes = this->Input8Bit && !this->GPUNearest && this->GPUFloat &&
+    width <= 63.0 && count >= this->LabelBytesVoxels;
+  if (labelBytes)
+  {
+    const double k = std::floor(255.0 / width);
+    this->GPUType = VTK_UNSIGNED_CHAR;
+    this->GPUScale = 255.0 / (k * width);
+    this->GPUBias = 0.0;
+    this->GPUData8.resize(count);
+    uint8_t* o = this->GPUData8.data();
+    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        o[i] = static_cast<uint8_t>(std::lround((scalars->GetComponent(i, 0) - lo) * k));
+      }
+    });
+    return;
+  }
   if (levels == 0.0 || (this->GPUFloat && !bytes))
   {
     this->GPUType = VTK_FLOAT;
@@ -252,4 +275,5 @@ void vtkHybridScalarVolume::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GPUType: " << vtkImageScalarTypeNameMacro(this->GPUType) << "\n";
   os << indent << "GPUFloat: " << this->GPUFloat << "\n";
   os << indent << "GPUNearest: " << this->GPUNearest << "\n";
+  os << indent << "LabelBytesVoxels: " << this->LabelBytesVoxels << "\n";
 }

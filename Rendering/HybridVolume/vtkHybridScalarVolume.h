@@ -50,8 +50,9 @@ public:
   /**
    * What the GPU gets: GetGPUData() holds GetGPUType() voxels (VTK_UNSIGNED_SHORT for 8- and
    * 16-bit scalars, as normalized integers; VTK_UNSIGNED_CHAR for 8-bit scalars with
-   * GPUNearest; else the floats of GetData()); a fetched value v in [0, 1] is the normalized
-   * scalar v * GetGPUScale() + GetGPUBias().
+   * GPUNearest, and for large label volumes with GPUFloat (LabelBytesVoxels); else the floats
+   * of GetData()); a fetched value v in [0, 1] is the normalized scalar
+   * v * GetGPUScale() + GetGPUBias().
    */
   const void* GetGPUData() const;
   int GetGPUType() const { return this->GPUType; }
@@ -82,6 +83,26 @@ public:
    */
   vtkSetMacro(GPUNearest, bool);
   vtkGetMacro(GPUNearest, bool);
+  ///@}
+
+  ///@{
+  /**
+   * With GPUFloat, 8-bit scalars of 63 levels or fewer (label maps, segmentations: the range
+   * spans at most 63 data units) in a volume of at least this many voxels go to the GPU as
+   * 8-bit integers scaled by k = floor(255 / levels) (4 or more): (s - Range[0]) * k, every
+   * voxel exact, a quarter of the floats' memory. Interpolated in 8-bit arithmetic (llvmpipe)
+   * a value moves by at most 1/255 of the bytes' range, 1/k of a data unit (1/8 for labels 0 to
+   * 29): the frog's tissues (32 million voxels) at 4 voxels a step rendered 20 % faster for
+   * 0.5 % more error against the exact integral, at 1 voxel as fast. A small volume keeps the
+   * floats: its fetches hit the cache anyway and llvmpipe filters 8-bit texels slower (the
+   * same labels at 1.8 million voxels rendered 25-40 % slower as bytes). Default 16777216
+   * (a 64 MiB float texture); 0 for every size. A change takes effect at the next Update.
+   */
+  vtkSetClampMacro(LabelBytesVoxels, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(LabelBytesVoxels, vtkIdType);
+  ///@}
+
+  ///@{
   double GetGPUScale() const { return this->GPUScale; }
   double GetGPUBias() const { return this->GPUBias; }
   ///@}
@@ -149,6 +170,8 @@ protected:
   bool GPUFloatBuilt = false; // GPUFloat when the GPU data were last built
   bool GPUNearest = false;
   bool GPUNearestBuilt = false; // GPUNearest when the GPU data were last built
+  vtkIdType LabelBytesVoxels = 16777216;
+  vtkIdType LabelBytesVoxelsBuilt = 16777216; // LabelBytesVoxels when the GPU data were built
   bool Input8Bit = false;       // the input's scalars are 8-bit integers
   double GPUScale = 1.0;
   double GPUBias = 0.0;

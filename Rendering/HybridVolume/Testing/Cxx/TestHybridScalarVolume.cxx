@@ -121,6 +121,41 @@ int main()
       shorts->GetBuildTime() == built,
     "GPUNearest leaves 16-bit scalars as they are, without converting them again");
 
+  // Large label volumes with GPUFloat: 63 levels or fewer as bytes scaled by floor(255 /
+  // levels), exact; more levels, a smaller volume, GPUFloat off: as before.
+  auto labels = Ramp(VTK_UNSIGNED_CHAR);
+  for (vtkIdType i = 0; i < 7 * 5 * 3; ++i)
+  {
+    labels->GetPointData()->GetScalars()->SetComponent(i, 0, 3 + (i * 7) % 30); // 3 .. 32
+  }
+  vtkNew<vtkHybridScalarVolume> lv;
+  lv->SetGPUFloat(true);
+  Check(lv->GetLabelBytesVoxels() == 16777216, "LabelBytesVoxels: 2^24 by default");
+  Check(lv->Update(labels) && lv->GetGPUType() == VTK_FLOAT,
+    "labels: a small volume (105 voxels) keeps the floats");
+  const vtkMTimeType labelFloats = lv->GetBuildTime();
+  lv->SetLabelBytesVoxels(100);
+  Check(lv->Update(labels) && lv->GetGPUType() == VTK_UNSIGNED_CHAR &&
+      lv->GetBuildTime() > labelFloats && GPUDeviation(lv) < 1e-6,
+    "labels (29 levels) in a volume of LabelBytesVoxels or more: bytes, exact, uploaded again");
+  const uint8_t* stored = static_cast<const uint8_t*>(lv->GetGPUData());
+  bool scaled = true;
+  for (vtkIdType i = 0; i < 7 * 5 * 3; ++i)
+  {
+    scaled = scaled && stored[i] == ((i * 7) % 30) * 8; // k = floor(255 / 29) = 8
+  }
+  Check(scaled, "each byte is (s - min) * 8 (k = floor(255 / 29))");
+  lv->SetGPUFloat(false);
+  Check(lv->Update(labels) && lv->GetGPUType() == VTK_UNSIGNED_SHORT,
+    "labels without GPUFloat: 16-bit integers");
+  lv->SetGPUFloat(true);
+  Check(lv->Update(bytes) && lv->GetGPUType() == VTK_FLOAT,
+    "200 levels (more than 63) keep the floats");
+  lv->SetGPUNearest(true);
+  Check(lv->Update(labels) && lv->GetGPUType() == VTK_UNSIGNED_CHAR && GPUDeviation(lv) < 1e-6 &&
+      static_cast<const uint8_t*>(lv->GetGPUData())[0] == 3,
+    "labels sampled nearest: the bytes themselves (unscaled)");
+
   vtkNew<vtkHybridScalarVolume> f;
   Check(f->Update(Ramp(VTK_DOUBLE)) && f->GetGPUType() == VTK_FLOAT && GPUDeviation(f) == 0.0,
     "double scalars always go as floats");
