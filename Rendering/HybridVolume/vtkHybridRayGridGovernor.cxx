@@ -18,7 +18,9 @@ vtkHybridRayGridGovernor::~vtkHybridRayGridGovernor() = default;
 //------------------------------------------------------------------------------
 void vtkHybridRayGridGovernor::SetDistanceRange(double minimum, double maximum)
 {
-  const auto clamp = [](double d) { return std::isfinite(d) ? std::min(std::max(d, 1.0), 32.0) : 1.0; };
+  const auto clamp = [](double d) {
+    return std::isfinite(d) ? std::min(std::max(d, 1.0), 32.0) : 1.0;
+  };
   minimum = clamp(minimum);
   maximum = std::max(clamp(maximum), minimum);
   std::vector<double> ladder = { minimum };

@@ -93,7 +93,7 @@ public:
    * voxel exact, a quarter of the floats' memory. Interpolated in 8-bit arithmetic (llvmpipe)
    * a value moves by at most 1/255 of the bytes' range, 1/k of a data unit (1/8 for labels 0 to
    * 29): the frog's tissues (32 million voxels) at 4 voxels a step rendered 20 % faster for
-   * 0.5 % more error against the exact integral, at 1 voxel as fast. A small volume keeps the
+   * 0.2-0.8 % more error against the exact integral, at 1 voxel as fast. A small volume keeps the
    * floats: its fetches hit the cache anyway and llvmpipe filters 8-bit texels slower (the
    * same labels at 1.8 million voxels rendered 25-40 % slower as bytes). Default 16777216
    * (a 64 MiB float texture); 0 for every size. A change takes effect at the next Update.

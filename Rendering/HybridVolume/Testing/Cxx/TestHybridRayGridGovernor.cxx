@@ -79,7 +79,8 @@ int main()
     Check(g->GetMinimumDistance() == 1.0 && g->GetMaximumDistance() == 32.0,
       "the range is clamped to [1, 32]");
     g->SetDistanceRange(2.5, 5.0);
-    Check(Ladder(g) == "2.50 3.00 4.00 5.00", "a range between the rungs keeps its ends (" + Ladder(g) + ")");
+    Check(Ladder(g) == "2.50 3.00 4.00 5.00",
+      "a range between the rungs keeps its ends (" + Ladder(g) + ")");
     g->SetDistanceRange(4.0, 2.0);
     Check(Ladder(g) == "4.00", "a maximum below the minimum is raised to it");
     g->SetDistanceRange(std::nan(""), 3.0);
@@ -94,13 +95,15 @@ int main()
     std::deque<std::pair<long long, double>> pending;
     long long id = 0;
     auto v = Run(g, id, 10, 1e4, heavy, pending);
-    Check(AllEqual(v, 0, 1.0), "a still render (10^4 s allotted) gets a ray per pixel, 202 ms or not");
+    Check(AllEqual(v, 0, 1.0),
+      "a still render (10^4 s allotted) gets a ray per pixel, 202 ms or not");
     v = Run(g, id, 1, 1.0, heavy, pending);
     Check(v[0] == 1.0, "one second allotted is a still render too");
 
     // Interaction at 30 frames a second: 33.3 ms. d = 3 is the finest grid that fits.
     v = Run(g, id, 60, 1.0 / 30, heavy, pending);
-    Check(v[0] > 1.0, "the first interactive frame already thins the rays (d = " + std::to_string(v[0]) + ")");
+    Check(v[0] > 1.0,
+      "the first interactive frame already thins the rays (d = " + std::to_string(v[0]) + ")");
     Check(AllEqual(v, 10, 3.0), "it settles at d = 3 (24.2 ms) within 10 frames and stays there");
     v = Run(g, id, 1, 1e4, heavy, pending);
     Check(v[0] == 1.0, "the interaction ends: the next frame has a ray per pixel");
@@ -120,7 +123,8 @@ int main()
     Run(g, id, 20, 0.030, heavy, pending);
     Check(g->GetDistance() == 3.0, "allotted 30 ms it is at d = 3");
     v = Run(g, id, 40, 0.053, heavy, pending);
-    Check(AllEqual(v, 0, 3.0), "allotted 53 ms again it stays at d = 3: 52 ms is more than 80 % of 53");
+    Check(AllEqual(v, 0, 3.0),
+      "allotted 53 ms again it stays at d = 3: 52 ms is more than 80 % of 53");
   }
   {
     vtkNew<vtkHybridRayGridGovernor> g;
@@ -142,7 +146,8 @@ int main()
     Check(g->GetDistance() == 3.0, "at d = 3 before the change");
     const auto light = [](double d) { return 1.0 + 50.0 / (d * d); }; // 51 ms at 1, 23.2 at 1.5
     auto v = Run(g, id, 80, 1.0 / 30, light, pending);
-    Check(AllEqual(v, 40, 1.5), "after the scene got cheaper it refines to d = 1.5 (23.2 ms) and stays");
+    Check(AllEqual(v, 40, 1.5),
+      "after the scene got cheaper it refines to d = 1.5 (23.2 ms) and stays");
   }
   {
     vtkNew<vtkHybridRayGridGovernor> g;
