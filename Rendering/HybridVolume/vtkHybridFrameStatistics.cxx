@@ -61,6 +61,7 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"width\": " << this->Width << ", \"height\": " << this->Height
     << ", \"ray_width\": " << this->RayWidth << ", \"ray_height\": " << this->RayHeight
     << ", \"image_sample_distance\": " << Number(this->ImageSampleDistance)
+    << ", \"allocated_ms\": " << Number(this->AllocatedMs)
     << ", \"volume_texture\": \"" << this->VolumeTexture << "\""
     << ", \"shader_features\": " << List(this->ShaderFeatures)
     << ", \"passes\": " << List(this->Passes)

@@ -65,6 +65,7 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   int Width = 0, Height = 0;       ///< the viewport
   int RayWidth = 0, RayHeight = 0; ///< the ray grid (smaller with ImageSampleDistance > 1)
   double ImageSampleDistance = 1.0; ///< pixels between rays in this frame
+  double AllocatedMs = 0.0; ///< the render time VTK allotted the volume (vtkProp), in ms
   std::string VolumeTexture;       ///< the 3D texture's format: float32, unorm16 or unorm8
   std::vector<std::string> ShaderFeatures;
   std::vector<std::string> Passes;

@@ -269,6 +269,7 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   // Rays on a grid of ceil(size / d) points (a size that is a multiple of d gets exactly
   // size / d, whatever the rounding of the division).
   double isd = this->ImageSampleDistance;
+  f.St.AllocatedMs = 1000.0 * f.Volume->GetAllocatedRenderTime();
   if (this->AutoAdjustImageSampleDistances)
   {
     this->RayGrid->SetDistanceRange(

@@ -121,6 +121,25 @@ Render(view)
 statistics_cpu = frame_statistics()
 display.CPUCompositing = "Automatic"
 
+# Interactive renders (a user dragging the view): ParaView raises the render window's desired
+# update rate, the volume is allotted less time, and the representation's mapper (the VTK
+# plugin's, AutoAdjustSampleDistances on) thins its rays when a frame does not fit; a still
+# render casts a ray per pixel again. A large view, so that a frame has something to save.
+view.ViewSize = [1024, 1024]
+Render(view)
+pose = (camera.GetPosition(), camera.GetFocalPoint(), camera.GetViewUp())
+statistics_interactive = []
+for _ in range(8):
+    camera.Azimuth(3)
+    view.InteractiveRender()
+    statistics_interactive.append(frame_statistics())
+view.StillRender()
+statistics_still_after = frame_statistics()
+view.ViewSize = list(args.size)
+camera.SetPosition(*pose[0])
+camera.SetFocalPoint(*pose[1])
+camera.SetViewUp(*pose[2])
+
 display.SetRepresentationType("Volume")
 Render(view)
 SaveScreenshot(os.path.join(args.out, "volume.png"), view, ImageResolution=list(args.size))
@@ -145,5 +164,7 @@ with open(os.path.join(args.out, "run.json"), "w") as out:
         "statistics_settings": statistics_settings,
         "statistics_filter": statistics_filter,
         "statistics_cpu": statistics_cpu,
+        "statistics_interactive": statistics_interactive,
+        "statistics_still_after": statistics_still_after,
         "statistics_shaded": statistics_shaded,
     }, out, indent=1)

@@ -84,6 +84,27 @@ def test_cpu_compositing_reaches_the_mapper(serial):
     assert "slab" in stats["passes"] and "cpu_compositing" not in stats["passes"]
 
 
+def test_interactive_renders_fit_the_allotted_time(serial):
+    _, result, _ = serial
+    frames = result["statistics_interactive"]
+    for stats in frames:
+        print({k: stats.get(k) for k in ("frame_id", "image_sample_distance", "allocated_ms",
+                                          "gpu_frame_ms", "measured_frame")})
+    assert all(s["mapper"] == "hybrid" for s in frames)
+    # ParaView allots an interactive frame less than a second; a still one much more.
+    assert all(0 < s["allocated_ms"] < 1000 for s in frames)
+    assert result["statistics"]["allocated_ms"] >= 1000
+    last = frames[-1]
+    if last["image_sample_distance"] == 1:
+        # Every interactive frame fitted with a ray per pixel (a fast machine): nothing to thin.
+        measured = [s["gpu_frame_ms"] for s in frames[2:] if s["gpu_frame_ms"] > 0]
+        assert measured and max(measured) <= last["allocated_ms"], frames
+    else:
+        assert last["image_sample_distance"] > 1 and last["ray_width"] < 1024
+    still = result["statistics_still_after"]
+    assert still["image_sample_distance"] == 1 and still["ray_width"] == 1024
+
+
 def test_only_the_hybrid_mapper_drew_hybrid_frames(serial):
     _, _, logs = serial
     assert len(logs) == 1, logs.keys()
