@@ -196,6 +196,18 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   this->LabelBytesVoxelsBuilt = this->LabelBytesVoxels;
   this->Input8Bit = levels == 255.0;
   const bool bytes = this->Input8Bit && this->GPUNearest;
+  // (s - offset) * factor into out, in parallel (whole numbers: the cast is exact).
+  auto convert = [&](auto& out, double offset, double factor) {
+    using T = typename std::decay<decltype(out)>::type::value_type;
+    out.resize(count);
+    T* o = out.data();
+    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType i = b; i < e; ++i)
+      {
+        o[i] = static_cast<T>((scalars->GetComponent(i, 0) - offset) * factor);
+      }
+    });
+  };
   // A large label volume on a software rasterizer (see LabelBytesVoxels): 63 levels or fewer
   // (the range of 8-bit scalars holds whole numbers), each byte (s - lo) * k.
   const bool labelBytes = this->Input8Bit && !this->GPUNearest && this->GPUFloat &&
@@ -206,14 +218,7 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
     this->GPUType = VTK_UNSIGNED_CHAR;
     this->GPUScale = 255.0 / (k * width);
     this->GPUBias = 0.0;
-    this->GPUData8.resize(count);
-    uint8_t* o = this->GPUData8.data();
-    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        o[i] = static_cast<uint8_t>(std::lround((scalars->GetComponent(i, 0) - lo) * k));
-      }
-    });
+    convert(this->GPUData8, lo, k);
     return;
   }
   if (levels == 0.0 || (this->GPUFloat && !bytes))
@@ -225,29 +230,17 @@ void vtkHybridScalarVolume::BuildGPUData(vtkDataArray* scalars)
   }
   this->GPUScale = levels / width;
   this->GPUBias = (typeMin - lo) / width;
-  // (s - typeMin) * factor into out, in parallel.
-  auto convert = [&](auto& out, double factor) {
-    using T = typename std::decay<decltype(out)>::type::value_type;
-    out.resize(count);
-    T* o = out.data();
-    vtkSMPTools::For(0, count, [&](vtkIdType b, vtkIdType e) {
-      for (vtkIdType i = b; i < e; ++i)
-      {
-        o[i] = static_cast<T>((scalars->GetComponent(i, 0) - typeMin) * factor);
-      }
-    });
-  };
   if (bytes)
   {
     // Fetched unfiltered, the byte comes back exactly: v = (s - typeMin) / 255.
     this->GPUType = VTK_UNSIGNED_CHAR;
-    convert(this->GPUData8, 1.0);
+    convert(this->GPUData8, typeMin, 1.0);
     return;
   }
   // 8-bit scalars go as 16-bit ones too (v * 257): some rasterizers (llvmpipe) filter 8-bit
   // textures in 8-bit arithmetic, which moves interpolated values by whole units of the data.
   this->GPUType = VTK_UNSIGNED_SHORT;
-  convert(this->GPUData16, levels == 255.0 ? 257.0 : 1.0);
+  convert(this->GPUData16, typeMin, levels == 255.0 ? 257.0 : 1.0);
 }
 
 //------------------------------------------------------------------------------

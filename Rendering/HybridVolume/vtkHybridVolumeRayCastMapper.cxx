@@ -269,12 +269,13 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
   // Rays on a grid of ceil(size / d) points (a size that is a multiple of d gets exactly
   // size / d, whatever the rounding of the division).
   double isd = this->ImageSampleDistance;
-  f.St.AllocatedMs = 1000.0 * f.Volume->GetAllocatedRenderTime();
+  const double allotted = f.Volume->GetAllocatedRenderTime();
+  f.St.AllocatedMs = 1000.0 * allotted;
   if (this->AutoAdjustImageSampleDistances)
   {
     this->RayGrid->SetDistanceRange(
       this->MinimumImageSampleDistance, this->MaximumImageSampleDistance);
-    isd = this->RayGrid->Choose(f.St.FrameId, f.Volume->GetAllocatedRenderTime());
+    isd = this->RayGrid->Choose(f.St.FrameId, allotted);
   }
   f.St.ImageSampleDistance = isd;
   f.RayWidth = isd > 1.0 ? static_cast<int>(std::ceil(f.Width / isd - 1e-9)) : f.Width;
@@ -765,8 +766,7 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
     if (cpu->Update())
     {
       // Its first frame also copies the scalars: that cost is no measure of the stage.
-      this->Governor->Discard(f.St.FrameId);
-      this->RayGrid->Discard(f.St.FrameId);
+      this->DiscardFrameCost(f.St.FrameId);
     }
   }
   this->Scheduler->SetCPUCompositor(f.CPU ? this->CPUCompositor.Get() : nullptr);
@@ -1034,8 +1034,7 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
     // that alone cost the frame 4-8 ms, no measure of the arm (an exploration of CPU
     // compositing on the CT lost to the slab pass's compile every time, 13-15 ms against 9,
     // while the slab pass's frames cost 5.5 ms).
-    this->Governor->Discard(f.St.FrameId);
-    this->RayGrid->Discard(f.St.FrameId);
+    this->DiscardFrameCost(f.St.FrameId);
   }
   vtkHybridFrameStatistics& st = f.St;
   const bool adaptive = this->AdaptiveStages;
@@ -1087,6 +1086,13 @@ void vtkHybridVolumeRayCastMapper::FinishFrame(Frame& f)
   }
   st.FrameMs = Ms(f.Start, Clock::now());
   this->Statistics = st;
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridVolumeRayCastMapper::DiscardFrameCost(long long frame)
+{
+  this->Governor->Discard(frame);
+  this->RayGrid->Discard(frame);
 }
 
 //------------------------------------------------------------------------------

@@ -438,6 +438,9 @@ protected:
   void BuildPlanes(std::vector<double>& planes) const;
   bool ScreenRect(vtkRenderer* ren, vtkVolume* vol, int w, int h, int rect[4]) const;
   void ReportFrameCosts(vtkOpenGLRenderWindow* win);
+  /// Frame `frame`'s cost is no measure of its choices (it compiled shaders or copied data):
+  /// neither governor learns from it.
+  void DiscardFrameCost(long long frame);
   void Balance(long long frame, double ms);
 
   int SlabSteps = 128;
