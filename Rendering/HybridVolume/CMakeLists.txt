@@ -13,6 +13,7 @@ set(nowrap_classes
   vtkHybridRayGridGovernor
   vtkHybridScalarVolume
   vtkHybridStageGovernor
+  vtkHybridTileCover
   vtkHybridTileScheduler
   vtkHybridTransferFunctionTable)
 

@@ -53,6 +53,8 @@ struct vtkHybridRayCastPasses::TileSlot
 vtkHybridRayCastPasses::vtkHybridRayCastPasses()
   : PointBuffer(vtkSmartPointer<vtkOpenGLBufferObject>::New())
   , PointArray(vtkSmartPointer<vtkOpenGLVertexArrayObject>::New())
+  , CoverBuffer(vtkSmartPointer<vtkOpenGLBufferObject>::New())
+  , CoverArray(vtkSmartPointer<vtkOpenGLVertexArrayObject>::New())
 {
 }
 
@@ -816,7 +818,13 @@ void vtkHybridRayCastPasses::SetRayUniforms(
   p->SetUniformf("sampleDistance", r.SampleDistance);
   p->SetUniform3f("boxMin", r.BoxMin);
   p->SetUniform3f("boxMax", r.BoxMax);
-  p->SetUniformi("packetSize", s.PacketSize);
+  // A pixel's packet by a shift (the packet edge is a power of two: vtkHybridRayGenerator).
+  int shift = 0;
+  while ((2 << shift) <= s.PacketSize)
+  {
+    ++shift;
+  }
+  p->SetUniformi("packetShift", shift);
   (void)tile;
   if (this->Features.Planes > 0)
   {
@@ -884,7 +892,7 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
     p->SetUniformi("spanTex", s.Segments->GetTextureUnit());
     const int origin[2] = { tile.X0, tile.Y0 };
     p->SetUniform2i("tileOrigin", origin);
-    quad->Render();
+    this->DrawCover(quad, tile);
     s.Index->Deactivate();
     s.Segments->Deactivate();
     if (this->Features.Depth)
@@ -914,6 +922,51 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
   s.Fence = glFenceSync(GL_SYNC_GPU_COMMANDS_COMPLETE, 0);
   glFlush(); // let the GPU start on this tile while the CPU goes on
   return this->CheckGLErrors(direct ? "direct slab pass" : "slab pass");
+}
+
+//------------------------------------------------------------------------------
+void vtkHybridRayCastPasses::DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybridRayTile& tile)
+{
+  // Only the packets with rays are rasterized (vtkHybridTileCover); a tile they fill is the
+  // quad helper's one quad.
+  this->Cover.Build(tile);
+  if (this->Cover.IsWholeTile())
+  {
+    quad->Render();
+    return;
+  }
+  const int vertices = this->Cover.Triangles(this->Width, this->Height, this->CoverVertices);
+  if (vertices == 0)
+  {
+    return;
+  }
+  vtkShaderProgram* p = quad->Program;
+  if (!this->CoverBuffer->Upload(this->CoverVertices, vtkOpenGLBufferObject::ArrayBuffer))
+  {
+    quad->Render(); // the whole tile: the same image, only slower
+    return;
+  }
+  this->CoverArray->Bind();
+  if (this->CoverArrayProgram != p)
+  {
+    // The quad helper's vertex shader: ndCoordIn (x, y; z 0, w 1) and texCoordIn.
+    this->CoverArray->ReleaseGraphicsResources();
+    this->CoverArray->Bind();
+    if (!this->CoverArray->AddAttributeArray(
+          p, this->CoverBuffer, "ndCoordIn", 0, 4 * sizeof(float), VTK_FLOAT, 2, false) ||
+      !this->CoverArray->AddAttributeArray(p, this->CoverBuffer, "texCoordIn",
+        2 * sizeof(float), 4 * sizeof(float), VTK_FLOAT, 2, false))
+    {
+      this->CoverArray->Release();
+      this->CoverArray->ReleaseGraphicsResources();
+      this->CoverArrayProgram = nullptr;
+      quad->Render();
+      return;
+    }
+    this->CoverArrayProgram = p;
+  }
+  glDrawArrays(GL_TRIANGLES, 0, vertices);
+  this->CoverArray->Release();
 }
 
 //------------------------------------------------------------------------------
@@ -1312,6 +1365,9 @@ void vtkHybridRayCastPasses::ReleaseGraphicsResources(vtkWindow* win)
   this->PointArrayProgram = nullptr;
   this->PointArray->ReleaseGraphicsResources();
   this->PointBuffer->ReleaseGraphicsResources();
+  this->CoverArrayProgram = nullptr;
+  this->CoverArray->ReleaseGraphicsResources();
+  this->CoverBuffer->ReleaseGraphicsResources();
   for (auto& slot : this->Slots)
   {
     slot->Release(win);
@@ -1354,6 +1410,11 @@ void vtkHybridRayCastPasses::AbandonGraphicsResources()
   this->PointBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
   this->PointArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
   this->PointArrayProgram = nullptr;
+  this->Abandoned.push_back(this->CoverBuffer);
+  this->Abandoned.push_back(this->CoverArray);
+  this->CoverBuffer = vtkSmartPointer<vtkOpenGLBufferObject>::New();
+  this->CoverArray = vtkSmartPointer<vtkOpenGLVertexArrayObject>::New();
+  this->CoverArrayProgram = nullptr;
   this->SlabPrograms.clear();
   this->BuiltSources.clear(); // a new context compiles them again
   this->HoleQuad.reset();

@@ -22,6 +22,7 @@
 #include "hybridvrRenderingHybridVolumeModule.h" // for export macro
 #include "vtkHybridFrameTimer.h"                 // for vtkHybridFrameTimer::Measurement
 #include "vtkHybridShaderComposer.h"             // for vtkHybridShaderFeatures
+#include "vtkHybridTileCover.h"                  // for vtkHybridTileCover
 #include "vtkNew.h"                              // for vtkNew
 #include "vtkObject.h"
 #include "vtkSmartPointer.h" // for vtkSmartPointer
@@ -309,6 +310,13 @@ protected:
   std::string CompositeSources[16];
   int CompositeUsed = -1; // the last frame's composite program (its source for GetShaderSource)
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
+  // The slab pass's geometry: the rectangles of a tile's packets with rays.
+  void DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybridRayTile& tile);
+  vtkHybridTileCover Cover;
+  std::vector<float> CoverVertices;
+  vtkSmartPointer<vtkOpenGLBufferObject> CoverBuffer;
+  vtkSmartPointer<vtkOpenGLVertexArrayObject> CoverArray;
+  vtkShaderProgram* CoverArrayProgram = nullptr; // the program CoverArray is bound to (cache-owned)
   std::string Sources[2]; // of the slab and hole programs last composed
   // Hashes of the fragment sources compiled in this context (GetNumberOfProgramsBuilt).
   std::unordered_set<size_t> BuiltSources;

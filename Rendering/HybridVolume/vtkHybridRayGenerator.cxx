@@ -168,6 +168,32 @@ void vtkHybridRayGenerator::ToIndex(
 }
 
 //------------------------------------------------------------------------------
+void vtkHybridRayGenerator::SetPacketSize(int size)
+{
+  int p = 1;
+  while (2 * p <= std::min(size, 8))
+  {
+    p *= 2;
+  }
+  if (p != this->PacketSize)
+  {
+    this->PacketSize = p;
+    this->Modified();
+  }
+}
+
+//------------------------------------------------------------------------------
+int vtkHybridRayGenerator::GetPacketShift() const
+{
+  int shift = 0;
+  while ((1 << (shift + 1)) <= this->PacketSize)
+  {
+    ++shift;
+  }
+  return shift;
+}
+
+//------------------------------------------------------------------------------
 int vtkHybridRayGenerator::ChoosePacketSize(const int rect[4]) const
 {
   if (!this->Grid)

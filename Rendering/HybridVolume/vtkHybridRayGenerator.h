@@ -105,11 +105,14 @@ public:
 
   ///@{
   /**
-   * Edge of the packets in pixels (1, 2, 4 or 8; tiles are multiples of it). Default 4. See
-   * ChoosePacketSize().
+   * Edge of the packets in pixels (1, 2, 4 or 8; tiles are multiples of it). Default 4. Other
+   * values are clamped to [1, 8] and rounded down to a power of two (the shaders find a pixel's
+   * packet with a shift: llvmpipe divides integers lane by lane). See ChoosePacketSize().
    */
-  vtkSetClampMacro(PacketSize, int, 1, 8);
+  void SetPacketSize(int size);
   vtkGetMacro(PacketSize, int);
+  /// log2(PacketSize).
+  int GetPacketShift() const;
   ///@}
 
   /**

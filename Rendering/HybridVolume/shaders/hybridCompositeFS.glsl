@@ -20,7 +20,7 @@ uniform float unitDistance;
 
 float hybridAlphaOf(float x)
 {
-  return x < 1.0e-3 ? x * (1.0 - 0.5 * x * (1.0 - x / 3.0)) : 1.0 - exp(-x);
+  return x < 1.0e-3 ? x * (1.0 - 0.5 * x * (1.0 - x * (1.0 / 3.0))) : 1.0 - exp(-x);
 }
 
 // One ray's premultiplied colour and opacity (zero where no ray was cast).

@@ -78,7 +78,7 @@ bool hybridCropped(vec3 q)
 // 1 - exp(-x) without cancellation for small x.
 float hybridAlpha(float x)
 {
-  return x < 1.0e-3 ? x * (1.0 - 0.5 * x * (1.0 - x / 3.0)) : 1.0 - exp(-x);
+  return x < 1.0e-3 ? x * (1.0 - 0.5 * x * (1.0 - x * (1.0 / 3.0))) : 1.0 - exp(-x);
 }
 
 //HYBRID::IntegrateImpl

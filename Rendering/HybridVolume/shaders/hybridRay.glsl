@@ -12,7 +12,8 @@ uniform sampler2D packetTex;      // per packet of the tile: first span, spans, 
                                   // the packet's reference lambda (in units of 2^-24), whole
                                   // numbers below 2^24 stored as floats
 uniform samplerBuffer spanTex;    // (lambda0, lambda1) a span, minus the reference
-uniform int packetSize;
+uniform int packetShift;        // log2 of the packet edge in pixels (a shift: llvmpipe divides
+                                  // integers one lane at a time)
 uniform ivec2 tileOrigin;         // the tile's lower-left pixel in the viewport
 #ifdef HYBRID_PLANES
 uniform vec4 clipPlanes[HYBRID_PLANES]; // in index space: n.q + d >= 0 is kept
@@ -53,7 +54,7 @@ float hybridPixelHash(ivec2 p)
 
 bool hybridRay(ivec2 pix, out HybridRay r)
 {
-  r.packet = ivec4(texelFetch(packetTex, (pix - tileOrigin) / packetSize, 0));
+  r.packet = ivec4(texelFetch(packetTex, (pix - tileOrigin) >> packetShift, 0));
   if (r.packet.y <= 0)
   {
     return false;

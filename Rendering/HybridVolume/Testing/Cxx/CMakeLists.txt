@@ -33,6 +33,7 @@ endforeach ()
 # Unit tests of the frame's helpers (no OpenGL).
 foreach (_unit IN ITEMS TestHybridStageGovernor TestHybridRayGridGovernor TestHybridPreIntegrationTable
     TestHybridRayGenerator
+    TestHybridTileCover
     TestHybridBrickedScalars
     TestHybridScalarVolume)
   hybridvr_add_cxx_test(NAME ${_unit}
