@@ -52,6 +52,8 @@ std::string vtkHybridFrameStatistics::ToJSON() const
     << ", \"tiles_drawn\": " << this->TilesDrawn << ", \"tile_size\": " << this->TileSize
     << ", \"gpu_idle_tiles\": " << this->GPUIdleTiles << ", \"packets\": " << this->Packets
     << ", \"refused_packets\": " << this->RefusedPackets << ", \"spans\": " << this->Spans
+    << ", \"slab_pixels\": " << this->SlabPixels
+    << ", \"slab_rectangles\": " << this->SlabRectangles
     << ", \"longest_ray\": " << Number(this->LongestRay)
     << ", \"shaders_compiled\": " << this->ShadersCompiled
     << ", \"slab_steps\": " << this->SlabSteps

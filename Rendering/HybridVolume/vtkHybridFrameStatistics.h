@@ -55,6 +55,8 @@ struct HYBRIDVRRENDERINGHYBRIDVOLUME_EXPORT vtkHybridFrameStatistics
   int GPUIdleTiles = 0;  ///< tiles whose predecessor the GPU had finished before they came
   long long Packets = 0;        ///< ray packets with non-empty space (one traversal each)
   long long RefusedPackets = 0; ///< packets too wide for one traversal (not skipped)
+  long long SlabPixels = 0;     ///< pixels the slab pass rasterized (packets with rays)
+  int SlabRectangles = 0;       ///< rectangles they made
   long long Spans = 0;          ///< non-empty spans of all packets (each costs every ray a set-up)
   double LongestRay = 0; ///< most steps of any ray
   int ShadersCompiled = 0; ///< fragment shaders new to the context compiled in this frame

@@ -623,6 +623,8 @@ bool vtkHybridRayCastPasses::BeginFrame(vtkOpenGLRenderWindow* win, int width, i
     }
   }
   this->SlabFeaturesUsed.clear();
+  this->SlabPixels = 0;
+  this->SlabRectangles = 0;
   this->Width = width;
   this->Height = height;
   this->StateUsed = false;
@@ -927,12 +929,19 @@ bool vtkHybridRayCastPasses::DrawSlab(vtkOpenGLRenderWindow* win, const vtkHybri
 //------------------------------------------------------------------------------
 void vtkHybridRayCastPasses::DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybridRayTile& tile)
 {
-  // Only the packets with rays are rasterized (vtkHybridTileCover); a tile they fill is the
-  // quad helper's one quad.
+  // Only the rectangles around the packets with rays are rasterized (vtkHybridTileCover: bands
+  // of rows where they cost less than the whole tile); the whole tile is the quad helper's one
+  // quad, and so is any tile whose rectangles cannot be drawn (the same image, only slower).
+  // The statistics count what was rasterized.
   this->Cover.Build(tile);
+  auto wholeTile = [&]() {
+    quad->Render();
+    this->SlabPixels += static_cast<long long>(tile.Width) * tile.Height;
+    this->SlabRectangles += 1;
+  };
   if (this->Cover.IsWholeTile())
   {
-    quad->Render();
+    wholeTile();
     return;
   }
   const int vertices = this->Cover.Triangles(this->Width, this->Height, this->CoverVertices);
@@ -943,7 +952,7 @@ void vtkHybridRayCastPasses::DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybri
   vtkShaderProgram* p = quad->Program;
   if (!this->CoverBuffer->Upload(this->CoverVertices, vtkOpenGLBufferObject::ArrayBuffer))
   {
-    quad->Render(); // the whole tile: the same image, only slower
+    wholeTile();
     return;
   }
   this->CoverArray->Bind();
@@ -960,13 +969,15 @@ void vtkHybridRayCastPasses::DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybri
       this->CoverArray->Release();
       this->CoverArray->ReleaseGraphicsResources();
       this->CoverArrayProgram = nullptr;
-      quad->Render();
+      wholeTile();
       return;
     }
     this->CoverArrayProgram = p;
   }
   glDrawArrays(GL_TRIANGLES, 0, vertices);
   this->CoverArray->Release();
+  this->SlabPixels += this->Cover.GetPixels();
+  this->SlabRectangles += static_cast<int>(this->Cover.GetRects().size());
 }
 
 //------------------------------------------------------------------------------

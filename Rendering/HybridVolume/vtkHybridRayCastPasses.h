@@ -149,6 +149,12 @@ public:
   {
     return this->SlabFeaturesUsed;
   }
+  ///@{
+  /// This frame's slab pass: the pixels it rasterized (those of packets with rays) and the
+  /// rectangles they made (vtkHybridTileCover).
+  long long GetSlabPixels() const { return this->SlabPixels; }
+  int GetSlabRectangles() const { return this->SlabRectangles; }
+  ///@}
   /// True when the GPU has finished the slab of `slot` (never waits).
   bool IsSlabFinished(int slot);
   /**
@@ -313,6 +319,8 @@ protected:
   // The slab pass's geometry: the rectangles of a tile's packets with rays.
   void DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybridRayTile& tile);
   vtkHybridTileCover Cover;
+  long long SlabPixels = 0;
+  int SlabRectangles = 0;
   std::vector<float> CoverVertices;
   vtkSmartPointer<vtkOpenGLBufferObject> CoverBuffer;
   vtkSmartPointer<vtkOpenGLVertexArrayObject> CoverArray;

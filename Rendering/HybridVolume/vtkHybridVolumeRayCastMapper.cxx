@@ -785,6 +785,8 @@ bool vtkHybridVolumeRayCastMapper::CastRays(Frame& f)
   f.St.CPUSamples = r.CPUSamples;
   f.St.Tiles = r.Tiles;
   f.St.TilesDrawn = r.TilesDrawn;
+  f.St.SlabPixels = this->Passes->GetSlabPixels();
+  f.St.SlabRectangles = this->Passes->GetSlabRectangles();
   f.St.GPUIdleTiles = r.GPUIdleTiles;
   f.St.PredictedSaturated = r.PredictedSaturated;
   f.Drawn[0] = f.RayWidth;

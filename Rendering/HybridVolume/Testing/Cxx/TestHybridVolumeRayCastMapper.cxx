@@ -212,8 +212,42 @@ int Composite(bool nearest, bool points = false)
   const std::string j2 = c.Hybrid->GetFrameStatisticsJSON();
   Check(!RanPass(j2, "hole_filling") && c.Hybrid->GetNumberOfHoleRays() == 0,
     "no hole pass when the slab covers every ray");
+  {
+    // The image above equals VTK's with the slab pass drawn over the packets with rays only.
+    const vtkHybridFrameStatistics& st = c.Hybrid->GetFrameStatistics();
+    Check(st.SlabPixels >= st.Rays && st.Rays > 0 &&
+        st.SlabPixels < static_cast<long long>(st.RayWidth) * st.RayHeight && st.SlabRectangles >= 1,
+      "the slab pass rasterized the rectangles around the packets with rays (" +
+        std::to_string(st.SlabPixels) + " of " + std::to_string(st.RayWidth * st.RayHeight) +
+        " pixels, " + std::to_string(st.Rays) + " rays, " + std::to_string(st.SlabRectangles) +
+        " rectangles)");
+  }
   Check(j2.find("\"volume_texture\": \"float32\"") != std::string::npos,
     "float scalars: a float texture");
+  if (!nearest && !points)
+  {
+    // Two small balls at opposite corners of the volume, one tile for the volume's screen
+    // rectangle: the slab pass rasterizes bands around the balls (within a tenth of their rays'
+    // pixels), not the tile between them (half as many pixels again).
+    auto balls = MakeVolume(40, 40, 40, [](double x, double y, double z) {
+      const double a = std::sqrt((x + 0.6) * (x + 0.6) + (y + 0.6) * (y + 0.6) + (z + 0.6) * (z + 0.6));
+      const double b = std::sqrt((x - 0.6) * (x - 0.6) + (y - 0.6) * (y - 0.6) + (z - 0.6) * (z - 0.6));
+      return std::max(0.0, 1.0 - 3.0 * std::min(a, b));
+    });
+    balls->SetOrigin(-19.5, -19.5, -19.5);
+    Case b;
+    if (!b.Init(balls, 0.0, 1.0, 0.6))
+      return 125;
+    b.Hybrid->SetSlabSteps(100000);
+    b.Hybrid->SetTileSize(4096);
+    b.Compare(0.01, "two balls, one tile", 0.005);
+    const vtkHybridFrameStatistics& st = b.Hybrid->GetFrameStatistics();
+    Check(st.TilesDrawn == 1 && st.SlabRectangles >= 2 && st.SlabPixels >= st.Rays &&
+        st.SlabPixels <= st.Rays + st.Rays / 10,
+      "two balls: the slab pass rasterized " + std::to_string(st.SlabRectangles) +
+        " rectangles around them, " + std::to_string(st.SlabPixels) + " pixels for " +
+        std::to_string(st.Rays) + " rays of " + std::to_string(st.RayWidth * st.RayHeight));
+  }
   if (nearest)
   {
     // 8-bit scalars sampled unfiltered go as an 8-bit texture (rows of an odd number of bytes):
