@@ -211,15 +211,11 @@ bool vtkHybridVolumeRayCastMapper::ValidateInputs(Frame& f)
     // Software rasterizers filter float textures faster than normalized 16-bit ones, and there
     // CPU compositing starts on: a coarse ray grid's frame cost less composited on the CPU in
     // about 4 of 5 of the benchmark's scenes and settings (the governor measures the slab pass
-    // as the alternative). Span trimming starts off there: its DDA per span cost llvmpipe more
-    // than the steps it saved in most of the benchmark's scenes (brainsmall opaque at 1 / 4 / 8
-    // voxels 13.7 / 7.2 / 6.9 ms trimmed, 11.6 / 4.4 / 3.4 ms not; the CT 53 / 23 against 43 /
-    // 20; only the frog's labels gained, 5-10 % at 1-2 voxels), and the governor measures it.
+    // as the alternative). Span trimming's first arm there depends on the step (below).
     const bool software = vtkHybridRayCastPasses::IsSoftwareRenderer(this->RendererName);
     this->SoftwareRenderer = software;
     this->Volume->SetGPUFloat(software);
     this->Governor->SetInitialChoice(this->CPUKnob, software);
-    this->Governor->SetInitialChoice(this->TrimmingKnob, !software);
   }
   if (this->GetNumberOfInputConnections(0) > 0)
   {
@@ -653,7 +649,14 @@ void vtkHybridVolumeRayCastMapper::ChooseStages(Frame& f)
     this->SceneKey = key.str();
   }
   // Span trimming costs a short DDA per span on the GPU and saves the steps of the dilated
-  // grid's extra cells: worth it when steps are many.
+  // grid's extra cells: worth it when steps are many. On a software rasterizer the DDA runs for
+  // every span whatever the mask (see vtkHybridTileCover), so trimming starts on only for steps
+  // under 1.5 voxels: in the benchmark of 16 December (new mappers, the first frames) trimming
+  // always on took a median 0.84 of the default's time at 1 voxel (faster on 16 of 16 scene
+  // sizes), 1.01 at 2, 1.06 at 4 and 1.13 at 8 voxels. The governor measures it either way;
+  // this is the arm before its first exploration.
+  this->Governor->SetInitialChoice(
+    this->TrimmingKnob, !this->SoftwareRenderer || f.St.SampleDistance < 1.5 * f.VoxelSize);
   f.CanTrim = f.Classify >= 0 && this->Generator->GetPacketSize() > 1;
   std::vector<bool> eligible(this->Governor->GetNumberOfKnobs(), false);
   eligible[this->PredictionKnob] = f.CanPredict;

@@ -1657,8 +1657,20 @@ int InitialChoices()
   auto reason = [&](const char* stage) { return StageReason(m->GetFrameStatisticsJSON(), stage); };
   const int trim = ran("span_trimming");
   Check(trim >= 0, "a ray per pixel: span trimming applies");
-  Check(trim == (software ? 0 : 1), "span trimming starts off on a software rasterizer, on elsewhere");
+  Check(trim == 1, "half a voxel a step: span trimming starts on");
   Check(reason("span_trimming") == "not_measured", "before any measurement the reason says so");
+  {
+    // Coarse steps: on a software rasterizer trimming's DDA costs more than the steps it saves.
+    Case coarse;
+    coarse.SampleDistance = 4.0;
+    if (!coarse.Init(Blob(), 0.0, 1.3, 0.9, 64))
+      return 125;
+    coarse.Hybrid->SetVerifyPrediction(false);
+    coarse.Hybrid->AdaptiveStagesOn();
+    coarse.S.Render(coarse.Hybrid);
+    Check(StageRan(coarse.Hybrid->GetFrameStatisticsJSON(), "span_trimming") == (software ? 0 : 1),
+      "4 voxels a step: span trimming starts off on a software rasterizer, on elsewhere");
+  }
   // The first frame compiles its shaders (the governor ignores its cost); the same frame again
   // compiles none.
   Check(StatisticNumber(m, "shaders_compiled") >= 1, "the first frame compiled its shaders");
