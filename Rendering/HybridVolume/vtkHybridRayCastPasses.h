@@ -150,8 +150,8 @@ public:
     return this->SlabFeaturesUsed;
   }
   ///@{
-  /// This frame's slab pass: the pixels it rasterized (those of packets with rays) and the
-  /// rectangles they made (vtkHybridTileCover).
+  /// This frame's slab pass: the pixels it rasterized (bands around the packets with rays, or
+  /// whole tiles: vtkHybridTileCover) and the rectangles they made.
   long long GetSlabPixels() const { return this->SlabPixels; }
   int GetSlabRectangles() const { return this->SlabRectangles; }
   ///@}
@@ -316,7 +316,7 @@ protected:
   std::string CompositeSources[16];
   int CompositeUsed = -1; // the last frame's composite program (its source for GetShaderSource)
   vtkShaderProgram* PointArrayProgram = nullptr; // the program PointArray is bound to (cache-owned)
-  // The slab pass's geometry: the rectangles of a tile's packets with rays.
+  // The slab pass's geometry: the rectangles around a tile's packets with rays.
   void DrawCover(vtkOpenGLQuadHelper* quad, const vtkHybridRayTile& tile);
   vtkHybridTileCover Cover;
   long long SlabPixels = 0;

@@ -183,17 +183,6 @@ void vtkHybridRayGenerator::SetPacketSize(int size)
 }
 
 //------------------------------------------------------------------------------
-int vtkHybridRayGenerator::GetPacketShift() const
-{
-  int shift = 0;
-  while ((1 << (shift + 1)) <= this->PacketSize)
-  {
-    ++shift;
-  }
-  return shift;
-}
-
-//------------------------------------------------------------------------------
 int vtkHybridRayGenerator::ChoosePacketSize(const int rect[4]) const
 {
   if (!this->Grid)

@@ -111,8 +111,6 @@ public:
    */
   void SetPacketSize(int size);
   vtkGetMacro(PacketSize, int);
-  /// log2(PacketSize).
-  int GetPacketShift() const;
   ///@}
 
   /**

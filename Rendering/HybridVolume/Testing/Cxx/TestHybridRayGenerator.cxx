@@ -136,6 +136,19 @@ int main()
   grid->UpdateRanges(volume);
   grid->Classify(table, vtkHybridMacroCellGrid::OPACITY);
   Check(grid->GetNumberOfNonEmptyBlocks() < grid->GetNumberOfBlocks() / 2, "the volume is mostly empty");
+  {
+    // The shaders find a pixel's packet with a shift: packet edges are powers of two.
+    vtkNew<vtkHybridRayGenerator> g;
+    bool powers = true;
+    const int asked[] = { -3, 0, 1, 2, 3, 5, 6, 7, 8, 9, 100 };
+    const int given[] = { 1, 1, 1, 2, 2, 4, 4, 4, 8, 8, 8 };
+    for (int k = 0; k < 11; ++k)
+    {
+      g->SetPacketSize(asked[k]);
+      powers = powers && g->GetPacketSize() == given[k];
+    }
+    Check(powers, "packet sizes are clamped to [1, 8] and rounded down to a power of two");
+  }
 
   const double identity[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 };
   const double box[6] = { 0, 63, 0, 63, 0, 63 };
