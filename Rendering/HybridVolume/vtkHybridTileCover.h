@@ -19,8 +19,8 @@
  * whole tile as one quad costs no more, the cover is the whole tile. Measured on llvmpipe
  * with one rectangle per run of packets a row (no bands): MNI152 512 x 512, 24 rectangles, at
  * 4 voxels 18.2 -> 16.2 ms; the frog's labels 256 x 256, 70 thin rectangles whose diagonals
- * crossed 2157 blocks against 1625 dead ones avoided, 9.5 -> 10.8 ms: hence the bands and the
- * cost.
+ * crossed 2157 blocks against 1625 dead ones avoided, at 4 / 1 voxels 10.7 -> 12.2 / 20.9 ->
+ * 24.3 ms: hence the bands and the cost.
  *
  * Pure CPU logic, no OpenGL: tested on synthetic tiles (TestHybridTileCover).
  */
